@@ -1,0 +1,2 @@
+//! Topology-adaptive planar mesh deformation on halfmesh.
+#![forbid(unsafe_code)]

@@ -1,0 +1,5 @@
+//! halfmesh: half-edge triangle meshes.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod geom;
