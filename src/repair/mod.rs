@@ -1,0 +1,537 @@
+//! Repair: from a triangle soup (or any indexed triangle list) to arrays that
+//! `Mesh::from_indexed` accepts.
+//!
+//! Everything here works on flat indexed arrays (`&[[f64; 3]]` positions,
+//! `&[[u32; 3]]` triangles) and never on the half-edge structure, so a broken
+//! input can be repaired before any mesh exists. The steps, in the order
+//! [`repair`] runs them:
+//!
+//! 1. [`weld`]: merge vertices closer than a tolerance (spatial hash, linear time);
+//! 2. [`degenerate`]: drop faces repeating a vertex or of exactly zero area;
+//! 3. [`duplicate`]: drop faces with the vertex set of an earlier face;
+//! 4. [`nonmanifold`]: remove faces so that no edge has three or more;
+//! 5. [`orient`]: make neighbours agree, closed components face outward,
+//!    planar meshes counter-clockwise;
+//! 6. [`bowtie`]: give every separate fan around a vertex its own copy;
+//! 7. [`compact`]: drop unreferenced vertices.
+//!
+//! Face removals come first because each can only simplify what the later
+//! steps see; orientation runs after the non-manifold edges are gone (it needs
+//! at most two faces per edge), and the bowtie split after orientation because
+//! removing faces of a non-orientable strip can create new bowties. Compaction
+//! is last so that it also drops vertices that lost their faces on the way.
+//!
+//! Nothing is dropped silently: every removed face is listed in
+//! [`Repaired::removed`] with the reason, and every step's changes are counted
+//! in the [`RepairReport`].
+
+use serde::Serialize;
+use std::fmt;
+use thiserror::Error;
+
+pub mod bowtie;
+pub mod compact;
+pub mod degenerate;
+pub mod duplicate;
+mod hash;
+mod mesh_tables;
+pub mod nonmanifold;
+pub mod orient;
+pub mod validate;
+pub mod weld;
+
+pub use nonmanifold::EdgeReport;
+pub use orient::{NonOrientablePolicy, OrientReport};
+pub use validate::{validate, Defect};
+pub use weld::WeldTolerance;
+
+/// How many element ids a [`StepReport`] lists (the first ones found).
+pub const FIRST_IDS: usize = 10;
+
+/// What went wrong: input that repair cannot turn into a mesh.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum RepairError {
+    /// A coordinate is NaN or infinite.
+    #[error("vertex {vertex}: coordinate {axis} is {value}, not a finite number")]
+    NonFinite {
+        /// Input vertex index.
+        vertex: usize,
+        /// `'x'`, `'y'` or `'z'`.
+        axis: char,
+        /// The offending value.
+        value: f64,
+    },
+    /// A face refers to a vertex that does not exist.
+    #[error("face {face}: vertex index {index} is out of range (there are {n_vertices} vertices)")]
+    IndexOutOfRange {
+        /// Input face index.
+        face: usize,
+        /// The offending vertex index.
+        index: u32,
+        /// Number of input vertices.
+        n_vertices: usize,
+    },
+    /// More elements than 32-bit indices can address.
+    #[error("{count} {what} exceed the 32-bit index range")]
+    TooMany {
+        /// `"vertices"` or `"faces"`.
+        what: &'static str,
+        /// How many were given.
+        count: usize,
+    },
+    /// The weld tolerance is negative, NaN or infinite.
+    #[error("weld tolerance {0} is not a finite non-negative number")]
+    InvalidTolerance(f64),
+    /// A component is not orientable and [`NonOrientablePolicy::Error`] was asked for.
+    #[error(
+        "faces {face} and {neighbour} cannot be oriented consistently: their component is \
+         non-orientable (like a Möbius strip)"
+    )]
+    NonOrientable {
+        /// Input index of a face whose orientation conflicts.
+        face: u32,
+        /// Input index of the neighbour it conflicts with.
+        neighbour: u32,
+    },
+    /// Per-face tags whose count does not match the faces.
+    #[error("{got} face tags given for {expected} faces")]
+    TagCount {
+        /// Number of input faces.
+        expected: usize,
+        /// Number of tags given.
+        got: usize,
+    },
+}
+
+/// Why a face was removed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum RemovalReason {
+    /// After welding, the face uses one vertex twice.
+    RepeatedVertex,
+    /// The three corners are exactly collinear (zero area).
+    ZeroArea,
+    /// The same vertex set as an earlier face (in either orientation).
+    Duplicate {
+        /// Input index of the earlier face that was kept.
+        of: u32,
+    },
+    /// Removed so that an edge is shared by at most two faces.
+    NonManifoldEdge {
+        /// The edge, as input vertex indices (smaller first).
+        edge: [u32; 2],
+    },
+    /// Removed to cut a non-orientable component open.
+    NonOrientable,
+}
+
+/// One face that repair removed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct RemovedFace {
+    /// Index of the face in the input triangles.
+    pub face: u32,
+    /// Why it was removed.
+    pub reason: RemovalReason,
+}
+
+/// What one step changed: how many elements, and the ids of the first few.
+///
+/// Ids are always *input* indices (input faces, input vertices), so they can
+/// be looked up in the file the data came from.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
+pub struct StepReport {
+    /// Number of elements changed.
+    pub count: usize,
+    /// Input ids of the first [`FIRST_IDS`] of them, in the order found.
+    pub first: Vec<u32>,
+}
+
+impl StepReport {
+    /// Counts one more element, remembering its id if it is among the first.
+    pub fn push(&mut self, id: u32) {
+        self.count += 1;
+        if self.first.len() < FIRST_IDS {
+            self.first.push(id);
+        }
+    }
+
+    /// True when the step changed nothing.
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+}
+
+/// Everything repair changed, step by step.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct RepairReport {
+    /// Input vertex count.
+    pub input_vertices: usize,
+    /// Input face count.
+    pub input_faces: usize,
+    /// Output vertex count.
+    pub output_vertices: usize,
+    /// Output face count.
+    pub output_faces: usize,
+    /// Absolute weld tolerance used (0 = exact equality).
+    pub weld_tolerance: f64,
+    /// Vertices merged into an earlier vertex (ids: the merged input vertices).
+    pub welded: StepReport,
+    /// Faces removed for using a vertex twice after welding.
+    pub repeated_vertex: StepReport,
+    /// Faces removed for exactly zero area.
+    pub zero_area: StepReport,
+    /// Faces removed as duplicates of an earlier face.
+    pub duplicate: StepReport,
+    /// Edges that had three or more faces (as input vertex pairs).
+    pub non_manifold_edges: EdgeReport,
+    /// Faces removed to make those edges manifold.
+    pub non_manifold_faces: StepReport,
+    /// Orientation: faces flipped, faces removed, components.
+    pub orientation: OrientReport,
+    /// Vertices split because several separate fans met there (ids: input vertices).
+    pub bowtie_vertices: StepReport,
+    /// Vertex copies created by those splits.
+    pub bowtie_copies: usize,
+    /// Vertices removed because no face uses them (ids: input vertices).
+    pub unreferenced: StepReport,
+}
+
+impl RepairReport {
+    /// Total number of faces removed by all steps.
+    pub fn faces_removed(&self) -> usize {
+        self.repeated_vertex.count
+            + self.zero_area.count
+            + self.duplicate.count
+            + self.non_manifold_faces.count
+            + self.orientation.non_orientable_removed.count
+    }
+
+    /// True when repair changed nothing at all.
+    pub fn is_clean(&self) -> bool {
+        self.faces_removed() == 0
+            && self.welded.is_empty()
+            && self.orientation.flipped.is_empty()
+            && self.bowtie_vertices.is_empty()
+            && self.unreferenced.is_empty()
+    }
+
+    /// The report as pretty-printed JSON.
+    pub fn to_json(&self) -> String {
+        // Serialising plain numbers, strings and vectors cannot fail.
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+}
+
+fn ids(s: &StepReport) -> String {
+    if s.first.is_empty() {
+        return String::new();
+    }
+    let list: Vec<String> = s.first.iter().map(|i| i.to_string()).collect();
+    let more = if s.count > s.first.len() { ", …" } else { "" };
+    format!(" [{}{}]", list.join(", "), more)
+}
+
+impl fmt::Display for RepairReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "repair: {} vertices, {} faces -> {} vertices, {} faces",
+            self.input_vertices, self.input_faces, self.output_vertices, self.output_faces
+        )?;
+        let tol = if self.weld_tolerance == 0.0 {
+            "exact".to_string()
+        } else {
+            format!("tolerance {:e}", self.weld_tolerance)
+        };
+        let o = &self.orientation;
+        let lines: [(&str, &StepReport); 8] = [
+            ("vertices welded", &self.welded),
+            (
+                "faces with a repeated vertex removed",
+                &self.repeated_vertex,
+            ),
+            ("zero-area faces removed", &self.zero_area),
+            ("duplicate faces removed", &self.duplicate),
+            (
+                "faces removed at non-manifold edges",
+                &self.non_manifold_faces,
+            ),
+            (
+                "faces removed from non-orientable components",
+                &o.non_orientable_removed,
+            ),
+            ("faces flipped", &o.flipped),
+            ("bowtie vertices split", &self.bowtie_vertices),
+        ];
+        for (i, (what, s)) in lines.iter().enumerate() {
+            if i == 0 {
+                writeln!(f, "  {:>8}  {what} ({tol}){}", s.count, ids(s))?;
+            } else {
+                writeln!(f, "  {:>8}  {what}{}", s.count, ids(s))?;
+            }
+        }
+        writeln!(
+            f,
+            "  {:>8}  vertex copies made at bowties",
+            self.bowtie_copies
+        )?;
+        writeln!(
+            f,
+            "  {:>8}  unreferenced vertices removed{}",
+            self.unreferenced.count,
+            ids(&self.unreferenced)
+        )?;
+        write!(
+            f,
+            "  components: {} ({} closed, {} reversed to face outward{})",
+            o.components,
+            o.closed_components,
+            o.reversed_components,
+            if o.planar {
+                ", planar: counter-clockwise"
+            } else {
+                ""
+            }
+        )
+    }
+}
+
+/// Options of [`repair`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RepairOptions {
+    /// Weld tolerance (default: exact equality).
+    pub weld: WeldTolerance,
+    /// What to do with a non-orientable component (default: remove faces).
+    pub non_orientable: NonOrientablePolicy,
+    /// Turn closed components outward and planar meshes counter-clockwise
+    /// (default: true). When false, each component keeps the orientation of
+    /// its first face.
+    pub orient_outward: bool,
+}
+
+impl Default for RepairOptions {
+    fn default() -> Self {
+        RepairOptions {
+            weld: WeldTolerance::Exact,
+            non_orientable: NonOrientablePolicy::RemoveFaces,
+            orient_outward: true,
+        }
+    }
+}
+
+/// Working state of a repair: current arrays plus where each element came from.
+///
+/// The steps mutate it in place; [`repair`] chains them, and each step can
+/// also be run alone (as the benchmark does).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Work {
+    /// Current vertex positions.
+    pub positions: Vec<[f64; 3]>,
+    /// For each current vertex, the input vertex it stands for.
+    pub vertex_source: Vec<u32>,
+    /// For each input vertex, the current vertex it became (`u32::MAX`: removed).
+    pub vertex_map: Vec<u32>,
+    /// Current triangles (indices into `positions`).
+    pub triangles: Vec<[u32; 3]>,
+    /// For each current triangle, the input face it came from.
+    pub face_source: Vec<u32>,
+    /// Faces removed so far.
+    pub removed: Vec<RemovedFace>,
+}
+
+/// Marks a removed vertex in [`Work::vertex_map`].
+pub const REMOVED: u32 = u32::MAX;
+
+impl Work {
+    /// Checks the input (finite coordinates, indices in range, counts within
+    /// 32 bits) and copies it into a working state.
+    pub fn new(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<Work, RepairError> {
+        // u32::MAX is reserved as a marker, so the last index is MAX - 1.
+        if positions.len() >= u32::MAX as usize {
+            return Err(RepairError::TooMany {
+                what: "vertices",
+                count: positions.len(),
+            });
+        }
+        // Corners (3 per face) are numbered in 32 bits too.
+        if triangles.len() > (u32::MAX as usize - 2) / 3 {
+            return Err(RepairError::TooMany {
+                what: "faces",
+                count: triangles.len(),
+            });
+        }
+        for (vertex, p) in positions.iter().enumerate() {
+            for (axis, &value) in ['x', 'y', 'z'].into_iter().zip(p) {
+                if !value.is_finite() {
+                    return Err(RepairError::NonFinite {
+                        vertex,
+                        axis,
+                        value,
+                    });
+                }
+            }
+        }
+        let n = positions.len();
+        for (face, t) in triangles.iter().enumerate() {
+            for &index in t {
+                if index as usize >= n {
+                    return Err(RepairError::IndexOutOfRange {
+                        face,
+                        index,
+                        n_vertices: n,
+                    });
+                }
+            }
+        }
+        Ok(Work {
+            positions: positions.to_vec(),
+            vertex_source: (0..n as u32).collect(),
+            vertex_map: (0..n as u32).collect(),
+            triangles: triangles.to_vec(),
+            face_source: (0..triangles.len() as u32).collect(),
+            removed: Vec::new(),
+        })
+    }
+
+    /// Removes the faces whose `dead` flag is set, recording each with its
+    /// reason in [`Work::removed`] and its input id in `report`.
+    pub(crate) fn remove_faces(
+        &mut self,
+        dead: &[Option<RemovalReason>],
+        mut report: impl FnMut(&RemovalReason, u32),
+    ) {
+        let mut w = 0;
+        for (r, d) in dead.iter().enumerate().take(self.triangles.len()) {
+            let src = self.face_source[r];
+            if let Some(reason) = *d {
+                report(&reason, src);
+                self.removed.push(RemovedFace { face: src, reason });
+            } else {
+                self.triangles[w] = self.triangles[r];
+                self.face_source[w] = src;
+                w += 1;
+            }
+        }
+        self.triangles.truncate(w);
+        self.face_source.truncate(w);
+    }
+}
+
+/// The result of [`repair`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Repaired {
+    /// Output vertex positions.
+    pub positions: Vec<[f64; 3]>,
+    /// Output triangles; `Mesh::from_indexed` accepts them with `positions`.
+    pub triangles: Vec<[u32; 3]>,
+    /// For each input vertex, the output vertex it became, or `None` if it was
+    /// dropped (unreferenced). A split bowtie vertex maps to the copy kept by
+    /// its first fan; the other copies are found through `vertex_source`.
+    pub vertex_map: Vec<Option<u32>>,
+    /// For each output vertex, the input vertex it came from.
+    pub vertex_source: Vec<u32>,
+    /// For each output triangle, the input face it came from (so tags follow).
+    pub face_source: Vec<u32>,
+    /// Every removed input face with the reason, in the order removed.
+    pub removed: Vec<RemovedFace>,
+    /// What each step changed.
+    pub report: RepairReport,
+}
+
+impl Repaired {
+    /// Carries per-face input tags over to the output faces.
+    pub fn face_tags(&self, input_tags: &[u32]) -> Result<Vec<u32>, RepairError> {
+        let expected = self.report.input_faces;
+        if input_tags.len() != expected {
+            return Err(RepairError::TagCount {
+                expected,
+                got: input_tags.len(),
+            });
+        }
+        // face_source holds input face indices, all < input_faces.
+        Ok(self
+            .face_source
+            .iter()
+            .map(|&f| input_tags[f as usize])
+            .collect())
+    }
+
+    /// The removed faces as a small indexed mesh in input coordinates (for
+    /// writing them out, e.g. with `--keep-removed`). Vertices are the input
+    /// vertices they use, in first-use order.
+    pub fn removed_mesh(
+        &self,
+        input_positions: &[[f64; 3]],
+        input_triangles: &[[u32; 3]],
+    ) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+        let mut map: std::collections::HashMap<u32, u32> = Default::default();
+        let mut pos = Vec::new();
+        let mut tris = Vec::with_capacity(self.removed.len());
+        for r in &self.removed {
+            let Some(t) = input_triangles.get(r.face as usize) else {
+                continue;
+            };
+            let mut out = [0u32; 3];
+            for (o, &v) in out.iter_mut().zip(t) {
+                *o = *map.entry(v).or_insert_with(|| {
+                    pos.push(input_positions.get(v as usize).copied().unwrap_or([0.0; 3]));
+                    (pos.len() - 1) as u32
+                });
+            }
+            tris.push(out);
+        }
+        (pos, tris)
+    }
+}
+
+/// Repairs an indexed triangle list (a soup or a damaged mesh) into arrays
+/// that `Mesh::from_indexed` accepts.
+///
+/// Errors only on input no repair can fix: non-finite coordinates, indices
+/// out of range, more elements than 32-bit indices address (2³²−1 vertices,
+/// about 1.4 billion faces), a bad tolerance, or a
+/// non-orientable component under [`NonOrientablePolicy::Error`].
+pub fn repair(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    options: &RepairOptions,
+) -> Result<Repaired, RepairError> {
+    let mut work = Work::new(positions, triangles)?;
+    let mut report = RepairReport {
+        input_vertices: positions.len(),
+        input_faces: triangles.len(),
+        ..Default::default()
+    };
+    let w = weld::weld(&mut work, options.weld)?;
+    report.weld_tolerance = w.tolerance;
+    report.welded = w.merged;
+    let d = degenerate::drop_degenerate(&mut work);
+    report.repeated_vertex = d.repeated_vertex;
+    report.zero_area = d.zero_area;
+    report.duplicate = duplicate::drop_duplicates(&mut work);
+    let nm = nonmanifold::resolve_edges(&mut work);
+    report.non_manifold_edges = nm.edges;
+    report.non_manifold_faces = nm.faces_removed;
+    report.orientation = orient::orient(&mut work, options.non_orientable, options.orient_outward)?;
+    let b = bowtie::split_bowties(&mut work);
+    report.bowtie_vertices = b.vertices;
+    report.bowtie_copies = b.copies;
+    report.unreferenced = compact::remove_unreferenced(&mut work);
+    report.output_vertices = work.positions.len();
+    report.output_faces = work.triangles.len();
+    debug_assert_eq!(validate(&work.positions, &work.triangles), Ok(()));
+    let vertex_map = work
+        .vertex_map
+        .iter()
+        .map(|&v| (v != REMOVED).then_some(v))
+        .collect();
+    Ok(Repaired {
+        positions: work.positions,
+        triangles: work.triangles,
+        vertex_map,
+        vertex_source: work.vertex_source,
+        face_source: work.face_source,
+        removed: work.removed,
+        report,
+    })
+}

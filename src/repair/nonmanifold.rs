@@ -1,0 +1,132 @@
+//! Step 4: resolve non-manifold edges (three or more faces on one edge) by
+//! removing faces until two remain.
+//!
+//! Greedy and deterministic: edges are visited in face order; at each edge
+//! the faces still present are considered in index order, and the first pair
+//! that traverses the edge in opposite directions (a consistently oriented
+//! pair) is kept, or the first two faces if no such pair exists. Each removal
+//! can only lower the face count of other edges, so one pass suffices.
+
+use super::hash::FastMap;
+use super::mesh_tables::{has_directed, neighbours, Incidence, MULTIPLE};
+use super::{RemovalReason, StepReport, Work, FIRST_IDS};
+use serde::Serialize;
+
+/// Edges counted with the first few listed, as input vertex pairs.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
+pub struct EdgeReport {
+    /// Number of edges.
+    pub count: usize,
+    /// The first [`FIRST_IDS`] edges, as input vertex ids (smaller first).
+    pub first: Vec<[u32; 2]>,
+}
+
+/// What [`resolve_edges`] did.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct NonManifoldOutcome {
+    /// Edges that had three or more faces.
+    pub edges: EdgeReport,
+    /// Faces removed (ids: input faces).
+    pub faces_removed: StepReport,
+}
+
+/// Removes faces of `work` until every edge has at most two.
+pub fn resolve_edges(work: &mut Work) -> NonManifoldOutcome {
+    let tris = &work.triangles;
+    let inc = Incidence::new(work.positions.len(), tris);
+    let adj = neighbours(&inc, tris);
+    let mut out = NonManifoldOutcome::default();
+    if !adj.contains(&MULTIPLE) {
+        return out;
+    }
+    let mut dead: Vec<Option<RemovalReason>> = vec![None; tris.len()];
+    let mut done: FastMap<(u32, u32), ()> = FastMap::default();
+    let mut faces = Vec::new();
+    for (i, &n) in adj.iter().enumerate() {
+        if n != MULTIPLE {
+            continue;
+        }
+        let t = tris[i / 3];
+        let (a, b) = (t[i % 3], t[(i % 3 + 1) % 3]);
+        if done.insert((a.min(b), a.max(b)), ()).is_some() {
+            continue;
+        }
+        let src = {
+            let (x, y) = (
+                work.vertex_source[a as usize],
+                work.vertex_source[b as usize],
+            );
+            [x.min(y), x.max(y)]
+        };
+        out.edges.count += 1;
+        if out.edges.first.len() < FIRST_IDS {
+            out.edges.first.push(src);
+        }
+        faces.clear();
+        inc.edge_faces(tris, a, b, &mut faces);
+        faces.retain(|&g| dead[g as usize].is_none());
+        if faces.len() <= 2 {
+            continue; // an earlier removal already fixed this edge
+        }
+        let fwd = |g: u32| has_directed(tris[g as usize], a, b);
+        let mut keep = (faces[0], faces[1]);
+        'pairs: for (i, &g) in faces.iter().enumerate() {
+            for &h in &faces[i + 1..] {
+                if fwd(g) != fwd(h) {
+                    keep = (g, h);
+                    break 'pairs;
+                }
+            }
+        }
+        for &g in &faces {
+            if g != keep.0 && g != keep.1 {
+                dead[g as usize] = Some(RemovalReason::NonManifoldEdge { edge: src });
+            }
+        }
+    }
+    let mut removed = StepReport::default();
+    work.remove_faces(&dead, |_, f| removed.push(f));
+    out.faces_removed = removed;
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn three_faces_on_an_edge_lose_one_keeping_a_consistent_pair() {
+        // Edge 0-1 carries faces 0 (0→1), 1 (0→1, same direction) and 2 (1→0).
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.5, 1.0, 0.0],
+            [0.5, -1.0, 0.0],
+            [0.5, 0.0, 1.0],
+        ];
+        let t = [[0, 1, 2], [0, 1, 4], [1, 0, 3]];
+        let mut w = Work::new(&p, &t).unwrap();
+        let o = resolve_edges(&mut w);
+        assert_eq!(o.edges.count, 1);
+        assert_eq!(o.edges.first, vec![[0, 1]]);
+        assert_eq!(o.faces_removed.first, vec![1]);
+        assert_eq!(w.triangles, vec![[0, 1, 2], [1, 0, 3]]);
+        assert_eq!(
+            w.removed[0].reason,
+            RemovalReason::NonManifoldEdge { edge: [0, 1] }
+        );
+    }
+
+    #[test]
+    fn four_faces_on_an_edge_lose_two_and_manifold_input_is_untouched() {
+        let p = [[0.0; 3]; 6];
+        let t = [[0, 1, 2], [0, 1, 3], [1, 0, 4], [1, 0, 5]];
+        let mut w = Work::new(&p, &t).unwrap();
+        let o = resolve_edges(&mut w);
+        assert_eq!(o.faces_removed.count, 2);
+        assert_eq!(w.triangles, vec![[0, 1, 2], [1, 0, 4]]);
+        let before = w.clone();
+        assert_eq!(resolve_edges(&mut w), NonManifoldOutcome::default());
+        assert_eq!(w, before);
+    }
+}

@@ -1,0 +1,342 @@
+//! Step 5: orient faces consistently, closed components outward and planar
+//! meshes counter-clockwise.
+//!
+//! A breadth-first search over edge-adjacent faces (in face order, so the
+//! result is deterministic) flips every face that disagrees with the face it
+//! was reached from; each component keeps the orientation of its first face.
+//! An edge whose two faces still disagree closes a cycle of odd parity: the
+//! component is non-orientable (a Möbius strip, a Klein bottle). By default
+//! the later-visited face of each such edge is removed, which cuts every odd
+//! cycle and leaves the rest consistent; [`NonOrientablePolicy::Error`]
+//! returns an error instead.
+//!
+//! Then, per component: a closed one (every edge shared by two of its faces)
+//! is reversed when its signed volume (divergence theorem, a compensated sum
+//! of tetrahedron volumes) is negative; when every vertex has z = 0, each
+//! component is instead reversed when its signed area is negative. These two
+//! are sums of many terms, rounded, not single predicates: the sign is
+//! decided in floating point with compensated summation, and an exactly zero
+//! total leaves the component as it is.
+
+use super::mesh_tables::{has_directed, neighbours, Incidence, MULTIPLE};
+use super::{RemovalReason, RepairError, StepReport, Work};
+use serde::Serialize;
+
+/// What to do with a non-orientable component.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub enum NonOrientablePolicy {
+    /// Remove one face per conflicting edge (reported), cutting the component open.
+    #[default]
+    RemoveFaces,
+    /// Fail with [`RepairError::NonOrientable`].
+    Error,
+}
+
+/// What [`orient`] did.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
+pub struct OrientReport {
+    /// Faces whose output orientation is the reverse of the input (ids: input faces).
+    pub flipped: StepReport,
+    /// Faces removed to cut non-orientable components (ids: input faces).
+    pub non_orientable_removed: StepReport,
+    /// Connected components (through shared edges) after orientation.
+    pub components: usize,
+    /// Components without boundary.
+    pub closed_components: usize,
+    /// Components reversed as a whole (inward closed, or clockwise planar).
+    pub reversed_components: usize,
+    /// All vertices had z = 0, so components were made counter-clockwise.
+    pub planar: bool,
+}
+
+/// Neumaier's compensated sum.
+#[derive(Default)]
+struct Sum {
+    s: f64,
+    c: f64,
+}
+
+impl Sum {
+    fn add(&mut self, x: f64) {
+        let t = self.s + x;
+        if self.s.abs() >= x.abs() {
+            self.c += (self.s - t) + x;
+        } else {
+            self.c += (x - t) + self.s;
+        }
+        self.s = t;
+    }
+    fn total(&self) -> f64 {
+        self.s + self.c
+    }
+}
+
+/// Orients the faces of `work`; every edge must have at most two faces
+/// (edges with more are treated as boundaries).
+pub fn orient(
+    work: &mut Work,
+    policy: NonOrientablePolicy,
+    outward: bool,
+) -> Result<OrientReport, RepairError> {
+    let tris = &work.triangles;
+    let n = tris.len();
+    let inc = Incidence::new(work.positions.len(), tris);
+    let adj = neighbours(&inc, tris);
+    let live = |g: u32| g < MULTIPLE;
+    let mut flip = vec![false; n];
+    let mut visit = vec![u32::MAX; n]; // BFS visit order
+    let mut next_visit = 0u32;
+    let mut queue = Vec::with_capacity(64);
+    let mut conflicts: Vec<(u32, u32)> = Vec::new();
+    for seed in 0..n {
+        if visit[seed] != u32::MAX {
+            continue;
+        }
+        visit[seed] = next_visit;
+        next_visit += 1;
+        queue.clear();
+        queue.push(seed as u32);
+        let mut head = 0;
+        while head < queue.len() {
+            let f = queue[head] as usize;
+            head += 1;
+            let t = tris[f];
+            for e in 0..3 {
+                let g = adj[3 * f + e];
+                if !live(g) {
+                    continue;
+                }
+                // Consistent neighbours traverse the shared edge in opposite
+                // directions; a neighbour running the same way needs a flip
+                // relative to this face.
+                let same = has_directed(tris[g as usize], t[e], t[(e + 1) % 3]);
+                let want = flip[f] ^ same;
+                let gi = g as usize;
+                if visit[gi] == u32::MAX {
+                    visit[gi] = next_visit;
+                    next_visit += 1;
+                    flip[gi] = want;
+                    queue.push(g);
+                } else if flip[gi] != want && (f as u32) < g {
+                    conflicts.push((f as u32, g));
+                }
+            }
+        }
+    }
+    let mut report = OrientReport::default();
+    let mut dead: Vec<bool> = vec![false; n];
+    if let Some(&(f, g)) = conflicts.first() {
+        if policy == NonOrientablePolicy::Error {
+            return Err(RepairError::NonOrientable {
+                face: work.face_source[f as usize],
+                neighbour: work.face_source[g as usize],
+            });
+        }
+        for &(f, g) in &conflicts {
+            let (f, g) = (f as usize, g as usize);
+            if !dead[f] && !dead[g] {
+                dead[if visit[f] > visit[g] { f } else { g }] = true;
+            }
+        }
+    }
+
+    // Components of what is left, with their closedness.
+    let mut comp = vec![u32::MAX; n];
+    let mut comps: Vec<(usize, usize, bool)> = Vec::new(); // (start in `members`, end, closed)
+    let mut members: Vec<u32> = Vec::with_capacity(n);
+    for seed in 0..n {
+        if dead[seed] || comp[seed] != u32::MAX {
+            continue;
+        }
+        let id = comps.len() as u32;
+        let start = members.len();
+        comp[seed] = id;
+        members.push(seed as u32);
+        let mut head = start;
+        let mut closed = true;
+        while head < members.len() {
+            let f = members[head] as usize;
+            head += 1;
+            for e in 0..3 {
+                let g = adj[3 * f + e];
+                if !live(g) || dead[g as usize] {
+                    closed = false;
+                    continue;
+                }
+                if comp[g as usize] == u32::MAX {
+                    comp[g as usize] = id;
+                    members.push(g);
+                }
+            }
+        }
+        comps.push((start, members.len(), closed));
+    }
+    report.components = comps.len();
+    report.closed_components = comps.iter().filter(|c| c.2).count();
+
+    if outward {
+        let pos = &work.positions;
+        let planar = members
+            .iter()
+            .all(|&f| tris[f as usize].iter().all(|&v| pos[v as usize][2] == 0.0));
+        report.planar = planar && !members.is_empty();
+        for &(start, end, closed) in &comps {
+            if !(planar || closed) {
+                continue;
+            }
+            let mut sum = Sum::default();
+            let o = pos[tris[members[start] as usize][0] as usize];
+            for &f in &members[start..end] {
+                let t = tris[f as usize];
+                let (b, c) = if flip[f as usize] {
+                    (t[2], t[1])
+                } else {
+                    (t[1], t[2])
+                };
+                let d = |i: u32| {
+                    let p = pos[i as usize];
+                    [p[0] - o[0], p[1] - o[1], p[2] - o[2]]
+                };
+                let (a, b, c) = (d(t[0]), d(b), d(c));
+                if planar {
+                    sum.add((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+                } else {
+                    // a · (b × c): six times the signed volume of the tetrahedron (o, a, b, c).
+                    sum.add(
+                        a[0] * (b[1] * c[2] - b[2] * c[1])
+                            + a[1] * (b[2] * c[0] - b[0] * c[2])
+                            + a[2] * (b[0] * c[1] - b[1] * c[0]),
+                    );
+                }
+            }
+            if sum.total() < 0.0 {
+                report.reversed_components += 1;
+                for &f in &members[start..end] {
+                    flip[f as usize] ^= true;
+                }
+            }
+        }
+    }
+
+    for (f, t) in work.triangles.iter_mut().enumerate() {
+        if flip[f] && !dead[f] {
+            t.swap(1, 2);
+            report.flipped.push(work.face_source[f]);
+        }
+    }
+    if dead.contains(&true) {
+        let reasons: Vec<Option<RemovalReason>> = dead
+            .iter()
+            .map(|&d| d.then_some(RemovalReason::NonOrientable))
+            .collect();
+        let mut removed = StepReport::default();
+        work.remove_faces(&reasons, |_, f| removed.push(f));
+        report.non_orientable_removed = removed;
+    }
+    Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tetra() -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+        let p = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ];
+        // Outward (counter-clockwise seen from outside).
+        let t = vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
+        (p, t)
+    }
+
+    #[test]
+    fn closed_inward_tetrahedron_is_reversed_and_mixed_one_fixed() {
+        let (p, t) = tetra();
+        let inward: Vec<[u32; 3]> = t.iter().map(|&[a, b, c]| [a, c, b]).collect();
+        let mut w = Work::new(&p, &inward).unwrap();
+        let r = orient(&mut w, NonOrientablePolicy::Error, true).unwrap();
+        assert_eq!(w.triangles, t);
+        assert_eq!(
+            (r.flipped.count, r.reversed_components, r.closed_components),
+            (4, 1, 1)
+        );
+        let mut mixed = t.clone();
+        mixed[2] = [1, 3, 2];
+        let mut w = Work::new(&p, &mixed).unwrap();
+        let r = orient(&mut w, NonOrientablePolicy::Error, true).unwrap();
+        assert_eq!(w.triangles, t);
+        assert_eq!(r.flipped.first, vec![2]);
+        assert_eq!(r.reversed_components, 0);
+    }
+
+    fn mobius(n: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+        // A strip of n quads whose ends are glued with a half twist.
+        let mut p = Vec::new();
+        for i in 0..n {
+            let a = i as f64 / n as f64 * std::f64::consts::TAU;
+            let w = a / 2.0;
+            for s in [-1.0, 1.0] {
+                let r = 2.0 + 0.5 * s * w.cos();
+                p.push([r * a.cos(), r * a.sin(), 0.5 * s * w.sin()]);
+            }
+        }
+        let mut t = Vec::new();
+        for i in 0..n {
+            let (a, b) = (2 * i, 2 * i + 1);
+            let (c, d) = if i + 1 < n {
+                (2 * i + 2, 2 * i + 3)
+            } else {
+                (1, 0)
+            };
+            t.push([a, c, b]);
+            t.push([b, c, d]);
+        }
+        (p, t)
+    }
+
+    #[test]
+    fn mobius_strip_is_an_error_or_loses_one_face() {
+        let (p, t) = mobius(12);
+        let mut w = Work::new(&p, &t).unwrap();
+        assert!(matches!(
+            orient(&mut w, NonOrientablePolicy::Error, true),
+            Err(RepairError::NonOrientable { .. })
+        ));
+        let mut w = Work::new(&p, &t).unwrap();
+        let r = orient(&mut w, NonOrientablePolicy::RemoveFaces, true).unwrap();
+        assert_eq!(r.non_orientable_removed.count, 1);
+        assert_eq!(w.triangles.len(), t.len() - 1);
+        assert_eq!(r.components, 1);
+        // Every remaining interior edge is now traversed once each way.
+        let mut directed = std::collections::HashSet::new();
+        for t in &w.triangles {
+            for e in 0..3 {
+                assert!(
+                    directed.insert((t[e], t[(e + 1) % 3])),
+                    "edge used twice in one direction"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn planar_components_become_counter_clockwise() {
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ];
+        let t = [[0, 2, 1], [0, 3, 2]]; // both clockwise
+        let mut w = Work::new(&p, &t).unwrap();
+        let r = orient(&mut w, NonOrientablePolicy::Error, true).unwrap();
+        assert!(r.planar);
+        assert_eq!(w.triangles, vec![[0, 1, 2], [0, 2, 3]]);
+        let mut w = Work::new(&p, &t).unwrap();
+        let r = orient(&mut w, NonOrientablePolicy::Error, false).unwrap();
+        assert_eq!((r.flipped.count, w.triangles), (0, t.to_vec()));
+    }
+}
