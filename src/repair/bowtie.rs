@@ -3,12 +3,13 @@
 //! The faces around a vertex fall into fans: maximal sets connected through
 //! shared edges at that vertex. A manifold vertex has one fan; a bowtie has
 //! several, touching only at the vertex. Every fan after the first (in face
-//! order) gets its own copy of the vertex, at the same position.
+//! order) gets its own copy of the vertex, at the same position; copies are
+//! appended in vertex order.
 //!
-//! Needs at most two faces per edge (step 4), since a fan is walked through
-//! the unique neighbour across each edge.
+//! Runs after step 4: an edge with three or more faces would join all of
+//! them into one fan.
 
-use super::mesh_tables::{corner_of, neighbours, Incidence, MULTIPLE};
+use super::mesh_tables::{corner_of, for_each_vertex_fans, Incidence};
 use super::{StepReport, Work};
 
 /// What [`split_bowties`] did.
@@ -20,71 +21,43 @@ pub struct BowtieOutcome {
     pub copies: usize,
 }
 
-/// Groups the corners (`3 f + k`) of `tris` into fans, calling `fan(v, corners)`
-/// for each, in the order of their first corner.
-pub(crate) fn for_each_fan(n_vertices: usize, tris: &[[u32; 3]], mut fan: impl FnMut(u32, &[u32])) {
-    let inc = Incidence::new(n_vertices, tris);
-    let adj = neighbours(&inc, tris);
-    let mut seen = vec![false; tris.len() * 3];
-    let mut corners: Vec<u32> = Vec::new();
-    for c0 in 0..tris.len() * 3 {
-        if seen[c0] {
-            continue;
-        }
-        let v = tris[c0 / 3][c0 % 3];
-        seen[c0] = true;
-        corners.clear();
-        corners.push(c0 as u32);
-        let mut head = 0;
-        while head < corners.len() {
-            let c = corners[head] as usize;
-            head += 1;
-            let (f, k) = (c / 3, c % 3);
-            // The two edges of face f at corner k: k → k+1 and k+2 → k.
-            for e in [k, (k + 2) % 3] {
-                let g = adj[3 * f + e];
-                if g >= MULTIPLE {
-                    continue;
-                }
-                if let Some(j) = corner_of(tris[g as usize], v) {
-                    let cg = 3 * g as usize + j;
-                    if !seen[cg] {
-                        seen[cg] = true;
-                        corners.push(cg as u32);
-                    }
-                }
-            }
-        }
-        fan(v, &corners);
-    }
-}
-
 /// Gives each extra fan at a vertex its own vertex copy.
 pub fn split_bowties(work: &mut Work) -> BowtieOutcome {
-    let n = work.positions.len();
-    let mut has_fan = vec![false; n];
-    let mut reported = vec![false; n];
-    let mut rewrites: Vec<(u32, u32)> = Vec::new(); // (corner, new vertex)
+    let inc = Incidence::new(work.positions.len(), &work.triangles);
+    split_with(work, &inc)
+}
+
+/// [`split_bowties`] with the incidence table already built. The table may
+/// predate orientation flips (fans do not depend on orientation), but not
+/// face removals.
+pub(crate) fn split_with(work: &mut Work, inc: &Incidence) -> BowtieOutcome {
     let mut out = BowtieOutcome::default();
-    let mut next = n as u32;
-    for_each_fan(n, &work.triangles, |v, corners| {
-        let vi = v as usize;
-        if !has_fan[vi] {
-            has_fan[vi] = true;
+    let mut rewrites: Vec<(u32, u32, u32)> = Vec::new(); // (face, vertex, its copy)
+    let mut extra: Vec<u32> = Vec::new(); // for each copy, the vertex copied
+    let base = work.positions.len() as u32;
+    for_each_vertex_fans(inc, |v, row, labels, n_fans| {
+        if n_fans < 2 {
             return;
         }
-        if !reported[vi] {
-            reported[vi] = true;
-            out.vertices.push(work.vertex_source[vi]);
+        out.vertices.push(work.vertex_source[v as usize]);
+        let first = base + extra.len() as u32;
+        for (c, &l) in row.iter().zip(labels) {
+            if l > 0 {
+                rewrites.push((c.face(), v, first + l - 1));
+            }
         }
-        out.copies += 1;
-        rewrites.extend(corners.iter().map(|&c| (c, next)));
-        next += 1;
-        work.positions.push(work.positions[vi]);
-        work.vertex_source.push(work.vertex_source[vi]);
+        extra.extend(std::iter::repeat_n(v, n_fans as usize - 1));
     });
-    for (c, v) in rewrites {
-        work.triangles[c as usize / 3][c as usize % 3] = v;
+    out.copies = extra.len();
+    for v in extra {
+        work.positions.push(work.positions[v as usize]);
+        work.vertex_source.push(work.vertex_source[v as usize]);
+    }
+    for (f, v, copy) in rewrites {
+        let t = &mut work.triangles[f as usize];
+        if let Some(k) = corner_of(*t, v) {
+            t[k] = copy;
+        }
     }
     out
 }

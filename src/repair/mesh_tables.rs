@@ -1,20 +1,45 @@
-//! Connectivity tables on indexed triangles shared by the steps: the faces
-//! around each vertex (compressed rows, built by counting in linear time) and
-//! the face across each face edge.
+//! Connectivity tables on indexed triangles shared by the steps.
+//!
+//! The corners around each vertex are stored in compressed rows together
+//! with the corner's two other vertices, so every question about the edges
+//! at a vertex (which faces share an edge, in which direction, which faces
+//! form a fan) is answered from that vertex's row alone, without touching the
+//! triangle array. Rows are built by counting in linear time and visited in
+//! vertex order, which keeps memory access close to sequential even when the
+//! faces come in random order (a shuffled soup).
 
-/// `neighbours` entry of an edge with no other face.
+/// Neighbour entry of an edge with no other face.
 pub(crate) const BOUNDARY: u32 = u32::MAX;
-/// `neighbours` entry of an edge with two or more other faces.
+/// Neighbour entry of an edge with two or more other faces.
 pub(crate) const MULTIPLE: u32 = u32::MAX - 1;
+/// Flag bit of a neighbour entry: the neighbour runs the edge the same way.
+const SAME: u32 = 1 << 31;
 
-/// The corners (`3 * face + k`) at each vertex, in face order.
+/// One corner of a face: `id = 3 * face + k`, and the vertices after and
+/// before it in the face.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Corner {
+    pub(crate) id: u32,
+    pub(crate) next: u32,
+    pub(crate) prev: u32,
+}
+
+impl Corner {
+    #[inline]
+    pub(crate) fn face(self) -> u32 {
+        self.id / 3
+    }
+}
+
+/// The corners at each vertex, in face order.
 pub(crate) struct Incidence {
     offsets: Vec<u32>,
-    corners: Vec<u32>,
+    entries: Vec<Corner>,
 }
 
 impl Incidence {
-    /// Builds the table; every index in `tris` must be `< n_vertices`.
+    /// Builds the table; every index in `tris` must be `< n_vertices`, and
+    /// `3 * tris.len()` must fit in 31 bits (checked by `Work::new`).
     pub(crate) fn new(n_vertices: usize, tris: &[[u32; 3]]) -> Self {
         let mut offsets = vec![0u32; n_vertices + 1];
         for t in tris {
@@ -25,82 +50,211 @@ impl Incidence {
         for i in 0..n_vertices {
             offsets[i + 1] += offsets[i];
         }
-        let mut fill = offsets.clone();
-        let mut corners = vec![0u32; tris.len() * 3];
+        let mut fill: Vec<u32> = offsets[..n_vertices].to_vec();
+        let mut entries = vec![
+            Corner {
+                id: 0,
+                next: 0,
+                prev: 0
+            };
+            tris.len() * 3
+        ];
         for (f, t) in tris.iter().enumerate() {
-            for (k, &v) in t.iter().enumerate() {
-                let slot = &mut fill[v as usize];
-                corners[*slot as usize] = (3 * f + k) as u32;
+            for k in 0..3 {
+                let slot = &mut fill[t[k] as usize];
+                entries[*slot as usize] = Corner {
+                    id: (3 * f + k) as u32,
+                    next: t[(k + 1) % 3],
+                    prev: t[(k + 2) % 3],
+                };
                 *slot += 1;
             }
         }
-        Incidence { offsets, corners }
+        Incidence { offsets, entries }
+    }
+
+    /// Number of vertices.
+    pub(crate) fn n_vertices(&self) -> usize {
+        self.offsets.len() - 1
     }
 
     /// Corners at vertex `v`.
     #[inline]
-    pub(crate) fn corners(&self, v: u32) -> &[u32] {
-        let v = v as usize;
-        &self.corners[self.offsets[v] as usize..self.offsets[v + 1] as usize]
+    pub(crate) fn corners(&self, v: usize) -> &[Corner] {
+        &self.entries[self.offsets[v] as usize..self.offsets[v + 1] as usize]
     }
 
     /// Appends to `out` every face containing both `a` and `b`, ascending.
-    pub(crate) fn edge_faces(&self, tris: &[[u32; 3]], a: u32, b: u32, out: &mut Vec<u32>) {
-        let (s, o) = if self.corners(a).len() <= self.corners(b).len() {
-            (a, b)
-        } else {
-            (b, a)
-        };
-        for &c in self.corners(s) {
-            let g = c / 3;
-            if tris[g as usize].contains(&o) {
-                out.push(g);
+    pub(crate) fn edge_faces(&self, a: u32, b: u32, out: &mut Vec<u32>) {
+        for c in self.corners(a as usize) {
+            if c.next == b || c.prev == b {
+                out.push(c.face());
             }
         }
     }
 }
 
-/// `adj[3 f + e]`: the face sharing edge `e` (from corner `e` to corner
-/// `e + 1`) of face `f`, or [`BOUNDARY`] / [`MULTIPLE`].
-pub(crate) fn neighbours(inc: &Incidence, tris: &[[u32; 3]]) -> Vec<u32> {
-    let mut adj = vec![BOUNDARY; tris.len() * 3];
-    for (f, t) in tris.iter().enumerate() {
-        for e in 0..3 {
-            if adj[3 * f + e] != BOUNDARY {
-                continue; // already set from the other side
-            }
-            let (a, b) = (t[e], t[(e + 1) % 3]);
-            let (s, o) = if inc.corners(a).len() <= inc.corners(b).len() {
-                (a, b)
-            } else {
-                (b, a)
-            };
-            let mut found = BOUNDARY;
-            for &c in inc.corners(s) {
-                let g = c / 3;
-                if g as usize != f && tris[g as usize].contains(&o) {
-                    found = if found == BOUNDARY { g } else { MULTIPLE };
+/// A neighbour entry, decoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Across {
+    /// No other face on the edge.
+    Boundary,
+    /// Two or more other faces.
+    Multiple,
+    /// Exactly one other face.
+    Face {
+        /// The face.
+        face: u32,
+        /// It runs the shared edge in the same direction (inconsistent).
+        same: bool,
+    },
+}
+
+/// Decodes an entry of [`neighbours`].
+#[inline]
+pub(crate) fn across(x: u32) -> Across {
+    match x {
+        BOUNDARY => Across::Boundary,
+        MULTIPLE => Across::Multiple,
+        _ => Across::Face {
+            face: x & !SAME,
+            same: x & SAME != 0,
+        },
+    }
+}
+
+/// The edges at vertex `v`, grouped: `keys` gets `(other vertex, 2 i + d)`
+/// for each corner `i` of the row and each of its two edges (`d = 0` for
+/// `v → next`, `d = 1` for `prev → v`), sorted, so that the corners sharing
+/// an edge are adjacent.
+#[inline]
+fn edge_keys(row: &[Corner], keys: &mut Vec<(u32, u32)>) {
+    keys.clear();
+    for (i, c) in row.iter().enumerate() {
+        keys.push((c.next, 2 * i as u32));
+        keys.push((c.prev, 2 * i as u32 + 1));
+    }
+    keys.sort_unstable();
+}
+
+/// Rows up to this length are matched pairwise (no sorting); longer ones
+/// (high-valence vertices) through sorted edge keys, to stay O(d log d).
+const SMALL_ROW: usize = 16;
+
+/// `adj[3 f + e]`: the face across edge `e` (from corner `e` to corner
+/// `e + 1`) of face `f`; decode with [`across`].
+pub(crate) fn neighbours(inc: &Incidence, n_faces: usize) -> Vec<u32> {
+    let mut adj = vec![BOUNDARY; n_faces * 3];
+    let mut keys = Vec::new();
+    // The outgoing edge v → next of each corner is recorded at its tail v.
+    let entry = |found: usize, other: Corner, same: bool| match found {
+        0 => BOUNDARY,
+        1 => other.face() | if same { SAME } else { 0 },
+        _ => MULTIPLE,
+    };
+    for v in 0..inc.n_vertices() {
+        let row = inc.corners(v);
+        if row.len() <= SMALL_ROW {
+            for (i, c) in row.iter().enumerate() {
+                let (mut found, mut other, mut same) = (0, *c, false);
+                for (j, d) in row.iter().enumerate() {
+                    if j != i && (d.next == c.next || d.prev == c.next) {
+                        found += 1;
+                        other = *d;
+                        same = d.next == c.next;
+                    }
                 }
+                adj[c.id as usize] = entry(found, other, same);
             }
-            adj[3 * f + e] = found;
-            if found < MULTIPLE {
-                // Exactly two faces: record the pair on the other side too.
-                if let Some(j) = edge_index(tris[found as usize], a, b) {
-                    adj[3 * found as usize + j] = f as u32;
-                }
+            continue;
+        }
+        edge_keys(row, &mut keys);
+        let mut s = 0;
+        while s < keys.len() {
+            let mut e = s + 1;
+            while e < keys.len() && keys[e].0 == keys[s].0 {
+                e += 1;
             }
+            let group = &keys[s..e];
+            for &(_, m) in group.iter().filter(|k| k.1 & 1 == 0) {
+                let o = group.iter().map(|k| k.1).find(|&x| x != m).unwrap_or(m);
+                let c = row[(m / 2) as usize];
+                adj[c.id as usize] = entry(group.len() - 1, row[(o / 2) as usize], o & 1 == 0);
+            }
+            s = e;
         }
     }
     adj
 }
 
-/// Which edge of `t` joins `a` and `b` (in either direction).
-#[inline]
-pub(crate) fn edge_index(t: [u32; 3], a: u32, b: u32) -> Option<usize> {
-    (0..3).find(|&j| {
-        let (x, y) = (t[j], t[(j + 1) % 3]);
-        (x == a && y == b) || (x == b && y == a)
-    })
+/// For every vertex, groups its corners into fans (sets connected through
+/// shared edges at the vertex) and calls `fan(v, row, labels, n_fans)`, where
+/// `labels[i]` is the fan of `row[i]`, numbered in order of first corner (so
+/// fan 0 holds the lowest face). Edges with more than two faces connect all
+/// of them.
+pub(crate) fn for_each_vertex_fans(
+    inc: &Incidence,
+    mut fan: impl FnMut(u32, &[Corner], &[u32], u32),
+) {
+    let mut keys = Vec::new();
+    let mut parent: Vec<u32> = Vec::new();
+    let mut labels: Vec<u32> = Vec::new();
+    fn root(parent: &mut [u32], mut x: u32) -> u32 {
+        while parent[x as usize] != x {
+            let p = parent[x as usize];
+            parent[x as usize] = parent[p as usize];
+            x = p;
+        }
+        x
+    }
+    fn union(parent: &mut [u32], a: u32, b: u32) {
+        let (a, b) = (root(parent, a), root(parent, b));
+        // The smaller index as root: fan order follows first corners.
+        parent[a.max(b) as usize] = a.min(b);
+    }
+    for v in 0..inc.n_vertices() {
+        let row = inc.corners(v);
+        if row.is_empty() {
+            continue;
+        }
+        if row.len() == 1 {
+            fan(v as u32, row, &[0], 1);
+            continue;
+        }
+        parent.clear();
+        parent.extend(0..row.len() as u32);
+        if row.len() <= SMALL_ROW {
+            for (i, c) in row.iter().enumerate() {
+                for (j, d) in row.iter().enumerate().skip(i + 1) {
+                    if c.next == d.next || c.next == d.prev || c.prev == d.next || c.prev == d.prev
+                    {
+                        union(&mut parent, i as u32, j as u32);
+                    }
+                }
+            }
+        } else {
+            edge_keys(row, &mut keys);
+            for w in keys.windows(2) {
+                if w[0].0 == w[1].0 {
+                    union(&mut parent, w[0].1 / 2, w[1].1 / 2);
+                }
+            }
+        }
+        labels.clear();
+        let mut n_fans = 0;
+        for i in 0..row.len() as u32 {
+            let r = root(&mut parent, i);
+            if r == i {
+                labels.push(n_fans);
+                n_fans += 1;
+            } else {
+                // r < i, so its label is already known.
+                let l = labels[r as usize];
+                labels.push(l);
+            }
+        }
+        fan(v as u32, row, &labels, n_fans);
+    }
 }
 
 /// Which corner of `t` is `v`.
@@ -121,15 +275,110 @@ mod tests {
 
     #[test]
     fn neighbours_of_a_fan_with_a_fin() {
-        // Square 0-1-2-3 split along 0-2, plus a third face on edge 0-2.
-        let tris = [[0, 1, 2], [0, 2, 3], [2, 0, 4], [1, 5, 2]];
+        // Square 0-1-2-3 split along 0-2, plus a third face on edge 0-2, and
+        // face 3 on edge 1-2 running it the same way as face 0.
+        let tris = [[0, 1, 2], [0, 2, 3], [2, 0, 4], [1, 2, 5]];
         let inc = Incidence::new(6, &tris);
-        let adj = neighbours(&inc, &tris);
-        assert_eq!(&adj[0..3], &[BOUNDARY, 3, MULTIPLE]);
-        assert_eq!(&adj[3..6], &[MULTIPLE, BOUNDARY, BOUNDARY]);
-        assert_eq!(&adj[9..12], &[BOUNDARY, BOUNDARY, 0]);
+        let adj: Vec<Across> = neighbours(&inc, tris.len())
+            .into_iter()
+            .map(across)
+            .collect();
+        use Across::*;
+        assert_eq!(
+            &adj[0..3],
+            &[
+                Boundary,
+                Face {
+                    face: 3,
+                    same: true
+                },
+                Multiple
+            ]
+        );
+        assert_eq!(&adj[3..6], &[Multiple, Boundary, Boundary]);
+        assert_eq!(
+            &adj[9..12],
+            &[
+                Face {
+                    face: 0,
+                    same: true
+                },
+                Boundary,
+                Boundary
+            ]
+        );
         let mut out = Vec::new();
-        inc.edge_faces(&tris, 2, 0, &mut out);
+        inc.edge_faces(2, 0, &mut out);
         assert_eq!(out, vec![0, 1, 2]);
+        let tris = [[0, 1, 2], [2, 1, 3]];
+        let inc = Incidence::new(4, &tris);
+        let adj = neighbours(&inc, 2);
+        assert_eq!(
+            across(adj[1]),
+            Face {
+                face: 1,
+                same: false
+            }
+        );
+        assert_eq!(
+            across(adj[3]),
+            Face {
+                face: 0,
+                same: false
+            }
+        );
+    }
+
+    #[test]
+    fn high_valence_rows_give_the_same_answers() {
+        // A closed fan of 40 faces around vertex 0 (rim 1..=40) plus, at
+        // vertex 0, a second fan of one face and a fin on edge 0-1.
+        let m = 40u32;
+        let mut tris: Vec<[u32; 3]> = (0..m).map(|i| [0, 1 + i, 1 + (i + 1) % m]).collect();
+        tris.push([0, 50, 51]);
+        tris.push([0, 1, 52]);
+        let inc = Incidence::new(53, &tris);
+        assert!(inc.corners(0).len() > SMALL_ROW);
+        let adj: Vec<Across> = neighbours(&inc, tris.len())
+            .into_iter()
+            .map(across)
+            .collect();
+        assert_eq!(adj[0], Across::Multiple);
+        assert_eq!(
+            adj[3],
+            Across::Face {
+                face: 0,
+                same: false
+            }
+        );
+        assert_eq!(adj[3 * m as usize], Across::Boundary);
+        let mut fans = Vec::new();
+        for_each_vertex_fans(&inc, |v, _, labels, n| {
+            if v == 0 {
+                fans = labels.to_vec();
+                assert_eq!(n, 2);
+            }
+        });
+        let mut expect = vec![0; m as usize];
+        expect.extend([1, 0]);
+        assert_eq!(fans, expect);
+    }
+
+    #[test]
+    fn fans_are_labelled_in_face_order() {
+        // Vertex 0: faces 0 and 2 share edge 0-2; face 1 is separate.
+        let tris = [[0, 1, 2], [0, 3, 4], [0, 2, 5]];
+        let inc = Incidence::new(6, &tris);
+        let mut seen = Vec::new();
+        for_each_vertex_fans(&inc, |v, row, labels, n| {
+            if v == 0 {
+                seen.push((
+                    row.iter().map(|c| c.face()).collect::<Vec<_>>(),
+                    labels.to_vec(),
+                    n,
+                ));
+            }
+        });
+        assert_eq!(seen, vec![(vec![0, 1, 2], vec![0, 1, 0], 2)]);
     }
 }

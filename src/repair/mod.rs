@@ -40,6 +40,7 @@ pub mod orient;
 pub mod validate;
 pub mod weld;
 
+use mesh_tables::{neighbours, Incidence};
 pub use nonmanifold::EdgeReport;
 pub use orient::{NonOrientablePolicy, OrientReport};
 pub use validate::{validate, Defect};
@@ -509,11 +510,33 @@ pub fn repair(
     report.repeated_vertex = d.repeated_vertex;
     report.zero_area = d.zero_area;
     report.duplicate = duplicate::drop_duplicates(&mut work);
-    let nm = nonmanifold::resolve_edges(&mut work);
+    // The connectivity tables are shared by steps 4 to 6 and rebuilt only
+    // when a step removed faces.
+    let tables = |w: &Work| {
+        let inc = Incidence::new(w.positions.len(), &w.triangles);
+        let adj = neighbours(&inc, w.triangles.len());
+        (inc, adj)
+    };
+    let (mut inc, mut adj) = tables(&work);
+    let nm = nonmanifold::resolve_with(&mut work, &inc, &adj);
+    if !nm.faces_removed.is_empty() {
+        (inc, adj) = tables(&work);
+    }
     report.non_manifold_edges = nm.edges;
     report.non_manifold_faces = nm.faces_removed;
-    report.orientation = orient::orient(&mut work, options.non_orientable, options.orient_outward)?;
-    let b = bowtie::split_bowties(&mut work);
+    let o = orient::orient_with(
+        &mut work,
+        &adj,
+        options.non_orientable,
+        options.orient_outward,
+    )?;
+    drop(adj);
+    if !o.non_orientable_removed.is_empty() {
+        inc = Incidence::new(work.positions.len(), &work.triangles);
+    }
+    report.orientation = o;
+    let b = bowtie::split_with(&mut work, &inc);
+    drop(inc);
     report.bowtie_vertices = b.vertices;
     report.bowtie_copies = b.copies;
     report.unreferenced = compact::remove_unreferenced(&mut work);

@@ -32,9 +32,14 @@ pub struct NonManifoldOutcome {
 
 /// Removes faces of `work` until every edge has at most two.
 pub fn resolve_edges(work: &mut Work) -> NonManifoldOutcome {
+    let inc = Incidence::new(work.positions.len(), &work.triangles);
+    let adj = neighbours(&inc, work.triangles.len());
+    resolve_with(work, &inc, &adj)
+}
+
+/// [`resolve_edges`] with the tables of the current faces already built.
+pub(crate) fn resolve_with(work: &mut Work, inc: &Incidence, adj: &[u32]) -> NonManifoldOutcome {
     let tris = &work.triangles;
-    let inc = Incidence::new(work.positions.len(), tris);
-    let adj = neighbours(&inc, tris);
     let mut out = NonManifoldOutcome::default();
     if !adj.contains(&MULTIPLE) {
         return out;
@@ -63,7 +68,7 @@ pub fn resolve_edges(work: &mut Work) -> NonManifoldOutcome {
             out.edges.first.push(src);
         }
         faces.clear();
-        inc.edge_faces(tris, a, b, &mut faces);
+        inc.edge_faces(a, b, &mut faces);
         faces.retain(|&g| dead[g as usize].is_none());
         if faces.len() <= 2 {
             continue; // an earlier removal already fixed this edge

@@ -18,7 +18,7 @@
 //! decided in floating point with compensated summation, and an exactly zero
 //! total leaves the component as it is.
 
-use super::mesh_tables::{has_directed, neighbours, Incidence, MULTIPLE};
+use super::mesh_tables::{across, neighbours, Across, Incidence};
 use super::{RemovalReason, RepairError, StepReport, Work};
 use serde::Serialize;
 
@@ -78,109 +78,123 @@ pub fn orient(
     policy: NonOrientablePolicy,
     outward: bool,
 ) -> Result<OrientReport, RepairError> {
-    let tris = &work.triangles;
-    let n = tris.len();
-    let inc = Incidence::new(work.positions.len(), tris);
-    let adj = neighbours(&inc, tris);
-    let live = |g: u32| g < MULTIPLE;
-    let mut flip = vec![false; n];
-    let mut visit = vec![u32::MAX; n]; // BFS visit order
-    let mut next_visit = 0u32;
-    let mut queue = Vec::with_capacity(64);
-    let mut conflicts: Vec<(u32, u32)> = Vec::new();
+    let inc = Incidence::new(work.positions.len(), &work.triangles);
+    let adj = neighbours(&inc, work.triangles.len());
+    orient_with(work, &adj, policy, outward)
+}
+
+/// The face across entry `x` of the neighbour table, with its direction flag,
+/// unless the edge is a boundary or non-manifold.
+#[inline]
+fn face_across(x: u32) -> Option<(usize, bool)> {
+    match across(x) {
+        Across::Face { face, same } => Some((face as usize, same)),
+        _ => None,
+    }
+}
+
+/// Breadth-first components over `adj`, skipping `dead` faces: the faces in
+/// visit order, and per component its range in that order and whether it is
+/// closed. With `flip`, also propagates orientation and collects conflicts.
+struct Bfs {
+    order: Vec<u32>,
+    comps: Vec<(usize, usize, bool)>,
+    conflicts: Vec<(u32, u32)>,
+}
+
+fn bfs(adj: &[u32], dead: &[bool], mut flip: Option<&mut [bool]>) -> Bfs {
+    let n = adj.len() / 3;
+    let mut seen = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    let mut comps = Vec::new();
+    let mut conflicts = Vec::new();
     for seed in 0..n {
-        if visit[seed] != u32::MAX {
+        if seen[seed] || dead[seed] {
             continue;
         }
-        visit[seed] = next_visit;
-        next_visit += 1;
-        queue.clear();
-        queue.push(seed as u32);
-        let mut head = 0;
-        while head < queue.len() {
-            let f = queue[head] as usize;
+        seen[seed] = true;
+        let start = order.len();
+        order.push(seed as u32);
+        let mut head = start;
+        let mut closed = true;
+        while head < order.len() {
+            let f = order[head] as usize;
             head += 1;
-            let t = tris[f];
             for e in 0..3 {
-                let g = adj[3 * f + e];
-                if !live(g) {
+                let Some((g, same)) = face_across(adj[3 * f + e]).filter(|&(g, _)| !dead[g]) else {
+                    closed = false;
                     continue;
+                };
+                // Consistent neighbours run the shared edge in opposite
+                // directions; one running the same way needs the opposite
+                // flip state.
+                if let Some(flip) = flip.as_deref_mut() {
+                    let want = flip[f] ^ same;
+                    if !seen[g] {
+                        flip[g] = want;
+                    } else if flip[g] != want && f < g {
+                        conflicts.push((f as u32, g as u32));
+                    }
                 }
-                // Consistent neighbours traverse the shared edge in opposite
-                // directions; a neighbour running the same way needs a flip
-                // relative to this face.
-                let same = has_directed(tris[g as usize], t[e], t[(e + 1) % 3]);
-                let want = flip[f] ^ same;
-                let gi = g as usize;
-                if visit[gi] == u32::MAX {
-                    visit[gi] = next_visit;
-                    next_visit += 1;
-                    flip[gi] = want;
-                    queue.push(g);
-                } else if flip[gi] != want && (f as u32) < g {
-                    conflicts.push((f as u32, g));
+                if !seen[g] {
+                    seen[g] = true;
+                    order.push(g as u32);
                 }
             }
         }
+        comps.push((start, order.len(), closed));
     }
+    Bfs {
+        order,
+        comps,
+        conflicts,
+    }
+}
+
+/// [`orient`] with the neighbour table of the current faces already built.
+pub(crate) fn orient_with(
+    work: &mut Work,
+    adj: &[u32],
+    policy: NonOrientablePolicy,
+    outward: bool,
+) -> Result<OrientReport, RepairError> {
+    let n = work.triangles.len();
+    let mut flip = vec![false; n];
+    let mut dead = vec![false; n];
+    let mut walk = bfs(adj, &dead, Some(&mut flip));
     let mut report = OrientReport::default();
-    let mut dead: Vec<bool> = vec![false; n];
-    if let Some(&(f, g)) = conflicts.first() {
+    if let Some(&(f, g)) = walk.conflicts.first() {
         if policy == NonOrientablePolicy::Error {
             return Err(RepairError::NonOrientable {
                 face: work.face_source[f as usize],
                 neighbour: work.face_source[g as usize],
             });
         }
-        for &(f, g) in &conflicts {
+        let mut visit = vec![0u32; n];
+        for (i, &f) in walk.order.iter().enumerate() {
+            visit[f as usize] = i as u32;
+        }
+        for &(f, g) in &walk.conflicts {
             let (f, g) = (f as usize, g as usize);
             if !dead[f] && !dead[g] {
                 dead[if visit[f] > visit[g] { f } else { g }] = true;
             }
         }
+        // Removing faces changes components and closedness.
+        walk = bfs(adj, &dead, None);
     }
-
-    // Components of what is left, with their closedness.
-    let mut comp = vec![u32::MAX; n];
-    let mut comps: Vec<(usize, usize, bool)> = Vec::new(); // (start in `members`, end, closed)
-    let mut members: Vec<u32> = Vec::with_capacity(n);
-    for seed in 0..n {
-        if dead[seed] || comp[seed] != u32::MAX {
-            continue;
-        }
-        let id = comps.len() as u32;
-        let start = members.len();
-        comp[seed] = id;
-        members.push(seed as u32);
-        let mut head = start;
-        let mut closed = true;
-        while head < members.len() {
-            let f = members[head] as usize;
-            head += 1;
-            for e in 0..3 {
-                let g = adj[3 * f + e];
-                if !live(g) || dead[g as usize] {
-                    closed = false;
-                    continue;
-                }
-                if comp[g as usize] == u32::MAX {
-                    comp[g as usize] = id;
-                    members.push(g);
-                }
-            }
-        }
-        comps.push((start, members.len(), closed));
-    }
-    report.components = comps.len();
-    report.closed_components = comps.iter().filter(|c| c.2).count();
+    report.components = walk.comps.len();
+    report.closed_components = walk.comps.iter().filter(|c| c.2).count();
 
     if outward {
+        let tris = &work.triangles;
         let pos = &work.positions;
+        let members = &walk.order;
         let planar = members
             .iter()
             .all(|&f| tris[f as usize].iter().all(|&v| pos[v as usize][2] == 0.0));
         report.planar = planar && !members.is_empty();
-        for &(start, end, closed) in &comps {
+        for &(start, end, closed) in &walk.comps {
             if !(planar || closed) {
                 continue;
             }

@@ -2,9 +2,8 @@
 //! the arrays alone: what [`repair`](super::repair) guarantees for its output,
 //! and a quick check for any indexed mesh.
 
-use super::bowtie::for_each_fan;
 use super::hash::FastMap;
-use super::mesh_tables::{has_directed, neighbours, Incidence, BOUNDARY, MULTIPLE};
+use super::mesh_tables::{across, for_each_vertex_fans, neighbours, Across, Incidence};
 use thiserror::Error;
 
 /// The first reason an indexed triangle mesh is not a valid oriented
@@ -87,26 +86,28 @@ pub fn validate(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), De
         }
     }
     let inc = Incidence::new(positions.len(), triangles);
-    let adj = neighbours(&inc, triangles);
-    for (i, &g) in adj.iter().enumerate() {
+    let adj = neighbours(&inc, triangles.len());
+    for (i, &x) in adj.iter().enumerate() {
         let t = triangles[i / 3];
         let (a, b) = (t[i % 3], t[(i % 3 + 1) % 3]);
-        if g == MULTIPLE {
-            return Err(Defect::NonManifoldEdge {
-                edge: [a.min(b), a.max(b)],
-            });
-        }
-        if g != BOUNDARY && has_directed(triangles[g as usize], a, b) {
-            return Err(Defect::InconsistentOrientation {
-                face: i / 3,
-                neighbour: g as usize,
-            });
+        match across(x) {
+            Across::Multiple => {
+                return Err(Defect::NonManifoldEdge {
+                    edge: [a.min(b), a.max(b)],
+                })
+            }
+            Across::Face { face, same: true } => {
+                return Err(Defect::InconsistentOrientation {
+                    face: i / 3,
+                    neighbour: face as usize,
+                })
+            }
+            _ => {}
         }
     }
-    let mut fans = vec![false; positions.len()];
     let mut bowtie = None;
-    for_each_fan(positions.len(), triangles, |v, _| {
-        if std::mem::replace(&mut fans[v as usize], true) && bowtie.is_none() {
+    for_each_vertex_fans(&inc, |v, _, _, n_fans| {
+        if n_fans > 1 && bowtie.is_none() {
             bowtie = Some(v);
         }
     });

@@ -1,0 +1,225 @@
+//! Repair benchmark: a ~1M-triangle soup of a closed sphere, each step timed.
+//!
+//! Run with `cargo run --release --example repair_bench [-- N]`, where the
+//! sphere is a cube with `N × N` quads per side projected outward
+//! (12 N² triangles; default N = 289, 1,002,252 triangles). The soup has
+//! every triangle with its own three vertices, faces shuffled, about half of
+//! them flipped. Each step runs on the output of the previous ones; the table
+//! shows the median of 3 runs. The baseline row is the textbook alternative
+//! to hashing for exact welding: sorting the vertex keys (same run, same data).
+
+use halfmesh::repair::{
+    bowtie, compact, degenerate, duplicate, nonmanifold, orient, repair, weld, NonOrientablePolicy,
+    RepairOptions, WeldTolerance, Work,
+};
+use std::time::Instant;
+
+/// Cube-sphere: the surface of the integer cube [0, n]³, normalised onto the
+/// unit sphere. Shared cube edges produce bit-identical positions, since a
+/// position depends only on its integer coordinates.
+fn sphere_soup(n: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let pos = |q: [u32; 3]| {
+        let c = q.map(|x| 2.0 * x as f64 / n as f64 - 1.0);
+        let l = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+        [c[0] / l, c[1] / l, c[2] / l]
+    };
+    let mut p = Vec::with_capacity(36 * (n * n) as usize);
+    // Each cube side: fixed axis `a` at 0 or n, running over the other two.
+    for a in 0..3 {
+        for side in [0, n] {
+            let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+            for i in 0..n {
+                for j in 0..n {
+                    let at = |di: u32, dj: u32| {
+                        let mut q = [0u32; 3];
+                        q[a] = side;
+                        q[b] = i + di;
+                        q[c] = j + dj;
+                        pos(q)
+                    };
+                    let (p00, p10, p11, p01) = (at(0, 0), at(1, 0), at(1, 1), at(0, 1));
+                    p.extend([p00, p10, p11, p00, p11, p01]);
+                }
+            }
+        }
+    }
+    // Shuffle whole triangles and flip about half (a fixed LCG: reproducible).
+    let mut s = 0x2545_F491_4F6C_DD1Du64;
+    let mut rnd = move || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        s >> 33
+    };
+    let nt = p.len() / 3;
+    let mut order: Vec<usize> = (0..nt).collect();
+    for i in (1..nt).rev() {
+        order.swap(i, (rnd() % (i as u64 + 1)) as usize);
+    }
+    let mut sp = Vec::with_capacity(p.len());
+    for &f in &order {
+        let t = [p[3 * f], p[3 * f + 1], p[3 * f + 2]];
+        if rnd() & 1 == 1 {
+            sp.extend([t[0], t[2], t[1]]);
+        } else {
+            sp.extend(t);
+        }
+    }
+    let tris = (0..nt as u32)
+        .map(|f| [3 * f, 3 * f + 1, 3 * f + 2])
+        .collect();
+    (sp, tris)
+}
+
+fn median3(mut run: impl FnMut() -> f64) -> f64 {
+    let mut t = [run(), run(), run()];
+    t.sort_by(f64::total_cmp);
+    t[1]
+}
+
+/// Times `step` on a fresh copy of `input` (the copy is not timed).
+fn time_step(input: &Work, mut step: impl FnMut(&mut Work)) -> (f64, Work) {
+    let mut out = None;
+    let secs = median3(|| {
+        let mut w = input.clone();
+        let t0 = Instant::now();
+        step(&mut w);
+        let s = t0.elapsed().as_secs_f64();
+        out = Some(w);
+        s
+    });
+    (secs, out.unwrap_or_else(|| input.clone()))
+}
+
+/// Exact weld by sorting (key, index) pairs: the O(n log n) reference.
+fn sort_weld(p: &[[f64; 3]]) -> usize {
+    let mut keys: Vec<([u64; 3], u32)> = p
+        .iter()
+        .enumerate()
+        .map(|(i, q)| (q.map(|x| (x + 0.0).to_bits()), i as u32))
+        .collect();
+    keys.sort_unstable();
+    let mut map = vec![0u32; p.len()];
+    let mut distinct = 0;
+    for (k, w) in keys.iter().enumerate() {
+        if k == 0 || keys[k - 1].0 != w.0 {
+            distinct += 1;
+        }
+        map[w.1 as usize] = distinct as u32 - 1;
+    }
+    std::hint::black_box(&map);
+    distinct
+}
+
+fn main() {
+    let n: u32 = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(289);
+    let t0 = Instant::now();
+    let (p, t) = sphere_soup(n);
+    let nt = t.len();
+    println!(
+        "soup: {} triangles, {} vertices (cube-sphere N = {n}), built in {:.2} s",
+        nt,
+        p.len(),
+        t0.elapsed().as_secs_f64()
+    );
+
+    let mut rows: Vec<(String, f64)> = Vec::new();
+    let mut w0 = None;
+    let s = median3(|| {
+        let t0 = Instant::now();
+        let w = Work::new(&p, &t).expect("valid soup");
+        let s = t0.elapsed().as_secs_f64();
+        w0 = Some(w);
+        s
+    });
+    rows.push(("check + copy input".into(), s));
+    let Some(w) = w0 else { return };
+    let (s, w) = time_step(&w, |w| {
+        weld::weld(w, WeldTolerance::Exact).expect("exact weld");
+    });
+    rows.push(("1 weld (exact)".into(), s));
+    let input = Work::new(&p, &t).expect("valid soup");
+    let (s_tol, _) = time_step(&input, |w| {
+        weld::weld(w, WeldTolerance::Relative(1e-9)).expect("tolerance weld");
+    });
+    let (s, w) = time_step(&w, |w| {
+        degenerate::drop_degenerate(w);
+    });
+    rows.push(("2 degenerate faces".into(), s));
+    let (s, w) = time_step(&w, |w| {
+        duplicate::drop_duplicates(w);
+    });
+    rows.push(("2 duplicate faces".into(), s));
+    let (s, w) = time_step(&w, |w| {
+        nonmanifold::resolve_edges(w);
+    });
+    rows.push(("4 non-manifold edges".into(), s));
+    let (s, w) = time_step(&w, |w| {
+        orient::orient(w, NonOrientablePolicy::RemoveFaces, true).expect("orientable");
+    });
+    rows.push(("5 orient".into(), s));
+    let (s, w) = time_step(&w, |w| {
+        bowtie::split_bowties(w);
+    });
+    rows.push(("6 bowtie split".into(), s));
+    let (s, w) = time_step(&w, |w| {
+        compact::remove_unreferenced(w);
+    });
+    rows.push(("3 unreferenced vertices".into(), s));
+    let steps: f64 = rows.iter().map(|r| r.1).sum();
+
+    let mut result = None;
+    let total = median3(|| {
+        let t0 = Instant::now();
+        let r = repair(&p, &t, &RepairOptions::default()).expect("repairable");
+        let s = t0.elapsed().as_secs_f64();
+        result = Some(r);
+        s
+    });
+    let base = median3(|| {
+        let t0 = Instant::now();
+        std::hint::black_box(sort_weld(&p));
+        t0.elapsed().as_secs_f64()
+    });
+
+    println!();
+    println!("| step | median s | triangles/s |");
+    println!("| --- | ---: | ---: |");
+    for (name, s) in &rows {
+        println!("| {name} | {s:.4} | {:.3e} |", nt as f64 / s);
+    }
+    println!("| sum of steps | {steps:.4} | {:.3e} |", nt as f64 / steps);
+    println!(
+        "| **repair() total** | **{total:.4}** | **{:.3e}** |",
+        nt as f64 / total
+    );
+    println!(
+        "| (1 weld, relative tolerance 1e-9) | {s_tol:.4} | {:.3e} |",
+        nt as f64 / s_tol
+    );
+    println!(
+        "| (baseline: exact weld by sorting keys) | {base:.4} | {:.3e} |",
+        nt as f64 / base
+    );
+    let weld_s = rows[1].1;
+    println!();
+    println!("hash weld / sort weld time ratio: {:.2}", weld_s / base);
+
+    if let Some(r) = result {
+        let expect_v = 6 * (n as usize) * (n as usize) + 2;
+        println!(
+            "result: {} vertices (expected {expect_v}), {} triangles, {} flipped, {} removed, {} closed component(s) -> {}",
+            r.positions.len(),
+            r.triangles.len(),
+            r.report.orientation.flipped.count,
+            r.report.faces_removed(),
+            r.report.orientation.closed_components,
+            if r.positions.len() == expect_v && r.triangles.len() == nt { "ok" } else { "MISMATCH" }
+        );
+        println!("\n{}", r.report);
+    }
+    let _ = w;
+}
