@@ -3,3 +3,10 @@
 #![warn(missing_docs)]
 
 pub mod geom;
+pub mod improve;
+pub mod mesh;
+
+pub use mesh::{
+    BuildError, CollapseError, EdgeId, FaceId, FlipError, HalfedgeId, Indexed, InvariantError,
+    Mesh, Mesh2, Mesh3, Point, SplitError, VertexId,
+};

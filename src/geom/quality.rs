@@ -37,14 +37,15 @@ pub fn imr(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
 }
 
 /// Inverse mean ratio with the sign of the triangle's exact orientation:
-/// negative for an inverted triangle, `+∞` for an exactly flat one.
+/// negative for an inverted triangle, `−∞` for an exactly flat one (flat
+/// counts as inverted: it has no positive area).
 #[inline]
 pub fn imr_signed(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     let l2 = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2);
     let sum = l2(a, b) + l2(b, c) + l2(c, a);
     let o = orient2d(a, b, c);
     if o == 0.0 {
-        return f64::INFINITY;
+        return f64::NEG_INFINITY;
     }
     let area = signed_area(a, b, c).abs();
     // The floating area can round to zero although the exact sign is not.
@@ -103,9 +104,7 @@ impl QualityStats {
         let mut inverted = 0;
         for [a, b, c] in tris {
             let q = imr_signed(a, b, c);
-            if !(q > 0.0 && q.is_finite()) {
-                inverted += usize::from(!(q > 0.0));
-            }
+            inverted += usize::from(q <= 0.0);
             let q = q.abs().min(IMR_CAP);
             n += 1;
             min = min.min(q);

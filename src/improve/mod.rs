@@ -1,0 +1,3 @@
+//! Mesh improvement algorithms built on the validated local edits.
+
+pub mod delaunay;
