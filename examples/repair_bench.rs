@@ -146,7 +146,7 @@ fn main() {
         weld::weld(w, WeldTolerance::Relative(1e-9)).expect("tolerance weld");
     });
     let (s, w) = time_step(&w, |w| {
-        degenerate::drop_degenerate(w);
+        degenerate::drop_degenerate(w, true);
     });
     rows.push(("2 degenerate faces".into(), s));
     let (s, w) = time_step(&w, |w| {

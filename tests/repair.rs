@@ -5,6 +5,7 @@ use halfmesh::repair::{
     repair, validate, NonOrientablePolicy, RemovalReason, RepairError, RepairOptions, Repaired,
     WeldTolerance,
 };
+use halfmesh::{Mesh2, Mesh3};
 use quickcheck::{QuickCheck, TestResult};
 use std::collections::{HashMap, HashSet};
 
@@ -104,6 +105,14 @@ fn reversed(p: &[[f64; 3]], t: &[[u32; 3]]) -> Vec<[u32; 3]> {
 
 fn check_valid(r: &Repaired) {
     assert_eq!(validate(&r.positions, &r.triangles), Ok(()));
+    // The half-edge builder accepts the result, and the mesh checks out.
+    let mesh =
+        Mesh3::from_indexed(&r.positions, &r.triangles).expect("builder accepts repair output");
+    assert_eq!(mesh.check(), Ok(()));
+    assert_eq!(
+        (mesh.n_vertices(), mesh.n_faces()),
+        (r.positions.len(), r.triangles.len())
+    );
     assert_eq!(r.report.output_faces, r.triangles.len());
     assert_eq!(r.report.output_vertices, r.positions.len());
     assert_eq!(r.face_source.len(), r.triangles.len());
@@ -428,6 +437,10 @@ fn planar_soup_comes_out_counter_clockwise() {
     for &[a, b, c] in &r.triangles {
         assert!(orient2d(xy(a), xy(b), xy(c)) > 0.0);
     }
+    // As a planar mesh: no inverted triangle.
+    let p2: Vec<[f64; 2]> = (0..r.positions.len() as u32).map(xy).collect();
+    let m = Mesh2::from_indexed(&p2, &r.triangles).expect("builder accepts planar output");
+    assert_eq!(m.check(), Ok(()));
 }
 
 #[test]
@@ -616,6 +629,7 @@ fn quickcheck_soups_repair_to_the_original() {
             Err(e) => return TestResult::error(e.to_string()),
         };
         if validate(&r.positions, &r.triangles).is_err()
+            || Mesh3::from_indexed(&r.positions, &r.triangles).is_err()
             || r.positions.len() != p.len()
             || r.triangles.len() != t.len()
             || r.report.faces_removed() != 0
@@ -630,4 +644,121 @@ fn quickcheck_soups_repair_to_the_original() {
     QuickCheck::new()
         .tests(60)
         .quickcheck(prop as fn(u64, u8, u8) -> TestResult);
+}
+
+/// The cube with a zero-area cap on edge 0-1: the face running 1 -> 0 is
+/// split at the midpoint 8 of that edge, and the cap (1, 0, 8), face 13,
+/// closes the gap.
+fn cube_with_cap() -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let (mut p, t) = cube();
+    p.push([0.5, 0.0, 0.0]);
+    let mut out = Vec::new();
+    for tri in t {
+        // The face holding the directed edge 1 -> 0 is split at 8.
+        let k = (0..3).find(|&k| tri[k] == 1 && tri[(k + 1) % 3] == 0);
+        match k {
+            Some(k) => {
+                let c = tri[(k + 2) % 3];
+                out.push([1, 8, c]);
+                out.push([8, 0, c]);
+            }
+            None => out.push(tri),
+        }
+    }
+    out.push([1, 0, 8]);
+    (p, out)
+}
+
+#[test]
+fn zero_area_cap_is_deleted_by_default_and_collapsed_on_request() {
+    let (p, t) = cube_with_cap();
+    assert_eq!(
+        validate(&p, &t),
+        Ok(()),
+        "the capped cube is a valid closed mesh"
+    );
+    let r = repair(&p, &t, &opts()).unwrap();
+    check_valid(&r);
+    assert_eq!(r.report.zero_area.first, vec![13]);
+    assert!(!is_closed(&r.triangles), "deleting the cap opens a hole");
+
+    let o = RepairOptions {
+        collapse_slivers: true,
+        ..opts()
+    };
+    let r = repair(&p, &t, &o).unwrap();
+    check_valid(&r);
+    let s = r.report.slivers.clone().expect("sliver report");
+    assert_eq!(s.collapsed.first, vec![13]);
+    assert_eq!(s.neighbours_removed.count, 1);
+    assert_eq!(s.vertices_merged.first, vec![8]);
+    assert!(s.kept.is_empty());
+    assert_eq!(r.report.zero_area.count, 0);
+    assert_eq!(r.report.faces_removed(), 2);
+    assert_eq!(r.removed.len(), 2);
+    assert!(r
+        .removed
+        .iter()
+        .any(|f| f.face == 13 && f.reason == RemovalReason::ZeroAreaCollapsed));
+    assert_eq!((r.positions.len(), r.triangles.len()), (8, 12));
+    assert!(is_closed(&r.triangles));
+    let (cp, ct) = cube();
+    assert_eq!(
+        oriented_set(&r.positions, &r.triangles),
+        oriented_set(&cp, &ct)
+    );
+    // The merged vertex (the midpoint, equally near both ends) maps to its survivor.
+    let v8 = r.vertex_map[8];
+    assert!(v8.is_some() && (v8 == r.vertex_map[0] || v8 == r.vertex_map[1]));
+    let tags: Vec<u32> = (0..t.len() as u32).collect();
+    assert_eq!(r.face_tags(&tags).unwrap(), r.face_source);
+    let shown = r.report.to_string();
+    assert!(shown.contains("zero-area faces collapsed [13]"), "{shown}");
+}
+
+#[test]
+fn planar_sliver_collapse_keeps_every_triangle_counter_clockwise() {
+    // A 3 x 3 grid; the interior edge between its faces 8 and 9 gets a cap.
+    let (mut p, t) = grid(3, 3, false);
+    let (a, b) = (t[8][0], t[8][2]); // the diagonal of the middle quad
+    let m = p.len() as u32;
+    let (pa, pb) = (p[a as usize], p[b as usize]);
+    p.push([(pa[0] + pb[0]) / 2.0, (pa[1] + pb[1]) / 2.0, 0.0]);
+    let mut out: Vec<[u32; 3]> = Vec::new();
+    for (i, &tri) in t.iter().enumerate() {
+        if i == 8 {
+            // tri = [a, x, b]: split at m on edge b -> a.
+            out.push([a, tri[1], m]);
+            out.push([m, tri[1], b]);
+        } else {
+            out.push(tri);
+        }
+    }
+    out.push([b, a, m]);
+    // The cap is collinear in the plane only if the midpoint is exact.
+    assert_eq!(
+        orient2d(
+            [pa[0], pa[1]],
+            [pb[0], pb[1]],
+            [p[m as usize][0], p[m as usize][1]]
+        ),
+        0.0
+    );
+    assert_eq!(validate(&p, &out), Ok(()));
+    let o = RepairOptions {
+        collapse_slivers: true,
+        ..opts()
+    };
+    let r = repair(&p, &out, &o).unwrap();
+    check_valid(&r);
+    let s = r.report.slivers.clone().expect("sliver report");
+    assert_eq!(s.collapsed.count, 1);
+    assert_eq!(
+        (r.positions.len(), r.triangles.len()),
+        (p.len() - 1, t.len())
+    );
+    let xy = |v: u32| [r.positions[v as usize][0], r.positions[v as usize][1]];
+    for &[a, b, c] in &r.triangles {
+        assert!(orient2d(xy(a), xy(b), xy(c)) > 0.0);
+    }
 }

@@ -39,12 +39,17 @@ pub fn degeneracy(positions: &[[f64; 3]], t: [u32; 3]) -> Option<RemovalReason> 
     is_collinear(p(a), p(b), p(c)).then_some(RemovalReason::ZeroArea)
 }
 
-/// Removes every degenerate face of `work`.
-pub fn drop_degenerate(work: &mut Work) -> DegenerateOutcome {
+/// Removes the degenerate faces of `work`: those with a repeated vertex,
+/// and, when `drop_zero_area`, those of zero area (kept otherwise, for
+/// [`sliver`](super::sliver) to collapse).
+pub fn drop_degenerate(work: &mut Work, drop_zero_area: bool) -> DegenerateOutcome {
     let dead: Vec<Option<RemovalReason>> = work
         .triangles
         .iter()
-        .map(|&t| degeneracy(&work.positions, t))
+        .map(|&t| {
+            degeneracy(&work.positions, t)
+                .filter(|r| drop_zero_area || *r != RemovalReason::ZeroArea)
+        })
         .collect();
     let mut out = DegenerateOutcome::default();
     work.remove_faces(&dead, |r, f| match r {
@@ -83,7 +88,11 @@ mod tests {
         ];
         let t = [[0, 1, 2], [0, 0, 1], [0, 1, 3], [2, 1, 0], [1, 2, 2]];
         let mut w = Work::new(&p, &t).unwrap();
-        let o = drop_degenerate(&mut w);
+        let mut keep = w.clone();
+        let o = drop_degenerate(&mut keep, false);
+        assert_eq!((o.repeated_vertex.count, o.zero_area.count), (2, 0));
+        assert_eq!(keep.face_source, vec![0, 2, 3]);
+        let o = drop_degenerate(&mut w, true);
         assert_eq!(o.repeated_vertex.first, vec![1, 4]);
         assert_eq!(o.zero_area.first, vec![2]);
         assert_eq!(w.triangles, vec![[0, 1, 2], [2, 1, 0]]);

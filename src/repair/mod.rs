@@ -13,7 +13,9 @@
 //! 5. [`orient`]: make neighbours agree, closed components face outward,
 //!    planar meshes counter-clockwise;
 //! 6. [`bowtie`]: give every separate fan around a vertex its own copy;
-//! 7. [`compact`]: drop unreferenced vertices.
+//! 7. optionally [`sliver`]: collapse zero-area faces with the mesh's validated
+//!    collapse (instead of step 2 deleting them);
+//! 8. [`compact`]: drop unreferenced vertices.
 //!
 //! Face removals come first because each can only simplify what the later
 //! steps see; orientation runs after the non-manifold edges are gone (it needs
@@ -37,12 +39,14 @@ mod hash;
 mod mesh_tables;
 pub mod nonmanifold;
 pub mod orient;
+pub mod sliver;
 pub mod validate;
 pub mod weld;
 
 use mesh_tables::{neighbours, Incidence};
 pub use nonmanifold::EdgeReport;
 pub use orient::{NonOrientablePolicy, OrientReport};
+pub use sliver::SliverReport;
 pub use validate::{validate, Defect};
 pub use weld::WeldTolerance;
 
@@ -94,6 +98,9 @@ pub enum RepairError {
         /// Input index of the neighbour it conflicts with.
         neighbour: u32,
     },
+    /// The mesh builder rejected the repaired arrays (a defect of repair itself).
+    #[error("the repaired mesh was rejected by the builder: {0}")]
+    Build(crate::BuildError),
     /// Per-face tags whose count does not match the faces.
     #[error("{got} face tags given for {expected} faces")]
     TagCount {
@@ -124,6 +131,10 @@ pub enum RemovalReason {
     },
     /// Removed to cut a non-orientable component open.
     NonOrientable,
+    /// A zero-area face removed by collapsing one of its edges.
+    ZeroAreaCollapsed,
+    /// The neighbour across the edge collapsed to remove a zero-area face.
+    CollapsedNeighbour,
 }
 
 /// One face that repair removed.
@@ -195,6 +206,8 @@ pub struct RepairReport {
     pub bowtie_copies: usize,
     /// Vertices removed because no face uses them (ids: input vertices).
     pub unreferenced: StepReport,
+    /// Zero-area faces collapsed (only with [`RepairOptions::collapse_slivers`]).
+    pub slivers: Option<SliverReport>,
 }
 
 impl RepairReport {
@@ -205,6 +218,10 @@ impl RepairReport {
             + self.duplicate.count
             + self.non_manifold_faces.count
             + self.orientation.non_orientable_removed.count
+            + self
+                .slivers
+                .as_ref()
+                .map_or(0, |s| s.collapsed.count + s.neighbours_removed.count)
     }
 
     /// True when repair changed nothing at all.
@@ -214,6 +231,10 @@ impl RepairReport {
             && self.orientation.flipped.is_empty()
             && self.bowtie_vertices.is_empty()
             && self.unreferenced.is_empty()
+            && self
+                .slivers
+                .as_ref()
+                .is_none_or(|s| s.collapsed.is_empty() && s.kept.is_empty())
     }
 
     /// The report as pretty-printed JSON.
@@ -276,6 +297,20 @@ impl fmt::Display for RepairReport {
             "  {:>8}  vertex copies made at bowties",
             self.bowtie_copies
         )?;
+        if let Some(s) = &self.slivers {
+            let lines = [
+                ("zero-area faces collapsed", &s.collapsed),
+                (
+                    "neighbours removed by those collapses",
+                    &s.neighbours_removed,
+                ),
+                ("vertices merged by those collapses", &s.vertices_merged),
+                ("zero-area faces kept (every collapse refused)", &s.kept),
+            ];
+            for (what, s) in lines {
+                writeln!(f, "  {:>8}  {what}{}", s.count, ids(s))?;
+            }
+        }
         writeln!(
             f,
             "  {:>8}  unreferenced vertices removed{}",
@@ -308,6 +343,9 @@ pub struct RepairOptions {
     /// (default: true). When false, each component keeps the orientation of
     /// its first face.
     pub orient_outward: bool,
+    /// Collapse zero-area faces with the validated edge collapse instead of
+    /// deleting them (default: false). Keeps closed surfaces closed.
+    pub collapse_slivers: bool,
 }
 
 impl Default for RepairOptions {
@@ -316,6 +354,7 @@ impl Default for RepairOptions {
             weld: WeldTolerance::Exact,
             non_orientable: NonOrientablePolicy::RemoveFaces,
             orient_outward: true,
+            collapse_slivers: false,
         }
     }
 }
@@ -506,7 +545,7 @@ pub fn repair(
     let w = weld::weld(&mut work, options.weld)?;
     report.weld_tolerance = w.tolerance;
     report.welded = w.merged;
-    let d = degenerate::drop_degenerate(&mut work);
+    let d = degenerate::drop_degenerate(&mut work, !options.collapse_slivers);
     report.repeated_vertex = d.repeated_vertex;
     report.zero_area = d.zero_area;
     report.duplicate = duplicate::drop_duplicates(&mut work);
@@ -537,6 +576,9 @@ pub fn repair(
     report.orientation = o;
     let b = bowtie::split_with(&mut work, &inc);
     drop(inc);
+    if options.collapse_slivers {
+        report.slivers = Some(sliver::collapse_slivers(&mut work)?);
+    }
     report.bowtie_vertices = b.vertices;
     report.bowtie_copies = b.copies;
     report.unreferenced = compact::remove_unreferenced(&mut work);
