@@ -71,24 +71,45 @@ fn sphere_soup(n: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
     (sp, tris)
 }
 
-fn median3(mut run: impl FnMut() -> f64) -> f64 {
-    let mut t = [run(), run(), run()];
-    t.sort_by(f64::total_cmp);
-    t[1]
+/// CPU time of this thread in seconds (Linux schedstat, nanoseconds), so
+/// the figures mean something on a machine shared with other work; 0 where
+/// unavailable.
+fn cpu_now() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| {
+            s.split_whitespace()
+                .next()
+                .and_then(|x| x.parse::<f64>().ok())
+        })
+        .map_or(0.0, |ns| ns * 1e-9)
 }
 
-/// Times `step` on a fresh copy of `input` (the copy is not timed).
-fn time_step(input: &Work, mut step: impl FnMut(&mut Work)) -> (f64, Work) {
-    let mut out = None;
-    let secs = median3(|| {
-        let mut w = input.clone();
-        let t0 = Instant::now();
-        step(&mut w);
-        let s = t0.elapsed().as_secs_f64();
-        out = Some(w);
-        s
+/// Median wall and CPU seconds of 3 runs of `run`.
+fn median3(mut run: impl FnMut()) -> (f64, f64) {
+    let mut wall = [0.0; 3];
+    let mut cpu = [0.0; 3];
+    for k in 0..3 {
+        let (t0, c0) = (Instant::now(), cpu_now());
+        run();
+        wall[k] = t0.elapsed().as_secs_f64();
+        cpu[k] = cpu_now() - c0;
+    }
+    wall.sort_by(f64::total_cmp);
+    cpu.sort_by(f64::total_cmp);
+    (wall[1], cpu[1])
+}
+
+/// Times `step` on fresh copies of `input` (copying is not timed) and
+/// returns the output of the last run.
+fn time_step(input: &Work, mut step: impl FnMut(&mut Work)) -> ((f64, f64), Work) {
+    let mut copies: Vec<Work> = (0..3).map(|_| input.clone()).collect();
+    let mut k = 0;
+    let t = median3(|| {
+        step(&mut copies[k]);
+        k += 1;
     });
-    (secs, out.unwrap_or_else(|| input.clone()))
+    (t, copies.pop().unwrap_or_else(|| input.clone()))
 }
 
 /// Exact weld by sorting (key, index) pairs: the O(n log n) reference.
@@ -126,87 +147,94 @@ fn main() {
         t0.elapsed().as_secs_f64()
     );
 
-    let mut rows: Vec<(String, f64)> = Vec::new();
-    let mut w0 = None;
-    let s = median3(|| {
-        let t0 = Instant::now();
-        let w = Work::new(&p, &t).expect("valid soup");
-        let s = t0.elapsed().as_secs_f64();
-        w0 = Some(w);
-        s
+    let mut rows: Vec<(&str, (f64, f64))> = Vec::new();
+    let t_new = median3(|| {
+        std::hint::black_box(Work::new(&p, &t).expect("valid soup"));
     });
-    rows.push(("check + copy input".into(), s));
-    let Some(w) = w0 else { return };
-    let (s, w) = time_step(&w, |w| {
-        weld::weld(w, WeldTolerance::Exact).expect("exact weld");
+    let mut welded = None;
+    let t_welded = median3(|| {
+        welded = Some(
+            Work::welded(&p, &t, WeldTolerance::Exact)
+                .expect("valid soup")
+                .0,
+        );
     });
-    rows.push(("1 weld (exact)".into(), s));
-    let input = Work::new(&p, &t).expect("valid soup");
-    let (s_tol, _) = time_step(&input, |w| {
-        weld::weld(w, WeldTolerance::Relative(1e-9)).expect("tolerance weld");
-    });
+    rows.push(("1 check input + exact weld (as in repair)", t_welded));
+    let Some(w) = welded else { return };
     let (s, w) = time_step(&w, |w| {
         degenerate::drop_degenerate(w, true);
     });
-    rows.push(("2 degenerate faces".into(), s));
+    rows.push(("2 degenerate faces", s));
     let (s, w) = time_step(&w, |w| {
         duplicate::drop_duplicates(w);
     });
-    rows.push(("2 duplicate faces".into(), s));
+    rows.push(("3 duplicate faces *", s));
     let (s, w) = time_step(&w, |w| {
         nonmanifold::resolve_edges(w);
     });
-    rows.push(("4 non-manifold edges".into(), s));
+    rows.push(("4 non-manifold edges *", s));
     let (s, w) = time_step(&w, |w| {
         orient::orient(w, NonOrientablePolicy::RemoveFaces, true).expect("orientable");
     });
-    rows.push(("5 orient".into(), s));
+    rows.push(("5 orient *", s));
     let (s, w) = time_step(&w, |w| {
         bowtie::split_bowties(w);
     });
-    rows.push(("6 bowtie split".into(), s));
-    let (s, w) = time_step(&w, |w| {
+    rows.push(("6 bowtie split *", s));
+    let (s, _) = time_step(&w, |w| {
         compact::remove_unreferenced(w);
     });
-    rows.push(("3 unreferenced vertices".into(), s));
-    let steps: f64 = rows.iter().map(|r| r.1).sum();
+    rows.push(("8 unreferenced vertices", s));
+    let steps = rows
+        .iter()
+        .fold((0.0, 0.0), |a, r| (a.0 + r.1 .0, a.1 + r.1 .1));
 
     let mut result = None;
     let total = median3(|| {
-        let t0 = Instant::now();
-        let r = repair(&p, &t, &RepairOptions::default()).expect("repairable");
-        let s = t0.elapsed().as_secs_f64();
-        result = Some(r);
-        s
+        result = Some(repair(&p, &t, &RepairOptions::default()).expect("repairable"));
+    });
+    let tol = RepairOptions {
+        weld: WeldTolerance::Relative(1e-9),
+        ..RepairOptions::default()
+    };
+    let total_tol = median3(|| {
+        std::hint::black_box(repair(&p, &t, &tol).expect("repairable"));
+    });
+    let input = Work::new(&p, &t).expect("valid soup");
+    let (t_weld_step, _) = time_step(&input, |w| {
+        weld::weld(w, WeldTolerance::Exact).expect("exact weld");
     });
     let base = median3(|| {
-        let t0 = Instant::now();
         std::hint::black_box(sort_weld(&p));
-        t0.elapsed().as_secs_f64()
     });
 
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "load average at the end: {}",
+        load.split_whitespace()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
     println!();
-    println!("| step | median s | triangles/s |");
-    println!("| --- | ---: | ---: |");
+    println!("| step | wall s (median of 3) | CPU s | triangles/s (wall) |");
+    println!("| --- | ---: | ---: | ---: |");
+    let row = |name: &str, (w, c): (f64, f64)| {
+        println!("| {name} | {w:.3} | {c:.3} | {:.2e} |", nt as f64 / w)
+    };
     for (name, s) in &rows {
-        println!("| {name} | {s:.4} | {:.3e} |", nt as f64 / s);
+        row(name, *s);
     }
-    println!("| sum of steps | {steps:.4} | {:.3e} |", nt as f64 / steps);
+    row("sum of the steps above", steps);
+    row("**repair(), exact weld**", total);
+    row("repair(), weld tolerance 1e-9 × diagonal", total_tol);
+    row("weld step alone on a copied Work", t_weld_step);
+    row("Work::new (check + copy input)", t_new);
+    row("baseline: exact weld by sorting keys", base);
     println!(
-        "| **repair() total** | **{total:.4}** | **{:.3e}** |",
-        nt as f64 / total
+        "\n* run alone, the step builds its own connectivity tables; repair() builds them once."
     );
-    println!(
-        "| (1 weld, relative tolerance 1e-9) | {s_tol:.4} | {:.3e} |",
-        nt as f64 / s_tol
-    );
-    println!(
-        "| (baseline: exact weld by sorting keys) | {base:.4} | {:.3e} |",
-        nt as f64 / base
-    );
-    let weld_s = rows[1].1;
-    println!();
-    println!("hash weld / sort weld time ratio: {:.2}", weld_s / base);
+    println!("hash weld / sort weld (wall): {:.2}", t_welded.0 / base.0);
 
     if let Some(r) = result {
         let expect_v = 6 * (n as usize) * (n as usize) + 2;
@@ -221,5 +249,4 @@ fn main() {
         );
         println!("\n{}", r.report);
     }
-    let _ = w;
 }

@@ -1,33 +1,54 @@
 //! Step 3: drop duplicate faces: a face with the same three vertices as an
-//! earlier face, in either orientation. The first one is kept, so the
-//! result does not depend on hashing.
+//! earlier face, in either orientation. The first one is kept.
 
-use super::hash::FastMap;
+use super::mesh_tables::Incidence;
 use super::{RemovalReason, StepReport, Work};
-
-/// The vertex set of a face, as a sorted triple packed for hashing.
-#[inline]
-fn key(t: [u32; 3]) -> (u64, u32) {
-    let mut s = t;
-    s.sort_unstable();
-    ((u64::from(s[0]) << 32) | u64::from(s[1]), s[2])
-}
 
 /// Removes duplicate faces of `work` (ids: the removed input faces).
 pub fn drop_duplicates(work: &mut Work) -> StepReport {
-    let mut first: FastMap<(u64, u32), u32> = FastMap::default();
-    first.reserve(work.triangles.len());
-    let dead: Vec<Option<RemovalReason>> = work
-        .triangles
-        .iter()
-        .zip(&work.face_source)
-        .map(|(&t, &src)| {
-            let kept = *first.entry(key(t)).or_insert(src);
-            (kept != src).then_some(RemovalReason::Duplicate { of: kept })
-        })
-        .collect();
+    let inc = Incidence::new(work.positions.len(), &work.triangles);
+    drop_with(work, &inc)
+}
+
+/// [`drop_duplicates`] with the incidence table of the current faces.
+///
+/// Every face is found in the row of its smallest vertex `v`, as the corner
+/// whose other two vertices are both larger than `v`; duplicates are the
+/// corners of one row with the same pair. Rows are scanned in order (no
+/// random access), and within a row faces are in index order, so the first
+/// match is the first face with that vertex set.
+pub(crate) fn drop_with(work: &mut Work, inc: &Incidence) -> StepReport {
+    let mut dead: Vec<Option<RemovalReason>> = vec![None; work.triangles.len()];
+    let mut any = false;
+    let mut pairs: Vec<(u32, u32, u32)> = Vec::new(); // (low, high, face)
+    for v in 0..inc.n_vertices() {
+        pairs.clear();
+        for c in inc.corners(v) {
+            if c.next as usize > v && c.prev as usize > v {
+                pairs.push((c.next.min(c.prev), c.next.max(c.prev), c.face()));
+            }
+        }
+        if pairs.len() < 2 {
+            continue;
+        }
+        // Stable sort: equal pairs stay in face order.
+        pairs.sort_by_key(|&(a, b, _)| (a, b));
+        let mut start = 0; // first pair of the current run of equal pairs
+        for w in 1..pairs.len() {
+            let (a, b, f) = pairs[w];
+            if (pairs[start].0, pairs[start].1) != (a, b) {
+                start = w;
+                continue;
+            }
+            let of = work.face_source[pairs[start].2 as usize];
+            dead[f as usize] = Some(RemovalReason::Duplicate { of });
+            any = true;
+        }
+    }
     let mut report = StepReport::default();
-    work.remove_faces(&dead, |_, f| report.push(f));
+    if any {
+        work.remove_faces(&dead, |_, f| report.push(f));
+    }
     report
 }
 

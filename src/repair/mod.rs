@@ -379,6 +379,48 @@ pub struct Work {
     pub removed: Vec<RemovedFace>,
 }
 
+/// Finite coordinates, indices in range, counts within 32 bits.
+fn check_input(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), RepairError> {
+    // u32::MAX is reserved as a marker, so the last index is MAX - 1.
+    if positions.len() >= u32::MAX as usize {
+        return Err(RepairError::TooMany {
+            what: "vertices",
+            count: positions.len(),
+        });
+    }
+    // Corners (3 per face) are numbered in 31 bits (one bit flags direction).
+    if triangles.len() > (u32::MAX as usize / 2 - 2) / 3 {
+        return Err(RepairError::TooMany {
+            what: "faces",
+            count: triangles.len(),
+        });
+    }
+    for (vertex, p) in positions.iter().enumerate() {
+        for (axis, &value) in ['x', 'y', 'z'].into_iter().zip(p) {
+            if !value.is_finite() {
+                return Err(RepairError::NonFinite {
+                    vertex,
+                    axis,
+                    value,
+                });
+            }
+        }
+    }
+    let n = positions.len();
+    for (face, t) in triangles.iter().enumerate() {
+        for &index in t {
+            if index as usize >= n {
+                return Err(RepairError::IndexOutOfRange {
+                    face,
+                    index,
+                    n_vertices: n,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Marks a removed vertex in [`Work::vertex_map`].
 pub const REMOVED: u32 = u32::MAX;
 
@@ -386,43 +428,8 @@ impl Work {
     /// Checks the input (finite coordinates, indices in range, counts within
     /// 32 bits) and copies it into a working state.
     pub fn new(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<Work, RepairError> {
-        // u32::MAX is reserved as a marker, so the last index is MAX - 1.
-        if positions.len() >= u32::MAX as usize {
-            return Err(RepairError::TooMany {
-                what: "vertices",
-                count: positions.len(),
-            });
-        }
-        // Corners (3 per face) are numbered in 32 bits too.
-        if triangles.len() > (u32::MAX as usize - 2) / 3 {
-            return Err(RepairError::TooMany {
-                what: "faces",
-                count: triangles.len(),
-            });
-        }
-        for (vertex, p) in positions.iter().enumerate() {
-            for (axis, &value) in ['x', 'y', 'z'].into_iter().zip(p) {
-                if !value.is_finite() {
-                    return Err(RepairError::NonFinite {
-                        vertex,
-                        axis,
-                        value,
-                    });
-                }
-            }
-        }
+        check_input(positions, triangles)?;
         let n = positions.len();
-        for (face, t) in triangles.iter().enumerate() {
-            for &index in t {
-                if index as usize >= n {
-                    return Err(RepairError::IndexOutOfRange {
-                        face,
-                        index,
-                        n_vertices: n,
-                    });
-                }
-            }
-        }
         Ok(Work {
             positions: positions.to_vec(),
             vertex_source: (0..n as u32).collect(),
@@ -431,6 +438,31 @@ impl Work {
             face_source: (0..triangles.len() as u32).collect(),
             removed: Vec::new(),
         })
+    }
+
+    /// Checks the input like [`Work::new`] and welds it on the way in, which
+    /// saves copying the unwelded positions (step 1 of [`repair`]).
+    pub fn welded(
+        positions: &[[f64; 3]],
+        triangles: &[[u32; 3]],
+        tol: WeldTolerance,
+    ) -> Result<(Work, weld::WeldOutcome), RepairError> {
+        check_input(positions, triangles)?;
+        let tolerance = weld::absolute_tolerance(positions, tol)?;
+        let (map, reps) = weld::weld_map(positions, tolerance);
+        let merged = weld::merged_report(&map, &reps, |v| v as u32);
+        let work = Work {
+            positions: reps.iter().map(|&r| positions[r as usize]).collect(),
+            triangles: triangles
+                .iter()
+                .map(|t| t.map(|v| map[v as usize]))
+                .collect(),
+            vertex_source: reps,
+            vertex_map: map,
+            face_source: (0..triangles.len() as u32).collect(),
+            removed: Vec::new(),
+        };
+        Ok((work, weld::WeldOutcome { tolerance, merged }))
     }
 
     /// Removes the faces whose `dead` flag is set, recording each with its
@@ -529,34 +561,37 @@ impl Repaired {
 ///
 /// Errors only on input no repair can fix: non-finite coordinates, indices
 /// out of range, more elements than 32-bit indices address (2³²−1 vertices,
-/// about 1.4 billion faces), a bad tolerance, or a
+/// about 715 million faces), a bad tolerance, or a
 /// non-orientable component under [`NonOrientablePolicy::Error`].
 pub fn repair(
     positions: &[[f64; 3]],
     triangles: &[[u32; 3]],
     options: &RepairOptions,
 ) -> Result<Repaired, RepairError> {
-    let mut work = Work::new(positions, triangles)?;
+    let (mut work, w) = Work::welded(positions, triangles, options.weld)?;
     let mut report = RepairReport {
         input_vertices: positions.len(),
         input_faces: triangles.len(),
         ..Default::default()
     };
-    let w = weld::weld(&mut work, options.weld)?;
     report.weld_tolerance = w.tolerance;
     report.welded = w.merged;
     let d = degenerate::drop_degenerate(&mut work, !options.collapse_slivers);
     report.repeated_vertex = d.repeated_vertex;
     report.zero_area = d.zero_area;
-    report.duplicate = duplicate::drop_duplicates(&mut work);
-    // The connectivity tables are shared by steps 4 to 6 and rebuilt only
+    // The connectivity tables are shared by steps 3 to 6 and rebuilt only
     // when a step removed faces.
     let tables = |w: &Work| {
         let inc = Incidence::new(w.positions.len(), &w.triangles);
         let adj = neighbours(&inc, w.triangles.len());
         (inc, adj)
     };
-    let (mut inc, mut adj) = tables(&work);
+    let mut inc = Incidence::new(work.positions.len(), &work.triangles);
+    report.duplicate = duplicate::drop_with(&mut work, &inc);
+    if !report.duplicate.is_empty() {
+        inc = Incidence::new(work.positions.len(), &work.triangles);
+    }
+    let mut adj = neighbours(&inc, work.triangles.len());
     let nm = nonmanifold::resolve_with(&mut work, &inc, &adj);
     if !nm.faces_removed.is_empty() {
         (inc, adj) = tables(&work);

@@ -98,21 +98,23 @@ fn face_across(x: u32) -> Option<(usize, bool)> {
 /// closed. With `flip`, also propagates orientation and collects conflicts.
 struct Bfs {
     order: Vec<u32>,
+    comp: Vec<u32>,
     comps: Vec<(usize, usize, bool)>,
     conflicts: Vec<(u32, u32)>,
 }
 
 fn bfs(adj: &[u32], dead: &[bool], mut flip: Option<&mut [bool]>) -> Bfs {
     let n = adj.len() / 3;
-    let mut seen = vec![false; n];
+    let mut comp = vec![u32::MAX; n];
     let mut order = Vec::with_capacity(n);
     let mut comps = Vec::new();
     let mut conflicts = Vec::new();
     for seed in 0..n {
-        if seen[seed] || dead[seed] {
+        if comp[seed] != u32::MAX || dead[seed] {
             continue;
         }
-        seen[seed] = true;
+        let id = comps.len() as u32;
+        comp[seed] = id;
         let start = order.len();
         order.push(seed as u32);
         let mut head = start;
@@ -130,14 +132,14 @@ fn bfs(adj: &[u32], dead: &[bool], mut flip: Option<&mut [bool]>) -> Bfs {
                 // flip state.
                 if let Some(flip) = flip.as_deref_mut() {
                     let want = flip[f] ^ same;
-                    if !seen[g] {
+                    if comp[g] == u32::MAX {
                         flip[g] = want;
                     } else if flip[g] != want && f < g {
                         conflicts.push((f as u32, g as u32));
                     }
                 }
-                if !seen[g] {
-                    seen[g] = true;
+                if comp[g] == u32::MAX {
+                    comp[g] = id;
                     order.push(g as u32);
                 }
             }
@@ -146,6 +148,7 @@ fn bfs(adj: &[u32], dead: &[bool], mut flip: Option<&mut [bool]>) -> Bfs {
     }
     Bfs {
         order,
+        comp,
         comps,
         conflicts,
     }
@@ -187,48 +190,46 @@ pub(crate) fn orient_with(
     report.closed_components = walk.comps.iter().filter(|c| c.2).count();
 
     if outward {
+        // Sums per component, accumulated in face order (sequential access).
         let tris = &work.triangles;
         let pos = &work.positions;
-        let members = &walk.order;
-        let planar = members
+        let live = |f: &usize| !dead[*f];
+        let planar = (0..n)
+            .filter(live)
+            .all(|f| tris[f].iter().all(|&v| pos[v as usize][2] == 0.0));
+        report.planar = planar && (0..n).any(|f| live(&f));
+        let origin: Vec<[f64; 3]> = walk
+            .comps
             .iter()
-            .all(|&f| tris[f as usize].iter().all(|&v| pos[v as usize][2] == 0.0));
-        report.planar = planar && !members.is_empty();
-        for &(start, end, closed) in &walk.comps {
-            if !(planar || closed) {
+            .map(|&(start, _, _)| pos[tris[walk.order[start] as usize][0] as usize])
+            .collect();
+        let mut sums: Vec<Sum> = walk.comps.iter().map(|_| Sum::default()).collect();
+        for f in (0..n).filter(live) {
+            let c = walk.comp[f] as usize;
+            if !(planar || walk.comps[c].2) {
                 continue;
             }
-            let mut sum = Sum::default();
-            let o = pos[tris[members[start] as usize][0] as usize];
-            for &f in &members[start..end] {
-                let t = tris[f as usize];
-                let (b, c) = if flip[f as usize] {
-                    (t[2], t[1])
-                } else {
-                    (t[1], t[2])
-                };
-                let d = |i: u32| {
-                    let p = pos[i as usize];
-                    [p[0] - o[0], p[1] - o[1], p[2] - o[2]]
-                };
-                let (a, b, c) = (d(t[0]), d(b), d(c));
-                if planar {
-                    sum.add((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
-                } else {
-                    // a · (b × c): six times the signed volume of the tetrahedron (o, a, b, c).
-                    sum.add(
-                        a[0] * (b[1] * c[2] - b[2] * c[1])
-                            + a[1] * (b[2] * c[0] - b[0] * c[2])
-                            + a[2] * (b[0] * c[1] - b[1] * c[0]),
-                    );
-                }
-            }
-            if sum.total() < 0.0 {
-                report.reversed_components += 1;
-                for &f in &members[start..end] {
-                    flip[f as usize] ^= true;
-                }
-            }
+            let t = tris[f];
+            let (b, c2) = if flip[f] { (t[2], t[1]) } else { (t[1], t[2]) };
+            let o = origin[c];
+            let d = |i: u32| {
+                let p = pos[i as usize];
+                [p[0] - o[0], p[1] - o[1], p[2] - o[2]]
+            };
+            let (a, b, c2) = (d(t[0]), d(b), d(c2));
+            sums[c].add(if planar {
+                (b[0] - a[0]) * (c2[1] - a[1]) - (b[1] - a[1]) * (c2[0] - a[0])
+            } else {
+                // a · (b × c): six times the signed volume of the tetrahedron (o, a, b, c).
+                a[0] * (b[1] * c2[2] - b[2] * c2[1])
+                    + a[1] * (b[2] * c2[0] - b[0] * c2[2])
+                    + a[2] * (b[0] * c2[1] - b[1] * c2[0])
+            });
+        }
+        let reverse: Vec<bool> = sums.iter().map(|s| s.total() < 0.0).collect();
+        report.reversed_components = reverse.iter().filter(|&&r| r).count();
+        for f in (0..n).filter(live) {
+            flip[f] ^= reverse[walk.comp[f] as usize];
         }
     }
 

@@ -8,9 +8,10 @@
 //! The merged vertex takes the representative's position unchanged, so an
 //! exact weld moves nothing.
 
-use super::hash::{FastMap, Key3};
+use super::hash::{FastMap, FoldHasher, Key3};
 use super::{RepairError, StepReport, Work, REMOVED};
 use serde::Serialize;
+use std::hash::Hasher;
 
 /// How close two vertices must be to be welded.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
@@ -79,22 +80,8 @@ fn bbox(positions: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
 /// vertices comes out unchanged).
 pub fn weld(work: &mut Work, tol: WeldTolerance) -> Result<WeldOutcome, RepairError> {
     let tolerance = absolute_tolerance(&work.positions, tol)?;
-    let map = if tolerance == 0.0 {
-        exact_map(&work.positions)
-    } else {
-        tolerance_map(&work.positions, tolerance)
-    };
-    let mut merged = StepReport::default();
-    let mut positions = Vec::new();
-    let mut source = Vec::new();
-    for (v, &r) in map.iter().enumerate() {
-        if r as usize == positions.len() {
-            positions.push(work.positions[v]);
-            source.push(work.vertex_source[v]);
-        } else {
-            merged.push(work.vertex_source[v]);
-        }
-    }
+    let (map, reps) = weld_map(&work.positions, tolerance);
+    let merged = merged_report(&map, &reps, |v| work.vertex_source[v]);
     for t in &mut work.triangles {
         for i in t.iter_mut() {
             *i = map[*i as usize];
@@ -105,38 +92,183 @@ pub fn weld(work: &mut Work, tol: WeldTolerance) -> Result<WeldOutcome, RepairEr
             *m = map[*m as usize];
         }
     }
-    work.positions = positions;
-    work.vertex_source = source;
+    work.positions = reps.iter().map(|&r| work.positions[r as usize]).collect();
+    work.vertex_source = reps
+        .iter()
+        .map(|&r| work.vertex_source[r as usize])
+        .collect();
     Ok(WeldOutcome { tolerance, merged })
 }
 
-/// `map[v]` = new index of `v`'s representative; representatives are
-/// numbered in order of first appearance.
+/// The vertices that were merged into another (all but the representatives).
+pub(crate) fn merged_report(
+    map: &[u32],
+    reps: &[u32],
+    source: impl Fn(usize) -> u32,
+) -> StepReport {
+    let mut merged = StepReport::default();
+    let mut next_rep = reps.iter().peekable();
+    for v in 0..map.len() {
+        if next_rep.peek().is_some_and(|&&r| r as usize == v) {
+            next_rep.next();
+        } else {
+            merged.push(source(v));
+        }
+    }
+    merged
+}
+
+/// Welds `positions` with an absolute `tolerance` (0: exact): `map[v]` is
+/// the new index of vertex `v`, and `reps[i]` the vertex kept as new vertex
+/// `i` (ascending: the first occurrence of each welded group).
+///
+/// Tolerance welding first welds exact duplicates (fast, and most of a
+/// soup), then runs the cell search on the distinct positions only. That
+/// gives the same result as searching all vertices: an exact duplicate
+/// always finds what its first occurrence found, or that occurrence itself.
+pub(crate) fn weld_map(positions: &[[f64; 3]], tolerance: f64) -> (Vec<u32>, Vec<u32>) {
+    let mut map = exact_map(positions);
+    let mut reps = representatives(&map);
+    if tolerance > 0.0 {
+        let distinct: Vec<[f64; 3]> = reps.iter().map(|&r| positions[r as usize]).collect();
+        let m2 = tolerance_map(&distinct, tolerance);
+        for m in &mut map {
+            *m = m2[*m as usize];
+        }
+        let keep = representatives(&m2);
+        reps = keep.iter().map(|&i| reps[i as usize]).collect();
+    }
+    (map, reps)
+}
+
+/// The vertices that start a new group of a first-occurrence map.
+fn representatives(map: &[u32]) -> Vec<u32> {
+    let mut reps = Vec::new();
+    for (v, &m) in map.iter().enumerate() {
+        if m as usize == reps.len() {
+            reps.push(v as u32);
+        }
+    }
+    reps
+}
+
+/// The bit pattern welded on; adding 0.0 turns -0.0 into 0.0, so the two
+/// zeros weld.
+#[inline]
+fn key_of(p: &[f64; 3]) -> [u64; 3] {
+    [
+        (p[0] + 0.0).to_bits(),
+        (p[1] + 0.0).to_bits(),
+        (p[2] + 0.0).to_bits(),
+    ]
+}
+
+#[inline]
+fn hash_of(k: &[u64; 3]) -> u64 {
+    let mut h = FoldHasher::default();
+    h.write_u64(k[0]);
+    h.write_u64(k[1]);
+    h.write_u64(k[2]);
+    h.finish()
+}
+
+/// A vertex key with its index and hash, for the partitioned weld.
+#[derive(Clone, Copy, Default)]
+struct Item {
+    key: [u64; 3],
+    idx: u32,
+    hash: u32,
+}
+
+/// `map[v]` = new index of `v`'s representative (its first occurrence);
+/// representatives are numbered in order of first appearance.
+///
+/// A soup visits its vertices in random order, so one big hash table would
+/// miss the cache on nearly every lookup. Instead the keys are first
+/// scattered by the top bits of their hash into buckets of a few thousand
+/// (two streaming passes), and each bucket is then welded with a small table
+/// that stays in cache. The scatter keeps index order within a bucket, so
+/// the first key seen in a bucket is the first occurrence.
+#[inline(never)]
 fn exact_map(positions: &[[f64; 3]]) -> Vec<u32> {
-    let mut seen: FastMap<Key3, u32> = FastMap::default();
-    seen.reserve(positions.len() / 4);
+    let n = positions.len();
+    let bits = (n / 2048).max(1).ilog2().min(16);
+    let bucket = |h: u64| {
+        if bits == 0 {
+            0
+        } else {
+            (h >> (64 - bits)) as usize
+        }
+    };
+    let mut start = vec![0usize; (1 << bits) + 1];
+    for p in positions {
+        start[bucket(hash_of(&key_of(p))) + 1] += 1;
+    }
+    for b in 0..1 << bits {
+        start[b + 1] += start[b];
+    }
+    let mut fill = start.clone();
+    let mut items = vec![Item::default(); n];
+    for (i, p) in positions.iter().enumerate() {
+        let key = key_of(p);
+        let h = hash_of(&key);
+        let slot = &mut fill[bucket(h)];
+        items[*slot] = Item {
+            key,
+            idx: i as u32,
+            hash: h as u32,
+        };
+        *slot += 1;
+    }
+    drop(fill);
+    // first[v]: the first vertex with v's key.
+    let mut first = vec![0u32; n];
+    let mut table: Vec<u32> = Vec::new();
+    for b in 0..1 << bits {
+        let group = &items[start[b]..start[b + 1]];
+        let size = (2 * group.len()).next_power_of_two().max(4);
+        let mask = size - 1;
+        table.clear();
+        table.resize(size, u32::MAX);
+        for (j, it) in group.iter().enumerate() {
+            let mut s = it.hash as usize & mask;
+            loop {
+                let e = table[s];
+                if e == u32::MAX {
+                    table[s] = j as u32;
+                    first[it.idx as usize] = it.idx;
+                    break;
+                }
+                let o = &group[e as usize];
+                if o.hash == it.hash && o.key == it.key {
+                    first[it.idx as usize] = o.idx;
+                    break;
+                }
+                s = (s + 1) & mask;
+            }
+        }
+    }
+    drop(items);
+    // Number the representatives in index order; first[v] <= v, so the
+    // representative is numbered before the vertices that join it.
     let mut next = 0u32;
-    positions
-        .iter()
-        .map(|p| {
-            // Adding 0.0 turns -0.0 into 0.0, so the two zeros weld.
-            let key = Key3([
-                (p[0] + 0.0).to_bits(),
-                (p[1] + 0.0).to_bits(),
-                (p[2] + 0.0).to_bits(),
-            ]);
-            *seen.entry(key).or_insert_with(|| {
-                next += 1;
-                next - 1
-            })
-        })
-        .collect()
+    for v in 0..n {
+        let f = first[v] as usize;
+        first[v] = if f == v {
+            next += 1;
+            next - 1
+        } else {
+            first[f]
+        };
+    }
+    first
 }
 
 /// Tolerance welding on a grid of cells of twice the tolerance: a ball of
 /// radius `tol` around a point then meets at most 2 cells per axis (the
 /// point's own and the nearer neighbour), so 8 cells are searched instead of
 /// 27 with tolerance-sized cells. Representatives in a cell form a chain.
+#[inline(never)]
 fn tolerance_map(positions: &[[f64; 3]], tol: f64) -> Vec<u32> {
     let (lo, _) = bbox(positions);
     let size = 2.0 * tol;
