@@ -762,3 +762,95 @@ fn planar_sliver_collapse_keeps_every_triangle_counter_clockwise() {
         assert!(orient2d(xy(a), xy(b), xy(c)) > 0.0);
     }
 }
+
+fn damaged(seed: u64, nv: u8, nf: u8) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let nv = usize::from(nv % 12) + 3;
+    let nf = usize::from(nf % 40) + 1;
+    let mut rng = Rng(seed);
+    let p: Vec<[f64; 3]> = (0..nv)
+        .map(|_| {
+            [
+                rng.below(3) as f64,
+                rng.below(3) as f64,
+                rng.below(2) as f64,
+            ]
+        })
+        .collect();
+    let t: Vec<[u32; 3]> = (0..nf)
+        .map(|_| [0, 0, 0].map(|_: u32| rng.below(nv) as u32))
+        .collect();
+    (p, t)
+}
+
+/// The random damage of the next test really contains every kind of defect.
+#[test]
+fn random_damage_covers_every_repair_step() {
+    let mut seen = [0usize; 8];
+    for seed in 0..300u64 {
+        let (p, t) = damaged(seed, (seed % 13) as u8, (seed * 7 % 41) as u8);
+        let r = repair(&p, &t, &opts()).unwrap();
+        let rep = &r.report;
+        let counts = [
+            rep.welded.count,
+            rep.repeated_vertex.count,
+            rep.zero_area.count,
+            rep.duplicate.count,
+            rep.non_manifold_faces.count,
+            rep.orientation.flipped.count,
+            rep.bowtie_vertices.count,
+            rep.unreferenced.count,
+        ];
+        for (s, c) in seen.iter_mut().zip(counts) {
+            *s += usize::from(c > 0);
+        }
+    }
+    assert!(seen.iter().all(|&s| s > 0), "{seen:?}");
+}
+
+/// Random damaged input (random triangles over a few vertices on a coarse
+/// grid, so welds, degenerate faces, duplicates, non-manifold edges, bowties
+/// and orientation conflicts all occur): repair always yields arrays the
+/// builder accepts, accounts for every face, and the builder agrees with
+/// `validate` on the raw input.
+#[test]
+fn quickcheck_random_damage_always_repairs_to_a_buildable_mesh() {
+    fn prop(seed: u64, nv: u8, nf: u8) -> TestResult {
+        let nv = usize::from(nv % 12) + 3;
+        let nf = usize::from(nf % 40) + 1;
+        let mut rng = Rng(seed);
+        let p: Vec<[f64; 3]> = (0..nv)
+            .map(|_| {
+                [
+                    rng.below(3) as f64,
+                    rng.below(3) as f64,
+                    rng.below(2) as f64,
+                ]
+            })
+            .collect();
+        let t: Vec<[u32; 3]> = (0..nf)
+            .map(|_| [0, 0, 0].map(|_: u32| rng.below(nv) as u32))
+            .collect();
+        let raw_ok = Mesh3::from_indexed(&p, &t).is_ok();
+        if raw_ok != validate(&p, &t).is_ok() {
+            return TestResult::error(format!("builder and validate disagree on {t:?}"));
+        }
+        let r = match repair(&p, &t, &RepairOptions::default()) {
+            Ok(r) => r,
+            Err(e) => return TestResult::error(e.to_string()),
+        };
+        let Ok(mesh) = Mesh3::from_indexed(&r.positions, &r.triangles) else {
+            return TestResult::error(format!("builder rejects the repair of {p:?} {t:?}"));
+        };
+        let kept: HashSet<u32> = r.face_source.iter().copied().collect();
+        let removed: HashSet<u32> = r.removed.iter().map(|f| f.face).collect();
+        TestResult::from_bool(
+            mesh.check().is_ok()
+                && kept.is_disjoint(&removed)
+                && kept.len() + removed.len() == t.len()
+                && removed.len() == r.report.faces_removed(),
+        )
+    }
+    QuickCheck::new()
+        .tests(400)
+        .quickcheck(prop as fn(u64, u8, u8) -> TestResult);
+}
