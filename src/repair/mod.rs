@@ -1,5 +1,5 @@
 //! Repair: from a triangle soup (or any indexed triangle list) to arrays that
-//! `Mesh::from_indexed` accepts.
+//! [`Mesh::from_indexed`](crate::Mesh::from_indexed) accepts.
 //!
 //! Everything here works on flat indexed arrays (`&[[f64; 3]]` positions,
 //! `&[[u32; 3]]` triangles) and never on the half-edge structure, so a broken
@@ -26,6 +26,25 @@
 //! Nothing is dropped silently: every removed face is listed in
 //! [`Repaired::removed`] with the reason, and every step's changes are counted
 //! in the [`RepairReport`].
+//!
+//! ```
+//! use halfmesh::repair::{repair, RepairOptions};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! // A unit square as a soup of two triangles, the second one clockwise.
+//! let p = [
+//!     [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0],
+//!     [0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0],
+//! ];
+//! let t = [[0, 1, 2], [3, 4, 5]];
+//! let r = repair(&p, &t, &RepairOptions::default())?;
+//! assert_eq!((r.positions.len(), r.triangles.len()), (4, 2));
+//! assert_eq!(r.report.orientation.flipped.count, 1); // planar: made counter-clockwise
+//! let mesh = halfmesh::Mesh3::from_indexed(&r.positions, &r.triangles)?;
+//! assert_eq!(mesh.n_faces(), 2);
+//! println!("{}", r.report); // or r.report.to_json()
+//! # Ok(())
+//! # }
+//! ```
 
 use serde::Serialize;
 use std::fmt;
@@ -362,21 +381,23 @@ impl Default for RepairOptions {
 /// Working state of a repair: current arrays plus where each element came from.
 ///
 /// The steps mutate it in place; [`repair`] chains them, and each step can
-/// also be run alone (as the benchmark does).
+/// also be run alone (as the benchmark does). The fields are private so that
+/// the arrays stay consistent (every index in range) between steps; read
+/// them through the accessors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Work {
     /// Current vertex positions.
-    pub positions: Vec<[f64; 3]>,
+    positions: Vec<[f64; 3]>,
     /// For each current vertex, the input vertex it stands for.
-    pub vertex_source: Vec<u32>,
+    vertex_source: Vec<u32>,
     /// For each input vertex, the current vertex it became (`u32::MAX`: removed).
-    pub vertex_map: Vec<u32>,
+    vertex_map: Vec<u32>,
     /// Current triangles (indices into `positions`).
-    pub triangles: Vec<[u32; 3]>,
+    triangles: Vec<[u32; 3]>,
     /// For each current triangle, the input face it came from.
-    pub face_source: Vec<u32>,
+    face_source: Vec<u32>,
     /// Faces removed so far.
-    pub removed: Vec<RemovedFace>,
+    removed: Vec<RemovedFace>,
 }
 
 /// Finite coordinates, indices in range, counts within 32 bits.
@@ -465,6 +486,36 @@ impl Work {
         Ok((work, weld::WeldOutcome { tolerance, merged }))
     }
 
+    /// Current vertex positions.
+    pub fn positions(&self) -> &[[f64; 3]] {
+        &self.positions
+    }
+
+    /// Current triangles.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
+    /// For each current vertex, the input vertex it stands for.
+    pub fn vertex_source(&self) -> &[u32] {
+        &self.vertex_source
+    }
+
+    /// For each input vertex, the current vertex it became ([`REMOVED`]: removed).
+    pub fn vertex_map(&self) -> &[u32] {
+        &self.vertex_map
+    }
+
+    /// For each current triangle, the input face it came from.
+    pub fn face_source(&self) -> &[u32] {
+        &self.face_source
+    }
+
+    /// Faces removed so far, with the reasons.
+    pub fn removed(&self) -> &[RemovedFace] {
+        &self.removed
+    }
+
     /// Removes the faces whose `dead` flag is set, recording each with its
     /// reason in [`Work::removed`] and its input id in `report`.
     pub(crate) fn remove_faces(
@@ -494,7 +545,7 @@ impl Work {
 pub struct Repaired {
     /// Output vertex positions.
     pub positions: Vec<[f64; 3]>,
-    /// Output triangles; `Mesh::from_indexed` accepts them with `positions`.
+    /// Output triangles; [`Mesh::from_indexed`](crate::Mesh::from_indexed) accepts them with `positions`.
     pub triangles: Vec<[u32; 3]>,
     /// For each input vertex, the output vertex it became, or `None` if it was
     /// dropped (unreferenced). A split bowtie vertex maps to the copy kept by
@@ -557,7 +608,7 @@ impl Repaired {
 }
 
 /// Repairs an indexed triangle list (a soup or a damaged mesh) into arrays
-/// that `Mesh::from_indexed` accepts.
+/// that [`Mesh::from_indexed`](crate::Mesh::from_indexed) accepts.
 ///
 /// Errors only on input no repair can fix: non-finite coordinates, indices
 /// out of range, more elements than 32-bit indices address (2³²−1 vertices,
