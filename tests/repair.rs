@@ -785,7 +785,7 @@ fn damaged(seed: u64, nv: u8, nf: u8) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
 /// The random damage of the next test really contains every kind of defect.
 #[test]
 fn random_damage_covers_every_repair_step() {
-    let mut seen = [0usize; 8];
+    let mut seen = [0usize; 9];
     for seed in 0..300u64 {
         let (p, t) = damaged(seed, (seed % 13) as u8, (seed * 7 % 41) as u8);
         let r = repair(&p, &t, &opts()).unwrap();
@@ -803,6 +803,9 @@ fn random_damage_covers_every_repair_step() {
         for (s, c) in seen.iter_mut().zip(counts) {
             *s += usize::from(c > 0);
         }
+        let o = RepairOptions { collapse_slivers: true, ..opts() };
+        let r = repair(&p, &t, &o).unwrap();
+        seen[8] += r.report.slivers.map_or(0, |s| usize::from(s.collapsed.count > 0));
     }
     assert!(seen.iter().all(|&s| s > 0), "{seen:?}");
 }
@@ -815,40 +818,41 @@ fn random_damage_covers_every_repair_step() {
 #[test]
 fn quickcheck_random_damage_always_repairs_to_a_buildable_mesh() {
     fn prop(seed: u64, nv: u8, nf: u8) -> TestResult {
-        let nv = usize::from(nv % 12) + 3;
-        let nf = usize::from(nf % 40) + 1;
-        let mut rng = Rng(seed);
-        let p: Vec<[f64; 3]> = (0..nv)
-            .map(|_| {
-                [
-                    rng.below(3) as f64,
-                    rng.below(3) as f64,
-                    rng.below(2) as f64,
-                ]
-            })
-            .collect();
-        let t: Vec<[u32; 3]> = (0..nf)
-            .map(|_| [0, 0, 0].map(|_: u32| rng.below(nv) as u32))
-            .collect();
+        let (p, t) = damaged(seed, nv, nf);
         let raw_ok = Mesh3::from_indexed(&p, &t).is_ok();
         if raw_ok != validate(&p, &t).is_ok() {
             return TestResult::error(format!("builder and validate disagree on {t:?}"));
         }
-        let r = match repair(&p, &t, &RepairOptions::default()) {
-            Ok(r) => r,
-            Err(e) => return TestResult::error(e.to_string()),
-        };
-        let Ok(mesh) = Mesh3::from_indexed(&r.positions, &r.triangles) else {
-            return TestResult::error(format!("builder rejects the repair of {p:?} {t:?}"));
-        };
-        let kept: HashSet<u32> = r.face_source.iter().copied().collect();
-        let removed: HashSet<u32> = r.removed.iter().map(|f| f.face).collect();
-        TestResult::from_bool(
-            mesh.check().is_ok()
+        for collapse_slivers in [false, true] {
+            let o = RepairOptions {
+                collapse_slivers,
+                ..RepairOptions::default()
+            };
+            let r = match repair(&p, &t, &o) {
+                Ok(r) => r,
+                Err(e) => return TestResult::error(e.to_string()),
+            };
+            let Ok(mesh) = Mesh3::from_indexed(&r.positions, &r.triangles) else {
+                return TestResult::error(format!("builder rejects the repair of {p:?} {t:?}"));
+            };
+            let kept: HashSet<u32> = r.face_source.iter().copied().collect();
+            let removed: HashSet<u32> = r.removed.iter().map(|f| f.face).collect();
+            let sources_ok = r.vertex_source.iter().enumerate().all(|(v, &s)| {
+                p[s as usize] == r.positions[v] && r.vertex_map[s as usize].is_some()
+            });
+            if !(mesh.check().is_ok()
+                && sources_ok
+                && kept.len() == r.face_source.len()
                 && kept.is_disjoint(&removed)
                 && kept.len() + removed.len() == t.len()
-                && removed.len() == r.report.faces_removed(),
-        )
+                && removed.len() == r.report.faces_removed())
+            {
+                return TestResult::error(format!(
+                    "collapse_slivers {collapse_slivers}: {p:?} {t:?}"
+                ));
+            }
+        }
+        TestResult::passed()
     }
     QuickCheck::new()
         .tests(400)

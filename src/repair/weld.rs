@@ -60,7 +60,15 @@ pub fn bbox_diagonal(positions: &[[f64; 3]]) -> f64 {
     if positions.is_empty() {
         return 0.0;
     }
-    ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2) + (hi[2] - lo[2]).powi(2)).sqrt()
+    // Extents of huge coordinates overflow when squared (or even as
+    // differences); scaling by the largest keeps the result finite whenever
+    // it is representable.
+    let e = [0, 1, 2].map(|k| (hi[k] / 2.0 - lo[k] / 2.0).abs());
+    let m = e[0].max(e[1]).max(e[2]);
+    if m == 0.0 {
+        return 0.0;
+    }
+    2.0 * m * ((e[0] / m).powi(2) + (e[1] / m).powi(2) + (e[2] / m).powi(2)).sqrt()
 }
 
 fn bbox(positions: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
@@ -388,6 +396,26 @@ mod tests {
             "the test must weld some, not all"
         );
         assert_eq!(w.vertex_map, expect);
+    }
+
+    #[test]
+    fn extreme_coordinates_neither_panic_nor_overflow() {
+        // Squared extents overflow, the diagonal (about 9.8e307) does not.
+        let p = [
+            [-4e307, 0.0, 0.0],
+            [4e307, 4e307, -4e307],
+            [4e307, 4e307, -4e307],
+            [0.0, 0.0, 5e-324],
+        ];
+        let d = bbox_diagonal(&p);
+        assert!((d / 96f64.sqrt() - 1e307).abs() < 1e293, "{d}");
+        let mut w = work(&p);
+        weld(&mut w, WeldTolerance::Absolute(1e-300)).unwrap();
+        assert_eq!(w.vertex_map, vec![0, 1, 1, 2]);
+        let mut w = work(&p);
+        weld(&mut w, WeldTolerance::Relative(1e-6)).unwrap();
+        assert_eq!(w.vertex_map, vec![0, 1, 1, 2]);
+        assert_eq!(bbox_diagonal(&[[3.0, 4.0, 0.0], [0.0, 0.0, 0.0]]), 5.0);
     }
 
     #[test]
