@@ -1,2 +1,5 @@
 //! Topology-adaptive planar mesh deformation on halfmesh.
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod demo;
