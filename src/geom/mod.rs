@@ -8,6 +8,4 @@ pub mod predicates;
 pub mod quality;
 
 pub use predicates::{incircle, orient2d, orient3d, Orientation};
-pub use quality::{
-    angle_at, imr, imr_signed, signed_area, QualityStats, IMR_CAP,
-};
+pub use quality::{angle_at, imr, imr_signed, signed_area, QualityStats, IMR_CAP};

@@ -1,0 +1,862 @@
+//! Gmsh MSH 4.1, ASCII and binary.
+//!
+//! ASCII files are parsed here (so errors carry line numbers and every declared count is
+//! checked against the bytes left before anything is allocated); binary files go through
+//! `mshio` after the same count checks. `$PhysicalNames` (which `mshio` skips) is always
+//! parsed here.
+//!
+//! Mapping: triangles (type 2) become [`MeshData::triangles`] tagged with the first
+//! physical tag of their surface entity; lines (type 1) become [`MeshData::lines`] tagged
+//! with the first physical tag of their curve entity; points (type 15) are ignored; any
+//! other element type is an [`IoError::UnsupportedElement`]. Nodes are numbered 0.. in
+//! the order they appear in `$Nodes` (for Gmsh's usual files node tag `t` is vertex
+//! `t - 1`). Other sections (`$Periodic`, `$NodeData`, ...) are skipped.
+
+use super::{line_of, read_bytes, Group, IoError, MeshData};
+use std::collections::{BTreeMap, HashMap};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Reads an MSH 4.1 file (ASCII or binary).
+pub fn read_msh(path: &Path) -> Result<MeshData, IoError> {
+    let bytes = read_bytes(path)?;
+    parse_msh(&bytes, path)
+}
+
+/// Parses MSH 4.1 from memory; `name` is used in error messages.
+pub fn read_msh_bytes(bytes: &[u8], name: &str) -> Result<MeshData, IoError> {
+    parse_msh(bytes, Path::new(name))
+}
+
+fn parse_msh(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(IoError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    let mut t = Tokens::new(bytes, path);
+    let (first, line) = t.word("$MeshFormat")?;
+    if first != b"$MeshFormat" {
+        return Err(t.err_at(
+            line,
+            "expected `$MeshFormat` at the start of an MSH file".into(),
+        ));
+    }
+    let (version, vline) = t.word("MSH version")?;
+    if version != b"4.1" {
+        return Err(IoError::Unsupported {
+            path: path.to_path_buf(),
+            what: format!(
+                "MSH version {} on line {vline} (only 4.1 is read; re-export with Gmsh's -format msh41)",
+                String::from_utf8_lossy(version)
+            ),
+        });
+    }
+    let file_type = t.u64("file type")?;
+    let data_size = t.u64("data size")?;
+    match file_type {
+        0 => {}
+        1 => return binary::parse(bytes, path, data_size),
+        other => {
+            return Err(t.err(format!(
+                "file type {other} (expected 0 = ASCII or 1 = binary)"
+            )))
+        }
+    }
+    t.expect(b"$EndMeshFormat")?;
+    ascii(t)
+}
+
+/// Physical tags of entities: (dim, entity tag) → first physical tag.
+type EntityTags = HashMap<(u8, i64), u32>;
+
+fn ascii(mut t: Tokens<'_>) -> Result<MeshData, IoError> {
+    let mut mesh = MeshData::default();
+    let mut entities = EntityTags::new();
+    let mut nodes: Option<HashMap<u64, u32>> = None;
+    let mut have_elements = false;
+    while let Some((word, line)) = t.next() {
+        match word {
+            b"$PhysicalNames" => mesh.groups = physical_names(&mut t)?,
+            b"$Entities" => entities = entities_section(&mut t)?,
+            b"$Nodes" => {
+                if nodes.is_some() {
+                    return Err(t.err_at(line, "a second $Nodes section".into()));
+                }
+                nodes = Some(nodes_section(&mut t, &mut mesh.positions)?);
+            }
+            b"$Elements" => {
+                let map = nodes.as_ref().ok_or_else(|| IoError::Missing {
+                    path: t.path.to_path_buf(),
+                    what: format!("$Nodes section (it must come before $Elements on line {line})"),
+                })?;
+                if have_elements {
+                    return Err(t.err_at(line, "a second $Elements section".into()));
+                }
+                elements_section(&mut t, map, &entities, &mut mesh)?;
+                have_elements = true;
+            }
+            w if w.starts_with(b"$") && !w.starts_with(b"$End") => {
+                let mut end = b"$End".to_vec();
+                end.extend_from_slice(&w[1..]);
+                t.skip_to(&end, line)?;
+            }
+            w => {
+                return Err(t.err_at(
+                    line,
+                    format!("expected a section start `$Name`, found `{}`", lossy(w)),
+                ))
+            }
+        }
+    }
+    if nodes.is_none() {
+        return Err(IoError::Missing {
+            path: t.path.to_path_buf(),
+            what: "$Nodes section".into(),
+        });
+    }
+    if !have_elements {
+        return Err(IoError::Missing {
+            path: t.path.to_path_buf(),
+            what: "$Elements section".into(),
+        });
+    }
+    Ok(mesh)
+}
+
+fn lossy(w: &[u8]) -> String {
+    String::from_utf8_lossy(w).chars().take(40).collect()
+}
+
+/// Whitespace-separated tokens with line numbers.
+struct Tokens<'a> {
+    s: &'a [u8],
+    pos: usize,
+    line: usize,
+    path: &'a Path,
+}
+
+impl<'a> Tokens<'a> {
+    fn new(s: &'a [u8], path: &'a Path) -> Self {
+        Tokens {
+            s,
+            pos: 0,
+            line: 1,
+            path,
+        }
+    }
+
+    fn skip_ws(&mut self) {
+        while let Some(&b) = self.s.get(self.pos) {
+            if !b.is_ascii_whitespace() {
+                break;
+            }
+            if b == b'\n' {
+                self.line += 1;
+            }
+            self.pos += 1;
+        }
+    }
+
+    fn next(&mut self) -> Option<(&'a [u8], usize)> {
+        self.skip_ws();
+        let start = self.pos;
+        while self
+            .s
+            .get(self.pos)
+            .is_some_and(|b| !b.is_ascii_whitespace())
+        {
+            self.pos += 1;
+        }
+        (self.pos > start).then(|| (&self.s[start..self.pos], self.line))
+    }
+
+    fn remaining(&self) -> u64 {
+        (self.s.len() - self.pos.min(self.s.len())) as u64
+    }
+
+    fn err_at(&self, line: usize, msg: String) -> IoError {
+        IoError::Parse {
+            path: self.path.to_path_buf(),
+            line,
+            msg,
+        }
+    }
+
+    fn err(&self, msg: String) -> IoError {
+        self.err_at(self.line, msg)
+    }
+
+    fn word(&mut self, what: &str) -> Result<(&'a [u8], usize), IoError> {
+        self.next().ok_or_else(|| IoError::Truncated {
+            path: self.path.to_path_buf(),
+            what: format!("{what} expected after line {}", self.line),
+        })
+    }
+
+    fn expect(&mut self, want: &[u8]) -> Result<(), IoError> {
+        let (w, line) = self.word(&lossy(want))?;
+        if w == want {
+            Ok(())
+        } else {
+            Err(self.err_at(
+                line,
+                format!("expected `{}`, found `{}`", lossy(want), lossy(w)),
+            ))
+        }
+    }
+
+    fn parse<T: std::str::FromStr>(&mut self, what: &str) -> Result<(T, usize), IoError> {
+        let (w, line) = self.word(what)?;
+        std::str::from_utf8(w)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .map(|v| (v, line))
+            .ok_or_else(|| self.err_at(line, format!("invalid {what} `{}`", lossy(w))))
+    }
+
+    fn u64(&mut self, what: &str) -> Result<u64, IoError> {
+        self.parse(what).map(|(v, _)| v)
+    }
+
+    fn i64(&mut self, what: &str) -> Result<i64, IoError> {
+        self.parse(what).map(|(v, _)| v)
+    }
+
+    fn f64(&mut self, what: &str) -> Result<(f64, usize), IoError> {
+        self.parse(what)
+    }
+
+    /// A count of items that each take at least `min_bytes` bytes: refused when the rest
+    /// of the file cannot hold them, so no allocation is ever sized by a bogus count.
+    fn count(&mut self, what: &str, min_bytes: u64) -> Result<u64, IoError> {
+        let n = self.u64(what)?;
+        let possible = self.remaining() / min_bytes;
+        if n > possible {
+            return Err(IoError::CountTooLarge {
+                path: self.path.to_path_buf(),
+                what: format!("{what} (line {})", self.line),
+                declared: n,
+                possible,
+            });
+        }
+        Ok(n)
+    }
+
+    fn skip_to(&mut self, end: &[u8], start_line: usize) -> Result<(), IoError> {
+        while let Some((w, _)) = self.next() {
+            if w == end {
+                return Ok(());
+            }
+        }
+        Err(IoError::Truncated {
+            path: self.path.to_path_buf(),
+            what: format!(
+                "`{}` for the section opened on line {start_line}",
+                lossy(end)
+            ),
+        })
+    }
+}
+
+fn physical_names(t: &mut Tokens<'_>) -> Result<Vec<Group>, IoError> {
+    let n = t.count("number of physical names", 6)?;
+    let mut groups = Vec::new();
+    for _ in 0..n {
+        let dim = t.u64("physical dimension")?;
+        let (tag, line) = t.parse::<u32>("physical tag")?;
+        if dim > 3 || tag == 0 {
+            return Err(t.err_at(
+                line,
+                format!("invalid physical group (dim {dim}, tag {tag})"),
+            ));
+        }
+        // The name is quoted and may contain spaces: read up to the closing quote.
+        t.skip_ws();
+        if t.s.get(t.pos) != Some(&b'"') {
+            return Err(t.err("expected a quoted physical name".into()));
+        }
+        let start = t.pos + 1;
+        let len = t.s[start..]
+            .iter()
+            .position(|&b| b == b'"' || b == b'\n')
+            .filter(|&k| t.s.get(start + k) == Some(&b'"'))
+            .ok_or_else(|| t.err("unterminated physical name".into()))?;
+        let name = std::str::from_utf8(&t.s[start..start + len])
+            .map_err(|_| t.err("physical name is not UTF-8".into()))?;
+        t.pos = start + len + 1;
+        groups.push(Group {
+            dim: dim as u8,
+            tag,
+            name: name.to_string(),
+        });
+    }
+    t.expect(b"$EndPhysicalNames")?;
+    Ok(groups)
+}
+
+fn first_physical(t: &mut Tokens<'_>) -> Result<u32, IoError> {
+    let n = t.count("number of physical tags", 2)?;
+    let mut first = 0;
+    for k in 0..n {
+        let (p, line) = t.parse::<i64>("physical tag")?;
+        // Gmsh may write a negative physical tag for a reversed orientation.
+        let p = u32::try_from(p.unsigned_abs())
+            .map_err(|_| t.err_at(line, format!("physical tag {p} out of range")))?;
+        if k == 0 {
+            first = p;
+        }
+    }
+    Ok(first)
+}
+
+fn entities_section(t: &mut Tokens<'_>) -> Result<EntityTags, IoError> {
+    let mut counts = [0u64; 4];
+    for (d, c) in counts.iter_mut().enumerate() {
+        *c = t.count(&format!("number of {d}D entities"), 10)?;
+    }
+    let mut map = EntityTags::new();
+    for (dim, &n) in counts.iter().enumerate() {
+        for _ in 0..n {
+            let tag = t.i64("entity tag")?;
+            let coords = if dim == 0 { 3 } else { 6 };
+            for _ in 0..coords {
+                t.f64("entity bounding box")?;
+            }
+            let phys = first_physical(t)?;
+            if dim > 0 {
+                let nb = t.count("number of bounding entities", 2)?;
+                for _ in 0..nb {
+                    t.i64("bounding entity tag")?;
+                }
+            }
+            if phys != 0 {
+                map.insert((dim as u8, tag), phys);
+            }
+        }
+    }
+    t.expect(b"$EndEntities")?;
+    Ok(map)
+}
+
+fn nodes_section(
+    t: &mut Tokens<'_>,
+    positions: &mut Vec<[f64; 3]>,
+) -> Result<HashMap<u64, u32>, IoError> {
+    let n_blocks = t.count("number of node entity blocks", 8)?;
+    // A node takes at least "t\nx y z\n": 8 bytes.
+    let n_nodes = t.count("number of nodes", 8)?;
+    let _min = t.u64("minimum node tag")?;
+    let _max = t.u64("maximum node tag")?;
+    if n_nodes > u64::from(u32::MAX) {
+        return Err(t.err(format!("{n_nodes} nodes exceed the 32-bit vertex index")));
+    }
+    positions.reserve(n_nodes as usize);
+    let mut map = HashMap::with_capacity(n_nodes as usize);
+    let mut tags = Vec::new();
+    for _ in 0..n_blocks {
+        let dim = t.u64("node block entity dimension")?;
+        let _entity = t.i64("node block entity tag")?;
+        let parametric = t.u64("node block parametric flag")?;
+        let n = t.count("number of nodes in block", 8)?;
+        let extra = match (parametric, dim) {
+            (0, _) => 0,
+            (1, d @ 1..=2) => d,
+            (1, _) => 0,
+            (p, _) => return Err(t.err(format!("invalid parametric flag {p}"))),
+        };
+        tags.clear();
+        for _ in 0..n {
+            let (tag, line) = t.parse::<u64>("node tag")?;
+            tags.push((tag, line));
+        }
+        for &(tag, tag_line) in &tags {
+            let mut p = [0.0; 3];
+            let mut line = 0;
+            for c in &mut p {
+                (*c, line) = t.f64("node coordinate")?;
+            }
+            for _ in 0..extra {
+                t.f64("parametric coordinate")?;
+            }
+            let index = positions.len();
+            if !p.iter().all(|c| c.is_finite()) {
+                return Err(IoError::NonFinite {
+                    path: t.path.to_path_buf(),
+                    vertex: index,
+                    line: Some(line),
+                });
+            }
+            if map.insert(tag, index as u32).is_some() {
+                return Err(t.err_at(tag_line, format!("node tag {tag} appears twice")));
+            }
+            positions.push(p);
+        }
+    }
+    if positions.len() as u64 != n_nodes {
+        return Err(t.err(format!(
+            "the $Nodes header declares {n_nodes} nodes but the blocks hold {}",
+            positions.len()
+        )));
+    }
+    t.expect(b"$EndNodes")?;
+    Ok(map)
+}
+
+fn elements_section(
+    t: &mut Tokens<'_>,
+    nodes: &HashMap<u64, u32>,
+    entities: &EntityTags,
+    mesh: &mut MeshData,
+) -> Result<(), IoError> {
+    let n_blocks = t.count("number of element entity blocks", 8)?;
+    // An element takes at least "t n\n": 4 bytes.
+    let n_elements = t.count("number of elements", 4)?;
+    let _min = t.u64("minimum element tag")?;
+    let _max = t.u64("maximum element tag")?;
+    let mut seen = 0u64;
+    for _ in 0..n_blocks {
+        let dim = t.u64("element block entity dimension")?;
+        let entity = t.i64("element block entity tag")?;
+        let (ty, ty_line) = t.parse::<i64>("element type")?;
+        let n = t.count("number of elements in block", 4)?;
+        let n_nodes = match ty {
+            1 => 2,
+            2 => 3,
+            15 => 1,
+            _ => {
+                let element_tag = if n > 0 { t.u64("element tag")? } else { 0 };
+                return Err(IoError::UnsupportedElement {
+                    path: t.path.to_path_buf(),
+                    element_tag,
+                    element_type: ty,
+                    line: Some(ty_line),
+                });
+            }
+        };
+        let phys = u8::try_from(dim)
+            .ok()
+            .and_then(|d| entities.get(&(d, entity)))
+            .copied()
+            .unwrap_or(0);
+        let mut v = [0u32; 3];
+        for _ in 0..n {
+            let (etag, line) = t.parse::<u64>("element tag")?;
+            for slot in v.iter_mut().take(n_nodes) {
+                let nt = t.u64("element node tag")?;
+                *slot = *nodes.get(&nt).ok_or_else(|| IoError::IndexOutOfRange {
+                    path: t.path.to_path_buf(),
+                    element: format!("element {etag} (line {line})"),
+                    index: i64::try_from(nt).unwrap_or(i64::MAX),
+                    count: nodes.len(),
+                })?;
+            }
+            match ty {
+                1 => {
+                    mesh.lines.push([v[0], v[1]]);
+                    mesh.line_tags.push(phys);
+                }
+                2 => {
+                    mesh.triangles.push(v);
+                    mesh.triangle_tags.push(phys);
+                }
+                _ => {}
+            }
+        }
+        seen += n;
+    }
+    if seen != n_elements {
+        return Err(t.err(format!(
+            "the $Elements header declares {n_elements} elements but the blocks hold {seen}"
+        )));
+    }
+    t.expect(b"$EndElements")?;
+    Ok(())
+}
+
+/// Parses `$PhysicalNames` out of a binary file (that section is always text).
+fn physical_names_anywhere(bytes: &[u8], path: &Path) -> Result<Vec<Group>, IoError> {
+    let key = b"$PhysicalNames";
+    let Some(at) = bytes.windows(key.len()).position(|w| w == key) else {
+        return Ok(Vec::new());
+    };
+    let mut t = Tokens::new(&bytes[at + key.len()..], path);
+    t.line = line_of(bytes, at);
+    physical_names(&mut t)
+}
+
+mod binary {
+    //! Binary MSH 4.1 through `mshio`, guarded: the declared node and element counts are
+    //! checked against the file size first, and a panic inside the parser is turned into
+    //! an error rather than taking the program down.
+    use super::*;
+    use mshio::mshfile::ElementType;
+
+    fn find(bytes: &[u8], key: &[u8]) -> Option<usize> {
+        bytes.windows(key.len()).position(|w| w == key)
+    }
+
+    /// Reads the `k`-th size_t of a section header that starts right after `key\n`.
+    fn header_sizes(bytes: &[u8], key: &[u8], size_t: usize) -> Option<[u64; 4]> {
+        let start = find(bytes, key)? + key.len() + 1;
+        let mut out = [0u64; 4];
+        for (k, o) in out.iter_mut().enumerate() {
+            let b = bytes.get(start + k * size_t..start + (k + 1) * size_t)?;
+            *o = b
+                .iter()
+                .rev()
+                .fold(0u64, |acc, &x| acc.wrapping_shl(8) | u64::from(x));
+        }
+        Some(out)
+    }
+
+    fn check(
+        path: &Path,
+        bytes: &[u8],
+        key: &[u8],
+        what: &str,
+        per: u64,
+        size_t: usize,
+    ) -> Result<(), IoError> {
+        let Some([_, n, _, _]) = header_sizes(bytes, key, size_t) else {
+            return Ok(());
+        };
+        let possible = bytes.len() as u64 / per;
+        if n > possible {
+            return Err(IoError::CountTooLarge {
+                path: path.to_path_buf(),
+                what: what.into(),
+                declared: n,
+                possible,
+            });
+        }
+        if n == 0 {
+            return Err(IoError::Missing {
+                path: path.to_path_buf(),
+                what: format!("{what} (the section declares none)"),
+            });
+        }
+        Ok(())
+    }
+
+    pub(super) fn parse(bytes: &[u8], path: &Path, data_size: u64) -> Result<MeshData, IoError> {
+        if data_size != 8 {
+            return Err(IoError::Unsupported {
+                path: path.to_path_buf(),
+                what: format!("binary MSH with size_t of {data_size} bytes (only 8)"),
+            });
+        }
+        let st = 8usize;
+        if find(bytes, b"$Nodes").is_none() {
+            return Err(IoError::Missing {
+                path: path.to_path_buf(),
+                what: "$Nodes section".into(),
+            });
+        }
+        if find(bytes, b"$Elements").is_none() {
+            return Err(IoError::Missing {
+                path: path.to_path_buf(),
+                what: "$Elements section".into(),
+            });
+        }
+        // A binary node is at least a tag and three doubles; an element a tag and a node.
+        check(path, bytes, b"$Nodes", "number of nodes", 8 + 24, st)?;
+        check(path, bytes, b"$Elements", "number of elements", 16, st)?;
+        let groups = physical_names_anywhere(bytes, path)?;
+        let parsed =
+            std::panic::catch_unwind(|| mshio::parse_msh_bytes(bytes).map_err(|e| e.to_string()));
+        let msh = match parsed {
+            Ok(Ok(m)) => m,
+            Ok(Err(msg)) => {
+                return Err(IoError::Format {
+                    path: path.to_path_buf(),
+                    msg: format!(
+                        "binary MSH: {}",
+                        msg.lines().next().unwrap_or("parse error")
+                    ),
+                })
+            }
+            Err(_) => {
+                return Err(IoError::Format {
+                    path: path.to_path_buf(),
+                    msg: "binary MSH: malformed file (the parser gave up)".into(),
+                })
+            }
+        };
+        convert(msh, groups, path)
+    }
+
+    fn convert(
+        msh: mshio::MshFile<u64, i32, f64>,
+        groups: Vec<Group>,
+        path: &Path,
+    ) -> Result<MeshData, IoError> {
+        let missing = |what: &str| IoError::Missing {
+            path: path.to_path_buf(),
+            what: what.into(),
+        };
+        let mut entities = EntityTags::new();
+        if let Some(e) = &msh.data.entities {
+            let first = |p: &[i32]| p.first().map(|t| t.unsigned_abs());
+            for c in &e.curves {
+                if let Some(p) = first(&c.physical_tags) {
+                    entities.insert((1, i64::from(c.tag)), p);
+                }
+            }
+            for s in &e.surfaces {
+                if let Some(p) = first(&s.physical_tags) {
+                    entities.insert((2, i64::from(s.tag)), p);
+                }
+            }
+        }
+        let nodes = msh.data.nodes.ok_or_else(|| missing("$Nodes section"))?;
+        let elements = msh
+            .data
+            .elements
+            .ok_or_else(|| missing("$Elements section"))?;
+        let mut mesh = MeshData {
+            groups,
+            ..MeshData::default()
+        };
+        let mut map: HashMap<u64, u32> = HashMap::new();
+        for block in &nodes.node_blocks {
+            // Without explicit sparse tags mshio means tags min_node_tag, min_node_tag+1, ...
+            let mut by_index: Vec<u64> = vec![0; block.nodes.len()];
+            match &block.node_tags {
+                Some(m) => {
+                    for (&tag, &i) in m {
+                        if let Some(slot) = by_index.get_mut(i) {
+                            *slot = tag;
+                        }
+                    }
+                }
+                None => {
+                    let base = nodes.min_node_tag + mesh.positions.len() as u64;
+                    for (i, slot) in by_index.iter_mut().enumerate() {
+                        *slot = base + i as u64;
+                    }
+                }
+            }
+            for (node, tag) in block.nodes.iter().zip(by_index) {
+                let p = [node.x, node.y, node.z];
+                let index = mesh.positions.len();
+                if !p.iter().all(|c| c.is_finite()) {
+                    return Err(IoError::NonFinite {
+                        path: path.to_path_buf(),
+                        vertex: index,
+                        line: None,
+                    });
+                }
+                let index = u32::try_from(index).map_err(|_| IoError::Unsupported {
+                    path: path.to_path_buf(),
+                    what: "more than 2^32 nodes".into(),
+                })?;
+                if map.insert(tag, index).is_some() {
+                    return Err(IoError::Format {
+                        path: path.to_path_buf(),
+                        msg: format!("node tag {tag} appears twice"),
+                    });
+                }
+                mesh.positions.push(p);
+            }
+        }
+        for block in &elements.element_blocks {
+            let ty = block.element_type;
+            if !matches!(ty, ElementType::Lin2 | ElementType::Tri3 | ElementType::Pnt) {
+                return Err(IoError::UnsupportedElement {
+                    path: path.to_path_buf(),
+                    element_tag: block.elements.first().map_or(0, |e| e.element_tag),
+                    element_type: ty as i64,
+                    line: None,
+                });
+            }
+            let phys = u8::try_from(block.entity_dim)
+                .ok()
+                .and_then(|d| entities.get(&(d, i64::from(block.entity_tag))))
+                .copied()
+                .unwrap_or(0);
+            for e in &block.elements {
+                let mut v = [0u32; 3];
+                for (slot, nt) in v.iter_mut().zip(&e.nodes) {
+                    *slot = *map.get(nt).ok_or_else(|| IoError::IndexOutOfRange {
+                        path: path.to_path_buf(),
+                        element: format!("element {}", e.element_tag),
+                        index: i64::try_from(*nt).unwrap_or(i64::MAX),
+                        count: map.len(),
+                    })?;
+                }
+                match ty {
+                    ElementType::Lin2 => {
+                        mesh.lines.push([v[0], v[1]]);
+                        mesh.line_tags.push(phys);
+                    }
+                    ElementType::Tri3 => {
+                        mesh.triangles.push(v);
+                        mesh.triangle_tags.push(phys);
+                    }
+                    _ => {}
+                }
+            }
+        }
+        Ok(mesh)
+    }
+}
+
+/// Formats an f64 with the shortest representation that reads back to the same value
+/// (Rust's float formatting round-trips), in exponent form for very large or small
+/// magnitudes so no number is written with hundreds of zeros.
+pub(crate) fn fmt_f64(out: &mut String, x: f64) {
+    let a = x.abs();
+    if a == 0.0 || (1e-5..1e16).contains(&a) {
+        let _ = write!(out, "{x}");
+    } else {
+        let _ = write!(out, "{x:e}");
+    }
+}
+
+/// Writes MSH 4.1 ASCII: `$PhysicalNames` for the groups, one curve entity per line tag
+/// and one surface entity per triangle tag (each carrying that physical tag), all nodes
+/// in one block (node tag = vertex index + 1), then the line and triangle elements.
+pub fn msh_to_string(mesh: &MeshData) -> String {
+    let mut s = String::with_capacity(64 + mesh.positions.len() * 48 + mesh.triangles.len() * 32);
+    s.push_str("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
+    let named: Vec<&Group> = mesh.groups.iter().filter(|g| g.tag != 0).collect();
+    if !named.is_empty() {
+        let _ = writeln!(s, "$PhysicalNames\n{}", named.len());
+        for g in named {
+            let name = g.name.replace('"', "'");
+            let _ = writeln!(s, "{} {} \"{}\"", g.dim, g.tag, name);
+        }
+        s.push_str("$EndPhysicalNames\n");
+    }
+    // Entities: tag k+1 for the k-th distinct element tag, in increasing tag order.
+    let curves = distinct(&mesh.line_tags);
+    let mut surfaces = distinct(&mesh.triangle_tags);
+    if surfaces.is_empty() {
+        // The nodes need an entity to live on.
+        surfaces.insert(0, 1);
+    }
+    let bbox = |pts: &mut dyn Iterator<Item = u32>| {
+        let mut b = [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for v in pts {
+            if let Some(p) = mesh.positions.get(v as usize) {
+                for k in 0..3 {
+                    b[k] = b[k].min(p[k]);
+                    b[k + 3] = b[k + 3].max(p[k]);
+                }
+            }
+        }
+        if b[0] > b[3] {
+            b = [0.0; 6];
+        }
+        b
+    };
+    let _ = writeln!(s, "$Entities\n0 {} {} 0", curves.len(), surfaces.len());
+    let entity = |s: &mut String, ent: u32, tag: u32, b: [f64; 6]| {
+        let _ = write!(s, "{ent}");
+        for x in b {
+            s.push(' ');
+            fmt_f64(s, x);
+        }
+        if tag == 0 {
+            s.push_str(" 0 0\n");
+        } else {
+            let _ = writeln!(s, " 1 {tag} 0");
+        }
+    };
+    for (&tag, &ent) in &curves {
+        let mut it = mesh
+            .lines
+            .iter()
+            .zip(&mesh.line_tags)
+            .filter(|(_, &t)| t == tag)
+            .flat_map(|(l, _)| l.iter().copied());
+        entity(&mut s, ent, tag, bbox(&mut it));
+    }
+    for (&tag, &ent) in &surfaces {
+        let mut it = mesh
+            .triangles
+            .iter()
+            .zip(&mesh.triangle_tags)
+            .filter(|(_, &t)| t == tag)
+            .flat_map(|(l, _)| l.iter().copied());
+        let b = if mesh.triangles.is_empty() {
+            bbox(&mut (0..mesh.positions.len() as u32))
+        } else {
+            bbox(&mut it)
+        };
+        entity(&mut s, ent, tag, b);
+    }
+    s.push_str("$EndEntities\n");
+    let n = mesh.positions.len();
+    let first_surface = surfaces.values().next().copied().unwrap_or(1);
+    let _ = writeln!(s, "$Nodes\n1 {n} {} {n}", n.min(1));
+    let _ = writeln!(s, "2 {first_surface} 0 {n}");
+    for i in 1..=n {
+        let _ = writeln!(s, "{i}");
+    }
+    for p in &mesh.positions {
+        fmt_f64(&mut s, p[0]);
+        s.push(' ');
+        fmt_f64(&mut s, p[1]);
+        s.push(' ');
+        fmt_f64(&mut s, p[2]);
+        s.push('\n');
+    }
+    s.push_str("$EndNodes\n");
+    let n_el = mesh.lines.len() + mesh.triangles.len();
+    let n_blocks = curves.len()
+        + if mesh.triangles.is_empty() {
+            0
+        } else {
+            surfaces.len()
+        };
+    let _ = writeln!(s, "$Elements\n{n_blocks} {n_el} {} {n_el}", n_el.min(1));
+    let mut etag = 1usize;
+    for (&tag, &ent) in &curves {
+        let count = mesh.line_tags.iter().filter(|&&t| t == tag).count();
+        let _ = writeln!(s, "1 {ent} 1 {count}");
+        for (l, _) in mesh
+            .lines
+            .iter()
+            .zip(&mesh.line_tags)
+            .filter(|(_, &t)| t == tag)
+        {
+            let _ = writeln!(s, "{etag} {} {}", l[0] + 1, l[1] + 1);
+            etag += 1;
+        }
+    }
+    if !mesh.triangles.is_empty() {
+        for (&tag, &ent) in &surfaces {
+            let count = mesh.triangle_tags.iter().filter(|&&t| t == tag).count();
+            let _ = writeln!(s, "2 {ent} 2 {count}");
+            for (f, _) in mesh
+                .triangles
+                .iter()
+                .zip(&mesh.triangle_tags)
+                .filter(|(_, &t)| t == tag)
+            {
+                let _ = writeln!(s, "{etag} {} {} {}", f[0] + 1, f[1] + 1, f[2] + 1);
+                etag += 1;
+            }
+        }
+    }
+    s.push_str("$EndElements\n");
+    s
+}
+
+/// Distinct tags in increasing order, each with its entity number (1, 2, ...).
+fn distinct(tags: &[u32]) -> BTreeMap<u32, u32> {
+    let mut m: BTreeMap<u32, u32> = tags.iter().map(|&t| (t, 0)).collect();
+    for (k, v) in m.values_mut().enumerate() {
+        *v = k as u32 + 1;
+    }
+    m
+}
