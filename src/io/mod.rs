@@ -15,8 +15,10 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 pub mod msh;
+pub mod vtk;
 
 mod atomic;
+mod text;
 
 pub use atomic::write_atomic;
 
@@ -380,7 +382,8 @@ pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, IoError> {
 pub fn read(path: &Path, format: Option<Format>) -> Result<MeshData, IoError> {
     match Format::resolve(path, format)? {
         Format::Msh => msh::read_msh(path),
-        f @ (Format::Obj | Format::Gltf | Format::Glb | Format::Vtk) => Err(IoError::Unsupported {
+        Format::Vtk => vtk::read_vtk(path).map(|(m, _)| m),
+        f @ (Format::Obj | Format::Gltf | Format::Glb) => Err(IoError::Unsupported {
             path: path.to_path_buf(),
             what: format!("reading {f} is not available yet"),
         }),
@@ -409,6 +412,7 @@ pub fn write_guarded(
     mesh.validate(path)?;
     let bytes = match format {
         Format::Msh => msh::msh_to_string(mesh).into_bytes(),
+        Format::Vtk => vtk::vtk_to_string(mesh, &vtk::VtkExtras::default(), true).into_bytes(),
         f => {
             return Err(IoError::Unsupported {
                 path: path.to_path_buf(),

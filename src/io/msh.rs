@@ -12,6 +12,7 @@
 //! the order they appear in `$Nodes` (for Gmsh's usual files node tag `t` is vertex
 //! `t - 1`). Other sections (`$Periodic`, `$NodeData`, ...) are skipped.
 
+use super::text::{fmt_f64, lossy, Tokens};
 use super::{line_of, read_bytes, Group, IoError, MeshData};
 use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
@@ -122,141 +123,6 @@ fn ascii(mut t: Tokens<'_>) -> Result<MeshData, IoError> {
         });
     }
     Ok(mesh)
-}
-
-fn lossy(w: &[u8]) -> String {
-    String::from_utf8_lossy(w).chars().take(40).collect()
-}
-
-/// Whitespace-separated tokens with line numbers.
-struct Tokens<'a> {
-    s: &'a [u8],
-    pos: usize,
-    line: usize,
-    path: &'a Path,
-}
-
-impl<'a> Tokens<'a> {
-    fn new(s: &'a [u8], path: &'a Path) -> Self {
-        Tokens {
-            s,
-            pos: 0,
-            line: 1,
-            path,
-        }
-    }
-
-    fn skip_ws(&mut self) {
-        while let Some(&b) = self.s.get(self.pos) {
-            if !b.is_ascii_whitespace() {
-                break;
-            }
-            if b == b'\n' {
-                self.line += 1;
-            }
-            self.pos += 1;
-        }
-    }
-
-    fn next(&mut self) -> Option<(&'a [u8], usize)> {
-        self.skip_ws();
-        let start = self.pos;
-        while self
-            .s
-            .get(self.pos)
-            .is_some_and(|b| !b.is_ascii_whitespace())
-        {
-            self.pos += 1;
-        }
-        (self.pos > start).then(|| (&self.s[start..self.pos], self.line))
-    }
-
-    fn remaining(&self) -> u64 {
-        (self.s.len() - self.pos.min(self.s.len())) as u64
-    }
-
-    fn err_at(&self, line: usize, msg: String) -> IoError {
-        IoError::Parse {
-            path: self.path.to_path_buf(),
-            line,
-            msg,
-        }
-    }
-
-    fn err(&self, msg: String) -> IoError {
-        self.err_at(self.line, msg)
-    }
-
-    fn word(&mut self, what: &str) -> Result<(&'a [u8], usize), IoError> {
-        self.next().ok_or_else(|| IoError::Truncated {
-            path: self.path.to_path_buf(),
-            what: format!("{what} expected after line {}", self.line),
-        })
-    }
-
-    fn expect(&mut self, want: &[u8]) -> Result<(), IoError> {
-        let (w, line) = self.word(&lossy(want))?;
-        if w == want {
-            Ok(())
-        } else {
-            Err(self.err_at(
-                line,
-                format!("expected `{}`, found `{}`", lossy(want), lossy(w)),
-            ))
-        }
-    }
-
-    fn parse<T: std::str::FromStr>(&mut self, what: &str) -> Result<(T, usize), IoError> {
-        let (w, line) = self.word(what)?;
-        std::str::from_utf8(w)
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .map(|v| (v, line))
-            .ok_or_else(|| self.err_at(line, format!("invalid {what} `{}`", lossy(w))))
-    }
-
-    fn u64(&mut self, what: &str) -> Result<u64, IoError> {
-        self.parse(what).map(|(v, _)| v)
-    }
-
-    fn i64(&mut self, what: &str) -> Result<i64, IoError> {
-        self.parse(what).map(|(v, _)| v)
-    }
-
-    fn f64(&mut self, what: &str) -> Result<(f64, usize), IoError> {
-        self.parse(what)
-    }
-
-    /// A count of items that each take at least `min_bytes` bytes: refused when the rest
-    /// of the file cannot hold them, so no allocation is ever sized by a bogus count.
-    fn count(&mut self, what: &str, min_bytes: u64) -> Result<u64, IoError> {
-        let n = self.u64(what)?;
-        let possible = self.remaining() / min_bytes;
-        if n > possible {
-            return Err(IoError::CountTooLarge {
-                path: self.path.to_path_buf(),
-                what: format!("{what} (line {})", self.line),
-                declared: n,
-                possible,
-            });
-        }
-        Ok(n)
-    }
-
-    fn skip_to(&mut self, end: &[u8], start_line: usize) -> Result<(), IoError> {
-        while let Some((w, _)) = self.next() {
-            if w == end {
-                return Ok(());
-            }
-        }
-        Err(IoError::Truncated {
-            path: self.path.to_path_buf(),
-            what: format!(
-                "`{}` for the section opened on line {start_line}",
-                lossy(end)
-            ),
-        })
-    }
 }
 
 fn physical_names(t: &mut Tokens<'_>) -> Result<Vec<Group>, IoError> {
@@ -699,18 +565,6 @@ mod binary {
             }
         }
         Ok(mesh)
-    }
-}
-
-/// Formats an f64 with the shortest representation that reads back to the same value
-/// (Rust's float formatting round-trips), in exponent form for very large or small
-/// magnitudes so no number is written with hundreds of zeros.
-pub(crate) fn fmt_f64(out: &mut String, x: f64) {
-    let a = x.abs();
-    if a == 0.0 || (1e-5..1e16).contains(&a) {
-        let _ = write!(out, "{x}");
-    } else {
-        let _ = write!(out, "{x:e}");
     }
 }
 

@@ -1,0 +1,611 @@
+//! Legacy VTK (ASCII) unstructured grids of triangles, for ParaView.
+//!
+//! The writer emits `DATASET UNSTRUCTURED_GRID` with the triangles as cells (type 5),
+//! coordinates in shortest round-trip form (at most 17 significant digits), and
+//! `CELL_DATA`: the triangle `tag`, and for planar meshes the `imr` quality (capped at
+//! [`IMR_CAP`](crate::geom::IMR_CAP)) and `inverted` (1 when the exact orientation is
+//! ≤ 0); plus any extra arrays of a [`VtkExtras`]. The reader accepts legacy ASCII
+//! unstructured grids (classic `CELLS` or the 5.1 `OFFSETS`/`CONNECTIVITY` layout) made of
+//! triangles, lines (kept as [`MeshData::lines`]) and vertices (ignored), and returns the
+//! `SCALARS`/`VECTORS`/`NORMALS`/`FIELD` arrays it finds; a cell array named `tag` becomes
+//! the triangle tags.
+
+use super::text::{fmt_f64, lossy, Tokens};
+use super::{read_bytes, write_atomic, IoError, MeshData};
+use crate::geom::{imr, orient2d, IMR_CAP};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Extra per-cell and per-point arrays written with (or read from) a VTK file.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct VtkExtras {
+    /// Per-triangle scalars (one value per triangle).
+    pub cell_scalars: Vec<(String, Vec<f64>)>,
+    /// Per-vertex scalars (for example vertex tags).
+    pub point_scalars: Vec<(String, Vec<f64>)>,
+    /// Per-vertex vectors (for example displacements).
+    pub point_vectors: Vec<(String, Vec<[f64; 3]>)>,
+}
+
+impl VtkExtras {
+    /// The per-vertex vector array called `name`.
+    pub fn point_vector(&self, name: &str) -> Option<&[[f64; 3]]> {
+        self.point_vectors
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+
+    /// The per-cell scalar array called `name`.
+    pub fn cell_scalar(&self, name: &str) -> Option<&[f64]> {
+        self.cell_scalars
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+}
+
+/// Reads a legacy ASCII VTK unstructured grid.
+pub fn read_vtk(path: &Path) -> Result<(MeshData, VtkExtras), IoError> {
+    let bytes = read_bytes(path)?;
+    parse(&bytes, path)
+}
+
+/// Parses a legacy ASCII VTK unstructured grid from memory; `name` is used in errors.
+pub fn read_vtk_bytes(bytes: &[u8], name: &str) -> Result<(MeshData, VtkExtras), IoError> {
+    parse(bytes, Path::new(name))
+}
+
+/// Writes `mesh` (with `extras`) as a legacy VTK file, atomically, refusing to overwrite
+/// any of `inputs`.
+pub fn write_vtk(
+    path: &Path,
+    mesh: &MeshData,
+    extras: &VtkExtras,
+    inputs: &[&Path],
+) -> Result<(), IoError> {
+    mesh.validate(path)?;
+    check_extras(mesh, extras).map_err(|msg| IoError::Invalid {
+        path: path.to_path_buf(),
+        msg,
+    })?;
+    let text = vtk_to_string(mesh, extras, true);
+    write_atomic(path, inputs, |w| w.write_all(text.as_bytes()))
+}
+
+fn check_extras(mesh: &MeshData, x: &VtkExtras) -> Result<(), String> {
+    let (nc, np) = (mesh.triangles.len(), mesh.positions.len());
+    for (name, v) in &x.cell_scalars {
+        if v.len() != nc {
+            return Err(format!(
+                "cell array {name} has {} values for {nc} triangles",
+                v.len()
+            ));
+        }
+    }
+    for (name, v) in &x.point_scalars {
+        if v.len() != np {
+            return Err(format!(
+                "point array {name} has {} values for {np} vertices",
+                v.len()
+            ));
+        }
+    }
+    for (name, v) in &x.point_vectors {
+        if v.len() != np {
+            return Err(format!(
+                "point array {name} has {} vectors for {np} vertices",
+                v.len()
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// VTK array names cannot contain spaces.
+fn array_name(n: &str) -> String {
+    let s: String = n
+        .chars()
+        .map(|c| if c.is_whitespace() { '_' } else { c })
+        .collect();
+    if s.is_empty() {
+        "unnamed".into()
+    } else {
+        s
+    }
+}
+
+/// The VTK text of `mesh`; `quality` adds the `imr` and `inverted` cell arrays when the
+/// mesh is planar. Extras whose length does not match are skipped (use [`write_vtk`] to
+/// have them checked).
+pub fn vtk_to_string(mesh: &MeshData, extras: &VtkExtras, quality: bool) -> String {
+    let (nc, np) = (mesh.triangles.len(), mesh.positions.len());
+    let mut s = String::with_capacity(128 + np * 48 + nc * 40);
+    s.push_str("# vtk DataFile Version 3.0\nhalfmesh\nASCII\nDATASET UNSTRUCTURED_GRID\n");
+    let _ = writeln!(s, "POINTS {np} double");
+    for p in &mesh.positions {
+        fmt_f64(&mut s, p[0]);
+        s.push(' ');
+        fmt_f64(&mut s, p[1]);
+        s.push(' ');
+        fmt_f64(&mut s, p[2]);
+        s.push('\n');
+    }
+    let _ = writeln!(s, "CELLS {nc} {}", 4 * nc);
+    for t in &mesh.triangles {
+        let _ = writeln!(s, "3 {} {} {}", t[0], t[1], t[2]);
+    }
+    let _ = writeln!(s, "CELL_TYPES {nc}");
+    for _ in 0..nc {
+        s.push_str("5\n");
+    }
+    let _ = writeln!(s, "CELL_DATA {nc}");
+    let int_array = |s: &mut String, name: &str, vals: &mut dyn Iterator<Item = u32>| {
+        let _ = writeln!(s, "SCALARS {name} int 1\nLOOKUP_TABLE default");
+        for v in vals {
+            let _ = writeln!(s, "{v}");
+        }
+    };
+    let float_array = |s: &mut String, name: &str, vals: &mut dyn Iterator<Item = f64>| {
+        let _ = writeln!(
+            s,
+            "SCALARS {} double 1\nLOOKUP_TABLE default",
+            array_name(name)
+        );
+        for v in vals {
+            fmt_f64(s, v);
+            s.push('\n');
+        }
+    };
+    int_array(&mut s, "tag", &mut mesh.triangle_tags.iter().copied());
+    if quality && mesh.is_planar() {
+        let p2 = mesh.positions_2d();
+        let corners = |t: &[u32; 3]| t.map(|k| p2.get(k as usize).copied().unwrap_or([0.0; 2]));
+        float_array(
+            &mut s,
+            "imr",
+            &mut mesh.triangles.iter().map(|t| {
+                let [a, b, c] = corners(t);
+                imr(a, b, c).min(IMR_CAP)
+            }),
+        );
+        int_array(
+            &mut s,
+            "inverted",
+            &mut mesh.triangles.iter().map(|t| {
+                let [a, b, c] = corners(t);
+                u32::from(orient2d(a, b, c) <= 0.0)
+            }),
+        );
+    }
+    for (name, v) in extras.cell_scalars.iter().filter(|(_, v)| v.len() == nc) {
+        float_array(&mut s, name, &mut v.iter().copied());
+    }
+    let ps: Vec<_> = extras
+        .point_scalars
+        .iter()
+        .filter(|(_, v)| v.len() == np)
+        .collect();
+    let pv: Vec<_> = extras
+        .point_vectors
+        .iter()
+        .filter(|(_, v)| v.len() == np)
+        .collect();
+    if !ps.is_empty() || !pv.is_empty() {
+        let _ = writeln!(s, "POINT_DATA {np}");
+        for (name, v) in ps {
+            float_array(&mut s, name, &mut v.iter().copied());
+        }
+        for (name, v) in pv {
+            let _ = writeln!(s, "VECTORS {} double", array_name(name));
+            for d in v {
+                fmt_f64(&mut s, d[0]);
+                s.push(' ');
+                fmt_f64(&mut s, d[1]);
+                s.push(' ');
+                fmt_f64(&mut s, d[2]);
+                s.push('\n');
+            }
+        }
+    }
+    s
+}
+
+fn parse(bytes: &[u8], path: &Path) -> Result<(MeshData, VtkExtras), IoError> {
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(IoError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    let mut t = Tokens::new(bytes, path);
+    let head = t.rest_of_line();
+    if !head.starts_with(b"# vtk DataFile") {
+        return Err(t.err_at(
+            1,
+            "expected `# vtk DataFile Version ...` on the first line".into(),
+        ));
+    }
+    let _title = t.rest_of_line();
+    let (kind, line) = t.word("ASCII or BINARY")?;
+    if kind.eq_ignore_ascii_case(b"BINARY") {
+        return Err(IoError::Unsupported {
+            path: path.to_path_buf(),
+            what: "binary legacy VTK (only ASCII is read)".into(),
+        });
+    }
+    if !kind.eq_ignore_ascii_case(b"ASCII") {
+        return Err(t.err_at(line, format!("expected ASCII, found `{}`", lossy(kind))));
+    }
+    t.expect(b"DATASET")?;
+    let (ds, line) = t.word("dataset type")?;
+    if ds != b"UNSTRUCTURED_GRID" {
+        return Err(IoError::Unsupported {
+            path: path.to_path_buf(),
+            what: format!(
+                "dataset {} on line {line} (only UNSTRUCTURED_GRID)",
+                lossy(ds)
+            ),
+        });
+    }
+    let mut mesh = MeshData::default();
+    let mut extras = VtkExtras::default();
+    let mut cells: Vec<Vec<u32>> = Vec::new();
+    let mut cell_lines: Vec<usize> = Vec::new();
+    let mut types: Option<Vec<(u64, usize)>> = None;
+    let mut have_points = false;
+    // Which attribute section we are in: (is_point_data, count).
+    let mut section: Option<(bool, u64)> = None;
+    while let Some((kw, line)) = t.next() {
+        match kw {
+            b"POINTS" => {
+                let n = t.count("number of points", 6)?;
+                t.word("point data type")?;
+                mesh.positions.reserve(n as usize);
+                for i in 0..n as usize {
+                    let mut p = [0.0; 3];
+                    let mut l = line;
+                    for c in &mut p {
+                        (*c, l) = t.f64("point coordinate")?;
+                    }
+                    if !p.iter().all(|c| c.is_finite()) {
+                        return Err(IoError::NonFinite {
+                            path: path.to_path_buf(),
+                            vertex: i,
+                            line: Some(l),
+                        });
+                    }
+                    mesh.positions.push(p);
+                }
+                have_points = true;
+            }
+            b"CELLS" => {
+                let n = t.count("number of cells", 2)?;
+                let _size = t.u64("cell list size")?;
+                let save = (t.pos, t.line);
+                if t.next().map(|(w, _)| w) == Some(b"OFFSETS") {
+                    read_cells_51(&mut t, n, mesh.positions.len(), &mut cells, &mut cell_lines)?;
+                } else {
+                    (t.pos, t.line) = save;
+                    for _ in 0..n {
+                        let (k, l) = t.parse::<u64>("cell size")?;
+                        if k > 64 {
+                            return Err(t.err_at(l, format!("cell of {k} points")));
+                        }
+                        let mut c = Vec::with_capacity(k as usize);
+                        for _ in 0..k {
+                            c.push(point_index(&mut t, mesh.positions.len())?);
+                        }
+                        cells.push(c);
+                        cell_lines.push(l);
+                    }
+                }
+            }
+            b"CELL_TYPES" => {
+                let n = t.count("number of cell types", 2)?;
+                let mut v = Vec::with_capacity(n as usize);
+                for _ in 0..n {
+                    v.push(t.parse::<u64>("cell type")?);
+                }
+                types = Some(v);
+            }
+            b"CELL_DATA" => section = Some((false, t.count("number of cell values", 2)?)),
+            b"POINT_DATA" => section = Some((true, t.count("number of point values", 2)?)),
+            b"SCALARS" | b"VECTORS" | b"NORMALS" | b"FIELD" => {
+                let Some((points, n)) = section else {
+                    return Err(
+                        t.err_at(line, format!("{} outside CELL_DATA/POINT_DATA", lossy(kw)))
+                    );
+                };
+                read_attribute(&mut t, kw, points, n, &mut extras)?;
+            }
+            b"METADATA" => {
+                return Err(IoError::Unsupported {
+                    path: path.to_path_buf(),
+                    what: format!("METADATA block on line {line}"),
+                })
+            }
+            w => return Err(t.err_at(line, format!("unexpected keyword `{}`", lossy(w)))),
+        }
+    }
+    if !have_points {
+        return Err(IoError::Missing {
+            path: path.to_path_buf(),
+            what: "POINTS".into(),
+        });
+    }
+    let types = types.ok_or_else(|| IoError::Missing {
+        path: path.to_path_buf(),
+        what: "CELL_TYPES".into(),
+    })?;
+    if types.len() != cells.len() {
+        return Err(IoError::Format {
+            path: path.to_path_buf(),
+            msg: format!("{} cells but {} cell types", cells.len(), types.len()),
+        });
+    }
+    // Cell arrays are per cell; keep the values of the triangles only.
+    let mut keep = Vec::with_capacity(cells.len());
+    for (i, (c, &(ty, tl))) in cells.iter().zip(&types).enumerate() {
+        let bad = |what: &str| IoError::Parse {
+            path: path.to_path_buf(),
+            line: tl,
+            msg: format!(
+                "cell {i} (defined on line {}): {what}",
+                cell_lines.get(i).copied().unwrap_or(0)
+            ),
+        };
+        match (ty, c.as_slice()) {
+            (5, &[a, b, d]) => {
+                mesh.triangles.push([a, b, d]);
+                keep.push(true);
+            }
+            (3, &[a, b]) => {
+                mesh.lines.push([a, b]);
+                mesh.line_tags.push(0);
+                keep.push(false);
+            }
+            (1, _) => keep.push(false),
+            (5, _) | (3, _) => return Err(bad(&format!("type {ty} with {} points", c.len()))),
+            (ty, _) => {
+                return Err(IoError::Unsupported {
+                    path: path.to_path_buf(),
+                    what: format!(
+                        "cell {i} has VTK type {ty} (only triangles 5, lines 3, vertices 1)"
+                    ),
+                })
+            }
+        }
+    }
+    let ncells = cells.len();
+    for (_, v) in &mut extras.cell_scalars {
+        if v.len() == ncells {
+            let mut k = keep.iter();
+            v.retain(|_| k.next().copied().unwrap_or(false));
+        }
+    }
+    mesh.triangle_tags = match extras.cell_scalar("tag") {
+        Some(v) if v.len() == mesh.triangles.len() => {
+            v.iter().map(|&x| x.max(0.0) as u32).collect()
+        }
+        _ => vec![0; mesh.triangles.len()],
+    };
+    Ok((mesh, extras))
+}
+
+fn point_index(t: &mut Tokens<'_>, n: usize) -> Result<u32, IoError> {
+    let (i, line) = t.parse::<i64>("point index")?;
+    u32::try_from(i)
+        .ok()
+        .filter(|&k| (k as usize) < n)
+        .ok_or_else(|| IoError::IndexOutOfRange {
+            path: t.path.to_path_buf(),
+            element: format!("cell on line {line}"),
+            index: i,
+            count: n,
+        })
+}
+
+fn read_cells_51(
+    t: &mut Tokens<'_>,
+    n_offsets: u64,
+    n_points: usize,
+    cells: &mut Vec<Vec<u32>>,
+    cell_lines: &mut Vec<usize>,
+) -> Result<(), IoError> {
+    t.word("offsets type")?;
+    let mut offsets = Vec::new();
+    for _ in 0..n_offsets {
+        offsets.push(t.parse::<u64>("offset")?);
+    }
+    t.expect(b"CONNECTIVITY")?;
+    t.word("connectivity type")?;
+    let points = t.remaining(); // bounds the loop below; indices are checked later
+    let mut prev = 0u64;
+    for &(o, l) in offsets.iter().skip(1) {
+        if o < prev || o - prev > 64 || o > points {
+            return Err(t.err_at(l, format!("invalid offset {o}")));
+        }
+        let mut c = Vec::with_capacity((o - prev) as usize);
+        for _ in prev..o {
+            c.push(point_index(t, n_points)?);
+        }
+        cells.push(c);
+        cell_lines.push(l);
+        prev = o;
+    }
+    Ok(())
+}
+
+fn read_attribute(
+    t: &mut Tokens<'_>,
+    kw: &[u8],
+    points: bool,
+    n: u64,
+    extras: &mut VtkExtras,
+) -> Result<(), IoError> {
+    let mut read_values = |t: &mut Tokens<'_>, name: String, comps: u64| -> Result<(), IoError> {
+        let total = n.saturating_mul(comps);
+        if total > t.remaining() / 2 {
+            return Err(IoError::CountTooLarge {
+                path: t.path.to_path_buf(),
+                what: format!("array {name} (line {})", t.line),
+                declared: total,
+                possible: t.remaining() / 2,
+            });
+        }
+        let mut vals = Vec::with_capacity(total as usize);
+        for _ in 0..total {
+            vals.push(t.f64("array value")?.0);
+        }
+        match (points, comps) {
+            (true, 3) => extras.point_vectors.push((
+                name,
+                vals.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+            )),
+            (true, 1) => extras.point_scalars.push((name, vals)),
+            (false, 1) => extras.cell_scalars.push((name, vals)),
+            // Other shapes are read (to stay in sync) but not kept.
+            _ => {}
+        }
+        Ok(())
+    };
+    match kw {
+        b"SCALARS" => {
+            let name = lossy(t.word("array name")?.0);
+            t.word("array type")?;
+            // Optional component count, then an optional LOOKUP_TABLE line.
+            let save = (t.pos, t.line);
+            let mut comps = 1;
+            match t.next() {
+                Some((w, _)) if w == b"LOOKUP_TABLE" => {
+                    t.word("lookup table name")?;
+                }
+                Some((w, l)) => {
+                    comps = std::str::from_utf8(w)
+                        .ok()
+                        .and_then(|s| s.parse::<u64>().ok())
+                        .filter(|c| (1..=4).contains(c))
+                        .ok_or_else(|| {
+                            t.err_at(l, format!("invalid component count `{}`", lossy(w)))
+                        })?;
+                    let save2 = (t.pos, t.line);
+                    if t.next().map(|(w, _)| w) == Some(b"LOOKUP_TABLE") {
+                        t.word("lookup table name")?;
+                    } else {
+                        (t.pos, t.line) = save2;
+                    }
+                }
+                None => (t.pos, t.line) = save,
+            }
+            read_values(t, name, comps)
+        }
+        b"VECTORS" | b"NORMALS" => {
+            let name = lossy(t.word("array name")?.0);
+            t.word("array type")?;
+            read_values(t, name, 3)
+        }
+        _ => {
+            t.word("field name")?;
+            let k = t.count("number of field arrays", 8)?;
+            for _ in 0..k {
+                let name = lossy(t.word("array name")?.0);
+                let comps = t.u64("number of components")?;
+                let tuples = t.u64("number of tuples")?;
+                t.word("array type")?;
+                if tuples != n || comps == 0 || comps > 9 {
+                    // Not attached to every point/cell: read past it.
+                    let total = tuples.saturating_mul(comps);
+                    if total > t.remaining() / 2 {
+                        return Err(t.err(format!("field array {name} of {total} values")));
+                    }
+                    for _ in 0..total {
+                        t.f64("array value")?;
+                    }
+                } else {
+                    read_values(t, name, comps)?;
+                }
+            }
+            Ok(())
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square() -> MeshData {
+        MeshData {
+            positions: vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.1, 0.3, 0.0],
+            ],
+            triangles: vec![[0, 1, 2], [0, 3, 2]],
+            triangle_tags: vec![4, 7],
+            ..MeshData::default()
+        }
+    }
+
+    #[test]
+    fn quality_and_extras_round_trip() {
+        let m = square();
+        let extras = VtkExtras {
+            point_vectors: vec![(
+                "displacement".into(),
+                vec![
+                    [0.1, -0.2, 0.0],
+                    [1e-300, 0.0, 0.0],
+                    [0.0; 3],
+                    [1.0 / 3.0, 0.0, 0.0],
+                ],
+            )],
+            point_scalars: vec![("vertex_tag".into(), vec![1.0, 0.0, 2.0, 0.0])],
+            ..VtkExtras::default()
+        };
+        let text = vtk_to_string(&m, &extras, true);
+        let (back, x) = read_vtk_bytes(text.as_bytes(), "t.vtk").unwrap();
+        assert_eq!(back.positions, m.positions);
+        assert_eq!(back.triangles, m.triangles);
+        assert_eq!(back.triangle_tags, m.triangle_tags);
+        // The second triangle (0, 3, 2) is clockwise: inverted.
+        assert_eq!(x.cell_scalar("inverted"), Some(&[0.0, 1.0][..]));
+        let q = x.cell_scalar("imr").unwrap();
+        assert!(q[0] > 1.0 && q[0] < 2.0);
+        assert_eq!(
+            x.point_vector("displacement"),
+            Some(extras.point_vectors[0].1.as_slice())
+        );
+        assert_eq!(x.point_scalars, extras.point_scalars);
+    }
+
+    #[test]
+    fn mismatched_extras_are_refused() {
+        let m = square();
+        let extras = VtkExtras {
+            cell_scalars: vec![("x".into(), vec![1.0])],
+            ..VtkExtras::default()
+        };
+        let p = std::env::temp_dir().join(format!("halfmesh-vtk-{}.vtk", std::process::id()));
+        let e = write_vtk(&p, &m, &extras, &[]).unwrap_err();
+        assert!(matches!(e, IoError::Invalid { .. }));
+        assert!(!p.exists());
+    }
+
+    #[test]
+    fn bad_index_names_the_line() {
+        let text = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 double\n0 0 0\n1 0 0\n0 1 0\nCELLS 1 4\n3 0 1 3\nCELL_TYPES 1\n5\n";
+        match read_vtk_bytes(text.as_bytes(), "b.vtk") {
+            Err(IoError::IndexOutOfRange {
+                element,
+                index: 3,
+                count: 3,
+                ..
+            }) => {
+                assert_eq!(element, "cell on line 10")
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}
