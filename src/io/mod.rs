@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 pub mod msh;
+pub mod render;
 pub mod vtk;
 
 mod atomic;
@@ -413,6 +414,20 @@ pub fn write_guarded(
     let bytes = match format {
         Format::Msh => msh::msh_to_string(mesh).into_bytes(),
         Format::Vtk => vtk::vtk_to_string(mesh, &vtk::VtkExtras::default(), true).into_bytes(),
+        Format::Svg => render::svg_to_string(mesh, &render::RenderOptions::default())
+            .map_err(|msg| IoError::Invalid {
+                path: path.to_path_buf(),
+                msg,
+            })?
+            .into_bytes(),
+        Format::Png => {
+            render::png_to_bytes(mesh, &render::RenderOptions::default()).map_err(|msg| {
+                IoError::Invalid {
+                    path: path.to_path_buf(),
+                    msg,
+                }
+            })?
+        }
         f => {
             return Err(IoError::Unsupported {
                 path: path.to_path_buf(),

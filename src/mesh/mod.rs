@@ -117,7 +117,6 @@ pub(crate) struct Halfedge {
     pub(crate) face: Option<FaceId>,
 }
 
-
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub(crate) struct Edge {
     pub(crate) he: [Halfedge; 2],
