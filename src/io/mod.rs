@@ -15,11 +15,13 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 pub mod msh;
+pub mod obj;
 pub mod render;
 pub mod vtk;
 
 mod atomic;
 mod text;
+mod triangulate;
 
 pub use atomic::write_atomic;
 
@@ -384,7 +386,8 @@ pub fn read(path: &Path, format: Option<Format>) -> Result<MeshData, IoError> {
     match Format::resolve(path, format)? {
         Format::Msh => msh::read_msh(path),
         Format::Vtk => vtk::read_vtk(path).map(|(m, _)| m),
-        f @ (Format::Obj | Format::Gltf | Format::Glb) => Err(IoError::Unsupported {
+        Format::Obj => obj::read_obj(path),
+        f @ (Format::Gltf | Format::Glb) => Err(IoError::Unsupported {
             path: path.to_path_buf(),
             what: format!("reading {f} is not available yet"),
         }),
@@ -413,6 +416,7 @@ pub fn write_guarded(
     mesh.validate(path)?;
     let bytes = match format {
         Format::Msh => msh::msh_to_string(mesh).into_bytes(),
+        Format::Obj => obj::obj_to_string(mesh).into_bytes(),
         Format::Vtk => vtk::vtk_to_string(mesh, &vtk::VtkExtras::default(), true).into_bytes(),
         Format::Svg => render::svg_to_string(mesh, &render::RenderOptions::default())
             .map_err(|msg| IoError::Invalid {

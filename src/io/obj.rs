@@ -1,0 +1,332 @@
+//! Wavefront OBJ: positions, faces, polylines and groups.
+//!
+//! The reader is the project's own rather than `tobj`: `tobj` renumbers vertices per
+//! object/group (so a vertex shared by two groups becomes two vertices and the mesh falls
+//! apart at group borders) and reports no line numbers. Read: `v x y z [w]` (w and vertex
+//! colours ignored), `f` with `i`, `i/t`, `i//n`, `i/t/n` corners and 1-based or negative
+//! (relative) indices, `l` polylines (as [`MeshData::lines`], tag 0), and `g`/`o` names as
+//! triangle tags (1, 2, ... in order of first appearance, each named in
+//! [`MeshData::groups`]; faces before any name, or after a bare `g`, get tag 0).
+//! Polygons are fanned when strictly convex in their best-fit plane and ear-clipped
+//! otherwise (see `triangulate`); other statements (`vt`, `vn`, `usemtl`, `s`, ...) are
+//! ignored. Index 0, an out-of-range index, a NaN or infinite coordinate, or a malformed
+//! statement is an error naming the line.
+//!
+//! The writer uses the shortest representation that reads back to the same f64.
+
+use super::text::{fmt_f64, lossy};
+use super::triangulate::triangulate;
+use super::{read_bytes, Group, IoError, MeshData};
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Reads an OBJ file.
+pub fn read_obj(path: &Path) -> Result<MeshData, IoError> {
+    let bytes = read_bytes(path)?;
+    parse(&bytes, path)
+}
+
+/// Parses OBJ from memory; `name` is used in error messages.
+pub fn read_obj_bytes(bytes: &[u8], name: &str) -> Result<MeshData, IoError> {
+    parse(bytes, Path::new(name))
+}
+
+/// A face waiting for the final vertex count (OBJ allows forward references).
+struct PendingFace {
+    line: usize,
+    corners: Vec<i64>,
+    tag: u32,
+}
+
+fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(IoError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    let ends_with_newline = bytes.last() == Some(&b'\n');
+    let n_lines = bytes.split(|&b| b == b'\n').count();
+    let err = |line: usize, msg: String| {
+        // A malformed last line without its newline is most likely a cut-off file.
+        if line == n_lines && !ends_with_newline {
+            IoError::Truncated {
+                path: path.to_path_buf(),
+                what: format!("line {line}: {msg}"),
+            }
+        } else {
+            IoError::Parse {
+                path: path.to_path_buf(),
+                line,
+                msg,
+            }
+        }
+    };
+    let mut mesh = MeshData::default();
+    let mut faces: Vec<PendingFace> = Vec::new();
+    let mut polylines: Vec<(usize, Vec<i64>)> = Vec::new();
+    let mut names: HashMap<String, u32> = HashMap::new();
+    let mut tag = 0u32;
+    for (k, raw) in bytes.split(|&b| b == b'\n').enumerate() {
+        let line = k + 1;
+        let text = std::str::from_utf8(raw)
+            .map_err(|_| err(line, "not UTF-8 text (is this a binary file?)".into()))?;
+        if text.contains('\0') {
+            return Err(err(line, "NUL byte (is this a binary file?)".into()));
+        }
+        let text = text.split('#').next().unwrap_or("");
+        let mut it = text.split_whitespace();
+        let Some(kw) = it.next() else { continue };
+        match kw {
+            "v" => {
+                let mut p = [0.0f64; 3];
+                for c in &mut p {
+                    let w = it
+                        .next()
+                        .ok_or_else(|| err(line, "a vertex needs x, y and z".into()))?;
+                    *c = w
+                        .parse()
+                        .map_err(|_| err(line, format!("invalid coordinate `{w}`")))?;
+                }
+                if !p.iter().all(|c| c.is_finite()) {
+                    return Err(IoError::NonFinite {
+                        path: path.to_path_buf(),
+                        vertex: mesh.positions.len(),
+                        line: Some(line),
+                    });
+                }
+                mesh.positions.push(p);
+            }
+            "f" | "l" => {
+                let n = mesh.positions.len() as i64;
+                let mut corners = Vec::new();
+                for w in it {
+                    let first = w.split('/').next().unwrap_or("");
+                    let i: i64 = first
+                        .parse()
+                        .map_err(|_| err(line, format!("invalid vertex reference `{w}`")))?;
+                    // Negative indices count back from the last vertex defined so far.
+                    let abs = if i < 0 { n + i + 1 } else { i };
+                    if abs <= 0 {
+                        return Err(IoError::IndexOutOfRange {
+                            path: path.to_path_buf(),
+                            element: format!(
+                                "{} on line {line}",
+                                if kw == "f" { "face" } else { "line" }
+                            ),
+                            index: i,
+                            count: n as usize,
+                        });
+                    }
+                    corners.push(abs);
+                }
+                if kw == "f" {
+                    if corners.len() < 3 {
+                        return Err(err(
+                            line,
+                            format!("a face needs at least 3 vertices, found {}", corners.len()),
+                        ));
+                    }
+                    faces.push(PendingFace { line, corners, tag });
+                } else {
+                    if corners.len() < 2 {
+                        return Err(err(line, "a line needs at least 2 vertices".into()));
+                    }
+                    polylines.push((line, corners));
+                }
+            }
+            "g" | "o" => {
+                let name = it.collect::<Vec<_>>().join(" ");
+                tag = if name.is_empty() {
+                    0
+                } else {
+                    let next = names.len() as u32 + 1;
+                    *names.entry(name.clone()).or_insert_with(|| {
+                        mesh.groups.push(Group {
+                            dim: 2,
+                            tag: next,
+                            name,
+                        });
+                        next
+                    })
+                };
+            }
+            w if w.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') => {}
+            w => {
+                return Err(err(
+                    line,
+                    format!("unrecognised statement `{}`", lossy(w.as_bytes())),
+                ))
+            }
+        }
+    }
+    let n = mesh.positions.len();
+    let index = |line: usize, what: &str, i: i64| -> Result<u32, IoError> {
+        if i as u64 > n as u64 {
+            return Err(IoError::IndexOutOfRange {
+                path: path.to_path_buf(),
+                element: format!("{what} on line {line}"),
+                index: i,
+                count: n,
+            });
+        }
+        Ok((i - 1) as u32)
+    };
+    for f in &faces {
+        let v = f
+            .corners
+            .iter()
+            .map(|&i| index(f.line, "face", i))
+            .collect::<Result<Vec<u32>, _>>()?;
+        if v.len() == 3 {
+            mesh.triangles.push([v[0], v[1], v[2]]);
+            mesh.triangle_tags.push(f.tag);
+            continue;
+        }
+        let pts: Vec<[f64; 3]> = v.iter().map(|&k| mesh.positions[k as usize]).collect();
+        let tris = triangulate(&pts)
+            .map_err(|m| err(f.line, format!("face of {} vertices: {m}", v.len())))?;
+        for t in tris {
+            mesh.triangles.push(t.map(|k| v[k]));
+            mesh.triangle_tags.push(f.tag);
+        }
+    }
+    for (line, corners) in &polylines {
+        let v = corners
+            .iter()
+            .map(|&i| index(*line, "line", i))
+            .collect::<Result<Vec<u32>, _>>()?;
+        for w in v.windows(2) {
+            mesh.lines.push([w[0], w[1]]);
+            mesh.line_tags.push(0);
+        }
+    }
+    Ok(mesh)
+}
+
+/// The OBJ text of `mesh`: vertices, then faces with a `g NAME` line whenever the tag
+/// changes (a bare `g` for tag 0, `g tagN` for an unnamed tag), then lines as `l a b`.
+pub fn obj_to_string(mesh: &MeshData) -> String {
+    let mut s = String::with_capacity(32 + mesh.positions.len() * 48 + mesh.triangles.len() * 24);
+    s.push_str("# halfmesh\n");
+    for p in &mesh.positions {
+        s.push_str("v ");
+        fmt_f64(&mut s, p[0]);
+        s.push(' ');
+        fmt_f64(&mut s, p[1]);
+        s.push(' ');
+        fmt_f64(&mut s, p[2]);
+        s.push('\n');
+    }
+    let mut current = 0u32;
+    for (t, &tag) in mesh
+        .triangles
+        .iter()
+        .zip(mesh.triangle_tags.iter().chain(std::iter::repeat(&0)))
+    {
+        if tag != current {
+            match (tag, mesh.group_name(2, tag)) {
+                (0, _) => s.push_str("g\n"),
+                (_, Some(name)) => {
+                    let _ = writeln!(s, "g {name}");
+                }
+                (t, None) => {
+                    let _ = writeln!(s, "g tag{t}");
+                }
+            }
+            current = tag;
+        }
+        let _ = writeln!(s, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    for l in &mesh.lines {
+        let _ = writeln!(s, "l {} {}", l[0] + 1, l[1] + 1);
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn groups_negative_indices_and_polygons() {
+        let text = "# t\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0.5 0\n\
+                    f 1//1 2//1 3//1\ng left\nf -5 -3 -2\no right\nf 2/1 5/2 3/3\n\
+                    g left\nf 1 2 5 3 4\n";
+        let m = read_obj_bytes(text.as_bytes(), "t.obj").unwrap();
+        assert_eq!(m.positions.len(), 5);
+        assert_eq!(&m.triangles[..3], &[[0, 1, 2], [0, 2, 3], [1, 4, 2]]);
+        assert_eq!(&m.triangle_tags[..3], &[0, 1, 2]);
+        // The pentagon (1 2 5 3 4) is convex: fanned into three triangles of group left.
+        assert_eq!(&m.triangles[3..], &[[0, 1, 4], [0, 4, 2], [0, 2, 3]]);
+        assert_eq!(&m.triangle_tags[3..], &[1, 1, 1]);
+        assert_eq!(m.group_name(2, 1), Some("left"));
+        assert_eq!(m.group_name(2, 2), Some("right"));
+    }
+
+    #[test]
+    fn errors_name_the_line() {
+        let bad = |t: &str| read_obj_bytes(t.as_bytes(), "b.obj").unwrap_err();
+        match bad("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n") {
+            IoError::IndexOutOfRange {
+                element,
+                index: 4,
+                count: 3,
+                ..
+            } => {
+                assert_eq!(element, "face on line 4")
+            }
+            e => panic!("{e:?}"),
+        }
+        match bad("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n") {
+            IoError::IndexOutOfRange { index: 0, .. } => {}
+            e => panic!("{e:?}"),
+        }
+        match bad("v 0 0 0\nv nan 0 0\n") {
+            IoError::NonFinite {
+                vertex: 1,
+                line: Some(2),
+                ..
+            } => {}
+            e => panic!("{e:?}"),
+        }
+        match bad("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2") {
+            IoError::Truncated { .. } => {}
+            e => panic!("{e:?}"),
+        }
+        match bad("v 0 0 0\nv 1 x 0\nv 0 1 0\n") {
+            IoError::Parse { line: 2, .. } => {}
+            e => panic!("{e:?}"),
+        }
+    }
+
+    #[test]
+    fn write_read_round_trip_is_exact() {
+        let m = MeshData {
+            positions: vec![
+                [0.1, 1.0 / 3.0, -2.5e-300],
+                [1e300, 0.0, -0.0],
+                [std::f64::consts::PI, 5e-324, 7.0],
+            ],
+            triangles: vec![[0, 1, 2], [2, 1, 0], [0, 2, 1]],
+            triangle_tags: vec![0, 1, 2],
+            lines: vec![[0, 1]],
+            line_tags: vec![0],
+            groups: vec![
+                Group {
+                    dim: 2,
+                    tag: 1,
+                    name: "a b".into(),
+                },
+                Group {
+                    dim: 2,
+                    tag: 2,
+                    name: "c".into(),
+                },
+            ],
+        };
+        let back = read_obj_bytes(obj_to_string(&m).as_bytes(), "r.obj").unwrap();
+        assert_eq!(back, m);
+        assert!(back.positions[1][2].is_sign_negative());
+    }
+}
