@@ -4,6 +4,7 @@
 
 pub mod geom;
 pub mod improve;
+pub mod io;
 pub mod mesh;
 
 pub use mesh::{
