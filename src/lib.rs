@@ -6,6 +6,7 @@ pub mod geom;
 pub mod improve;
 pub mod io;
 pub mod mesh;
+pub mod repair;
 
 pub use mesh::{
     BuildError, CollapseError, EdgeId, FaceId, FlipError, HalfedgeId, Indexed, InvariantError,
