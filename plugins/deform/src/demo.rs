@@ -124,6 +124,39 @@ pub fn moving_bar_with(bar_spacing: f64, box_spacing: f64, max_area: f64) -> Dom
     }
 }
 
+impl Domain {
+    /// The domain as a format-neutral mesh: boundary edges become line
+    /// elements of named 1D groups (as in a Gmsh file), the triangles one 2D
+    /// group `domain`.
+    pub fn to_mesh_data(&self) -> halfmesh::io::MeshData {
+        use halfmesh::io::{Group, MeshData};
+        let mut groups: Vec<Group> = self
+            .groups
+            .iter()
+            .enumerate()
+            .map(|(i, n)| Group {
+                dim: 1,
+                tag: i as u32 + 1,
+                name: n.clone(),
+            })
+            .collect();
+        let domain_tag = groups.len() as u32 + 1;
+        groups.push(Group {
+            dim: 2,
+            tag: domain_tag,
+            name: "domain".into(),
+        });
+        MeshData {
+            positions: self.positions.iter().map(|p| [p[0], p[1], 0.0]).collect(),
+            triangles: self.triangles.clone(),
+            triangle_tags: vec![domain_tag; self.triangles.len()],
+            lines: self.boundary_edges.iter().map(|(e, _)| *e).collect(),
+            line_tags: self.boundary_edges.iter().map(|(_, t)| *t).collect(),
+            groups,
+        }
+    }
+}
+
 /// The moving-bar domain at the demo's resolution (about 7,000 triangles).
 pub fn moving_bar() -> Domain {
     moving_bar_with(0.037, 0.25, 0.011)
