@@ -803,9 +803,15 @@ fn random_damage_covers_every_repair_step() {
         for (s, c) in seen.iter_mut().zip(counts) {
             *s += usize::from(c > 0);
         }
-        let o = RepairOptions { collapse_slivers: true, ..opts() };
+        let o = RepairOptions {
+            collapse_slivers: true,
+            ..opts()
+        };
         let r = repair(&p, &t, &o).unwrap();
-        seen[8] += r.report.slivers.map_or(0, |s| usize::from(s.collapsed.count > 0));
+        seen[8] += r
+            .report
+            .slivers
+            .map_or(0, |s| usize::from(s.collapsed.count > 0));
     }
     assert!(seen.iter().all(|&s| s > 0), "{seen:?}");
 }
@@ -857,4 +863,37 @@ fn quickcheck_random_damage_always_repairs_to_a_buildable_mesh() {
     QuickCheck::new()
         .tests(400)
         .quickcheck(prop as fn(u64, u8, u8) -> TestResult);
+}
+
+#[test]
+fn glued_tetrahedra_lose_only_their_internal_face() {
+    // Two tetrahedra sharing face 0-1-2; the soup lists the shared face once
+    // per tetrahedron (in opposite orientations), the first one first.
+    let p = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.2, 0.2, 1.0],
+        [0.2, 0.2, -1.0],
+    ];
+    let t = vec![
+        [0, 1, 2],
+        [0, 3, 1],
+        [1, 3, 2],
+        [2, 3, 0],
+        [0, 2, 1],
+        [0, 1, 4],
+        [1, 2, 4],
+        [2, 0, 4],
+    ];
+    let (sp, st) = soup(&p, &t, &mut Rng(8), false);
+    let r = repair(&sp, &st, &opts()).unwrap();
+    check_valid(&r);
+    assert_eq!(r.report.duplicate.count, 1);
+    assert_eq!(r.report.non_manifold_edges.count, 3);
+    assert_eq!(r.report.non_manifold_faces.count, 1);
+    assert_eq!((r.positions.len(), r.triangles.len()), (5, 6));
+    assert!(is_closed(&r.triangles));
+    assert_eq!(euler(&r.positions, &r.triangles), 2);
+    assert!(volume6(&r.positions, &r.triangles) > 0.0);
 }

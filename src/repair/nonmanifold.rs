@@ -1,11 +1,15 @@
 //! Step 4: resolve non-manifold edges (three or more faces on one edge) by
 //! removing faces until two remain.
 //!
-//! Greedy and deterministic: edges are visited in face order; at each edge
-//! the faces still present are considered in index order, and the first pair
-//! that traverses the edge in opposite directions (a consistently oriented
-//! pair) is kept, or the first two faces if no such pair exists. Each removal
-//! can only lower the face count of other edges, so one pass suffices.
+//! Greedy and deterministic: edges are visited in face order, and at each
+//! edge one pair of the faces still present is kept. The pair chosen has
+//! the fewest non-manifold edges between its two faces (so a stray face
+//! that touches several such edges, like an internal membrane or a fin, is
+//! the one removed, once, instead of a face of the surface at each of its
+//! edges); among those, a pair that traverses the edge in opposite
+//! directions (consistently oriented); then the lowest face indices. Each
+//! removal can only lower the face count of other edges, so one pass
+//! suffices.
 
 use super::hash::FastMap;
 use super::mesh_tables::{has_directed, neighbours, Incidence, MULTIPLE};
@@ -45,6 +49,11 @@ pub(crate) fn resolve_with(work: &mut Work, inc: &Incidence, adj: &[u32]) -> Non
         return out;
     }
     let mut dead: Vec<Option<RemovalReason>> = vec![None; tris.len()];
+    // Number of non-manifold edges of each face.
+    let bad: Vec<u32> = adj
+        .chunks_exact(3)
+        .map(|e| e.iter().filter(|&&x| x == MULTIPLE).count() as u32)
+        .collect();
     let mut done: FastMap<(u32, u32), ()> = FastMap::default();
     let mut faces = Vec::new();
     for (i, &n) in adj.iter().enumerate() {
@@ -74,12 +83,17 @@ pub(crate) fn resolve_with(work: &mut Work, inc: &Incidence, adj: &[u32]) -> Non
             continue; // an earlier removal already fixed this edge
         }
         let fwd = |g: u32| has_directed(tris[g as usize], a, b);
+        let score = |g: u32| bad[g as usize];
         let mut keep = (faces[0], faces[1]);
-        'pairs: for (i, &g) in faces.iter().enumerate() {
+        let mut best = (u32::MAX, true);
+        for (i, &g) in faces.iter().enumerate() {
             for &h in &faces[i + 1..] {
-                if fwd(g) != fwd(h) {
+                // Lexicographic: fewer non-manifold edges, then consistent;
+                // strict `<` keeps the lowest indices among equals.
+                let key = (score(g) + score(h), fwd(g) == fwd(h));
+                if key < best {
+                    best = key;
                     keep = (g, h);
-                    break 'pairs;
                 }
             }
         }
@@ -120,6 +134,33 @@ mod tests {
             w.removed[0].reason,
             RemovalReason::NonManifoldEdge { edge: [0, 1] }
         );
+    }
+
+    #[test]
+    fn an_internal_face_is_removed_once_instead_of_three_surface_faces() {
+        // Two tetrahedra glued along face 0-1-2, which stays inside as a
+        // membrane (listed first): each of its edges has three faces.
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.2, 0.2, 1.0],
+            [0.2, 0.2, -1.0],
+        ];
+        let t = [
+            [0, 1, 2],
+            [0, 3, 1],
+            [1, 3, 2],
+            [2, 3, 0],
+            [0, 1, 4],
+            [1, 2, 4],
+            [2, 0, 4],
+        ];
+        let mut w = Work::new(&p, &t).unwrap();
+        let o = resolve_edges(&mut w);
+        assert_eq!(o.edges.count, 3);
+        assert_eq!(o.faces_removed.first, vec![0]);
+        assert_eq!(w.face_source, vec![1, 2, 3, 4, 5, 6]);
     }
 
     #[test]
