@@ -14,6 +14,8 @@
 use super::degenerate::is_collinear;
 use super::{RemovalReason, RemovedFace, RepairError, StepReport, Work, REMOVED};
 use crate::mesh::{Mesh, Point};
+use crate::FaceId;
+use std::collections::{HashSet, VecDeque};
 
 /// What [`collapse_slivers`] did.
 #[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize)]
@@ -67,89 +69,96 @@ fn run<P: Point>(work: &mut Work, positions: &[P]) -> Result<SliverReport, Repai
     let mut merged_into: Vec<u32> = (0..vids.len() as u32).collect();
     let mut reasons: Vec<Option<RemovalReason>> = vec![None; fids.len()];
     let pos3 = |m: &Mesh<P>, v| m.position(v).map(|p| p.to_3d()).unwrap_or([0.0; 3]);
-    // A collapse can flatten a neighbour; repeat while collapses succeed.
-    let mut refused: Vec<u32> = Vec::new();
-    loop {
-        let flat: Vec<_> = mesh
-            .faces()
-            .filter(|&f| {
-                mesh.face_vertices(f).is_some_and(|[a, b, c]| {
-                    is_collinear(pos3(&mesh, a), pos3(&mesh, b), pos3(&mesh, c))
-                })
-            })
-            .collect();
-        let mut progress = false;
-        refused.clear();
-        for f in flat {
-            let Some(vs) = mesh.face_vertices(f) else {
+    let is_flat = |m: &Mesh<P>, f| {
+        m.face_vertices(f)
+            .is_some_and(|[a, b, c]| is_collinear(pos3(m, a), pos3(m, b), pos3(m, c)))
+    };
+    // A worklist: a collapse can flatten (or unblock) faces around the
+    // surviving vertex, which are queued again. Every success removes faces
+    // and a refusal queues nothing, so this ends.
+    let mut queue: VecDeque<FaceId> = mesh.faces().filter(|&f| is_flat(&mesh, f)).collect();
+    let mut queued: HashSet<FaceId> = queue.iter().copied().collect();
+    let mut refused: HashSet<FaceId> = HashSet::new();
+    while let Some(f) = queue.pop_front() {
+        queued.remove(&f);
+        if !is_flat(&mesh, f) {
+            refused.remove(&f);
+            continue;
+        }
+        let Some(vs) = mesh.face_vertices(f) else {
+            continue;
+        };
+        let p = vs.map(|v| pos3(&mesh, v));
+        let d2 = |i: usize, j: usize| (0..3).map(|k| (p[i][k] - p[j][k]).powi(2)).sum::<f64>();
+        // m: the corner opposite the longest edge; then the nearer end first.
+        let m = (0..3)
+            .max_by(|&i, &j| d2((i + 1) % 3, (i + 2) % 3).total_cmp(&d2((j + 1) % 3, (j + 2) % 3)))
+            .unwrap_or(0);
+        let (x, y) = ((m + 1) % 3, (m + 2) % 3);
+        let (near, far) = if d2(m, x) <= d2(m, y) { (x, y) } else { (y, x) };
+        let tries = [(m, near), (m, far), (near, m), (far, m), (x, y), (y, x)];
+        let mut survivor = None;
+        for (u, v) in tries {
+            let Some(h) = mesh.find_halfedge(vs[u], vs[v]) else {
                 continue;
             };
-            let p = vs.map(|v| pos3(&mesh, v));
-            if !is_collinear(p[0], p[1], p[2]) {
+            // Tags must be read before the collapse deletes the faces.
+            let beside: Vec<(bool, u32)> = [mesh.face(h), mesh.face(h.twin())]
+                .into_iter()
+                .flatten()
+                .map(|g| (g == f, mesh.face_tag(g).unwrap_or(0)))
+                .collect();
+            let (ut, vt) = (
+                mesh.vertex_tag(vs[u]).unwrap_or(0),
+                mesh.vertex_tag(vs[v]).unwrap_or(0),
+            );
+            let Ok(kept) = mesh.collapse(h, None) else {
                 continue;
-            }
-            let tag = mesh.face_tag(f).unwrap_or(0);
-            let d2 = |i: usize, j: usize| (0..3).map(|k| (p[i][k] - p[j][k]).powi(2)).sum::<f64>();
-            // m: the corner opposite the longest edge; then the nearer end first.
-            let m = (0..3)
-                .max_by(|&i, &j| {
-                    d2((i + 1) % 3, (i + 2) % 3).total_cmp(&d2((j + 1) % 3, (j + 2) % 3))
-                })
-                .unwrap_or(0);
-            let (x, y) = ((m + 1) % 3, (m + 2) % 3);
-            let (near, far) = if d2(m, x) <= d2(m, y) { (x, y) } else { (y, x) };
-            let tries = [(m, near), (m, far), (near, m), (far, m), (x, y), (y, x)];
-            let mut done = false;
-            for (u, v) in tries {
-                let Some(h) = mesh.find_halfedge(vs[u], vs[v]) else {
+            };
+            for (is_sliver, gt) in beside {
+                let Some(row) = (gt as usize).checked_sub(1) else {
                     continue;
                 };
-                // Tags must be read before the collapse deletes the faces.
-                let beside: Vec<(bool, u32)> = [mesh.face(h), mesh.face(h.twin())]
-                    .into_iter()
-                    .flatten()
-                    .map(|g| (g == f, mesh.face_tag(g).unwrap_or(0)))
-                    .collect();
-                let (ut, vt) = (
-                    mesh.vertex_tag(vs[u]).unwrap_or(0),
-                    mesh.vertex_tag(vs[v]).unwrap_or(0),
-                );
-                if mesh.collapse(h, None).is_err() {
-                    continue;
+                let src = work.face_source[row];
+                if is_sliver {
+                    report.collapsed.push(src);
+                    reasons[row] = Some(RemovalReason::ZeroAreaCollapsed);
+                } else {
+                    report.neighbours_removed.push(src);
+                    reasons[row] = Some(RemovalReason::CollapsedNeighbour);
                 }
-                for (is_sliver, gt) in beside {
-                    let Some(row) = (gt as usize).checked_sub(1) else {
-                        continue;
-                    };
-                    let src = work.face_source[row];
-                    if is_sliver {
-                        report.collapsed.push(src);
-                        reasons[row] = Some(RemovalReason::ZeroAreaCollapsed);
-                    } else {
-                        report.neighbours_removed.push(src);
-                        reasons[row] = Some(RemovalReason::CollapsedNeighbour);
-                    }
-                }
-                if let (Some(ur), Some(vr)) =
-                    ((ut as usize).checked_sub(1), (vt as usize).checked_sub(1))
-                {
-                    merged_into[ur] = vr as u32;
-                    report.vertices_merged.push(work.vertex_source[ur]);
-                }
-                done = true;
-                progress = true;
-                break;
             }
-            if !done && tag > 0 {
-                refused.push(tag);
+            if let (Some(ur), Some(vr)) =
+                ((ut as usize).checked_sub(1), (vt as usize).checked_sub(1))
+            {
+                merged_into[ur] = vr as u32;
+                report.vertices_merged.push(work.vertex_source[ur]);
             }
-        }
-        if !progress {
+            survivor = Some(kept);
             break;
         }
+        match survivor {
+            Some(v) => {
+                let around: Vec<FaceId> = mesh.vertex_faces(v).collect();
+                for g in around {
+                    if is_flat(&mesh, g) && queued.insert(g) {
+                        queue.push_back(g);
+                    }
+                }
+            }
+            None => {
+                refused.insert(f);
+            }
+        }
     }
-    for tag in &refused {
-        report.kept.push(work.face_source[*tag as usize - 1]);
+    // Kept slivers in face order (the set only answers membership).
+    for f in mesh
+        .faces()
+        .filter(|f| refused.contains(f) && is_flat(&mesh, *f))
+    {
+        if let Some(row) = mesh.face_tag(f).and_then(|t| (t as usize).checked_sub(1)) {
+            report.kept.push(work.face_source[row]);
+        }
     }
 
     // Back to arrays; rows are identified by their tags.
@@ -193,4 +202,51 @@ fn run<P: Point>(work: &mut Work, positions: &[P]) -> Result<SliverReport, Repai
     work.positions = out.positions.iter().map(|p| p.to_3d()).collect();
     work.triangles = out.faces;
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_lone_flat_triangle_is_kept_and_reported() {
+        // Collapsing the only face would empty the mesh, so it is refused.
+        let p = [[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [2.0, 0.0, 1.0]];
+        let mut w = Work::new(&p, &[[0, 1, 2]]).unwrap();
+        let r = collapse_slivers(&mut w).unwrap();
+        assert_eq!((r.collapsed.count, r.kept.first.clone()), (0, vec![0]));
+        assert_eq!(w.triangles, vec![[0, 1, 2]]);
+        assert!(w.removed.is_empty());
+    }
+
+    #[test]
+    fn a_flat_fan_on_a_plane_collapses_without_inverting() {
+        // Square 0-1-2-3 fanned around centre 4, with vertex 5 on the
+        // segment 4-1: face (1, 4, 5) is flat, its neighbours are not.
+        let p = [
+            [0.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [2.0, 2.0, 0.0],
+            [0.0, 2.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [1.5, 0.5, 0.0], // on the segment 4-1
+        ];
+        let t = [
+            [0, 1, 5],
+            [0, 5, 4],
+            [1, 2, 4],
+            [2, 3, 4],
+            [3, 0, 4],
+            [1, 4, 5],
+        ];
+        let mut w = Work::new(&p, &t).unwrap();
+        let r = collapse_slivers(&mut w).unwrap();
+        assert_eq!(r.collapsed.count, 1);
+        assert!(r.kept.is_empty());
+        for t in &w.triangles {
+            let q = t.map(|v| [w.positions[v as usize][0], w.positions[v as usize][1]]);
+            assert!(crate::geom::orient2d(q[0], q[1], q[2]) > 0.0, "{t:?}");
+        }
+        assert_eq!(w.triangles.len(), 4);
+    }
 }
