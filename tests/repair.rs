@@ -897,3 +897,46 @@ fn glued_tetrahedra_lose_only_their_internal_face() {
     assert_eq!(euler(&r.positions, &r.triangles), 2);
     assert!(volume6(&r.positions, &r.triangles) > 0.0);
 }
+
+#[test]
+fn a_book_of_pages_on_one_edge_keeps_two() {
+    // 3000 triangles on the edge 0-1, alternating directions: the rows of
+    // vertices 0 and 1 take the long-row paths.
+    let n = 3000u32;
+    let mut p = vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
+    let mut t = Vec::new();
+    for i in 0..n {
+        let a = f64::from(i) / f64::from(n) * std::f64::consts::TAU;
+        p.push([0.5, a.cos(), a.sin()]);
+        t.push(if i % 2 == 0 {
+            [0, 1, i + 2]
+        } else {
+            [1, 0, i + 2]
+        });
+    }
+    let r = repair(&p, &t, &opts()).unwrap();
+    check_valid(&r);
+    assert_eq!(r.triangles.len(), 2);
+    assert_eq!(r.face_source, vec![0, 1]);
+    assert_eq!(r.report.non_manifold_faces.count, n as usize - 2);
+    assert_eq!(r.report.unreferenced.count, n as usize - 2);
+}
+
+#[test]
+fn a_large_fan_soup_becomes_one_counter_clockwise_disk() {
+    let n = 3000u32;
+    let mut p = vec![[0.0, 0.0, 0.0]];
+    for i in 0..n {
+        let a = f64::from(i) / f64::from(n) * std::f64::consts::TAU;
+        p.push([a.cos(), a.sin(), 0.0]);
+    }
+    let t: Vec<[u32; 3]> = (0..n).map(|i| [0, 1 + i, 1 + (i + 1) % n]).collect();
+    let (sp, st) = soup(&p, &t, &mut Rng(4), true);
+    let r = repair(&sp, &st, &opts()).unwrap();
+    check_valid(&r);
+    assert_eq!((r.positions.len(), r.triangles.len()), (p.len(), t.len()));
+    assert_eq!(
+        oriented_set(&r.positions, &r.triangles),
+        oriented_set(&p, &t)
+    );
+}

@@ -84,19 +84,26 @@ pub(crate) fn resolve_with(work: &mut Work, inc: &Incidence, adj: &[u32]) -> Non
         }
         let fwd = |g: u32| has_directed(tris[g as usize], a, b);
         let score = |g: u32| bad[g as usize];
-        let mut keep = (faces[0], faces[1]);
-        let mut best = (u32::MAX, true);
-        for (i, &g) in faces.iter().enumerate() {
-            for &h in &faces[i + 1..] {
-                // Lexicographic: fewer non-manifold edges, then consistent;
-                // strict `<` keeps the lowest indices among equals.
-                let key = (score(g) + score(h), fwd(g) == fwd(h));
-                if key < best {
-                    best = key;
-                    keep = (g, h);
-                }
+        // In linear time (an edge may carry very many faces): the two
+        // lowest-scoring faces, and the lowest-scoring face of each
+        // direction; the consistent pair wins unless it scores worse. Ties
+        // go to the lower index.
+        let lowest = |skip: Option<u32>, dir: Option<bool>| {
+            faces
+                .iter()
+                .copied()
+                .filter(|&g| Some(g) != skip && dir.is_none_or(|d| fwd(g) == d))
+                .min_by_key(|&g| (score(g), g))
+        };
+        let (Some(f1), Some(f2)) = (lowest(None, None), lowest(lowest(None, None), None)) else {
+            continue;
+        };
+        let keep = match (lowest(None, Some(true)), lowest(None, Some(false))) {
+            (Some(x), Some(y)) if score(x) + score(y) <= score(f1) + score(f2) => {
+                (x.min(y), x.max(y))
             }
-        }
+            _ => (f1, f2),
+        };
         for &g in &faces {
             if g != keep.0 && g != keep.1 {
                 dead[g as usize] = Some(RemovalReason::NonManifoldEdge { edge: src });
