@@ -5,7 +5,8 @@
 //! (12 N² triangles; default N = 289, 1,002,252 triangles). The soup has
 //! every triangle with its own three vertices, faces shuffled, about half of
 //! them flipped. Each step runs on the output of the previous ones; the table
-//! shows the median of 3 runs. The baseline row is the textbook alternative
+//! shows the median of 3 runs, wall-clock and CPU seconds (all threads; the
+//! parallel passes use rayon's pool). The baseline row is the textbook alternative
 //! to hashing for exact welding: sorting the vertex keys (same run, same data).
 
 use halfmesh::repair::{
@@ -71,18 +72,23 @@ fn sphere_soup(n: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
     (sp, tris)
 }
 
-/// CPU time of this thread in seconds (Linux schedstat, nanoseconds), so
-/// the figures mean something on a machine shared with other work; 0 where
+/// CPU time of all threads of this process in seconds (Linux schedstat,
+/// nanoseconds; the worker threads live as long as the process), so the
+/// figures mean something on a machine shared with other work; 0 where
 /// unavailable.
 fn cpu_now() -> f64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| {
+    let Ok(dir) = std::fs::read_dir("/proc/self/task") else {
+        return 0.0;
+    };
+    dir.filter_map(|e| e.ok())
+        .filter_map(|e| std::fs::read_to_string(e.path().join("schedstat")).ok())
+        .filter_map(|s| {
             s.split_whitespace()
                 .next()
                 .and_then(|x| x.parse::<f64>().ok())
         })
-        .map_or(0.0, |ns| ns * 1e-9)
+        .sum::<f64>()
+        * 1e-9
 }
 
 /// Median wall and CPU seconds of 3 runs of `run`.
@@ -137,6 +143,7 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(289);
+    println!("rayon threads: {}", rayon::current_num_threads());
     let t0 = Instant::now();
     let (p, t) = sphere_soup(n);
     let nt = t.len();

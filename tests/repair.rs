@@ -940,3 +940,28 @@ fn a_large_fan_soup_becomes_one_counter_clockwise_disk() {
         oriented_set(&p, &t)
     );
 }
+
+/// The parallel passes merge in a fixed order: one thread or several give
+/// the same result (a soup large enough for several chunks of every pass).
+#[test]
+fn result_does_not_depend_on_the_thread_count() {
+    let (p, t) = icosphere(6);
+    let (mut sp, mut st) = soup(&p, &t, &mut Rng(77), true);
+    // Some damage too: a duplicate, and a fin on an edge of face 0.
+    st.push(st[5]);
+    sp.push([9.0, 9.0, 9.0]);
+    let k = sp.len() as u32;
+    st.push([st[0][0], st[0][1], k - 1]);
+    assert!(sp.len() > 3 * 65536, "several weld chunks");
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool");
+        pool.install(|| repair(&sp, &st, &opts()).expect("repairable"))
+    };
+    let one = run(1);
+    check_valid(&one);
+    assert_eq!(one.report.duplicate.count, 1);
+    assert_eq!(one, run(3));
+}

@@ -9,7 +9,7 @@
 //! Runs after step 4: an edge with three or more faces would join all of
 //! them into one fan.
 
-use super::mesh_tables::{corner_of, for_each_vertex_fans, Incidence};
+use super::mesh_tables::{corner_of, for_each_bowtie, Incidence};
 use super::{StepReport, Work};
 
 /// What [`split_bowties`] did.
@@ -35,7 +35,7 @@ pub(crate) fn split_with(work: &mut Work, inc: &Incidence) -> BowtieOutcome {
     let mut rewrites: Vec<(u32, u32, u32)> = Vec::new(); // (face, vertex, its copy)
     let mut extra: Vec<u32> = Vec::new(); // for each copy, the vertex copied
     let base = work.positions.len() as u32;
-    for_each_vertex_fans(inc, |v, row, labels, n_fans| {
+    for_each_bowtie(inc, |v, row, labels, n_fans| {
         if n_fans < 2 {
             return;
         }

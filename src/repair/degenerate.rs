@@ -9,6 +9,7 @@
 
 use super::{RemovalReason, StepReport, Work};
 use crate::geom::orient2d;
+use rayon::prelude::*;
 
 /// What [`drop_degenerate`] removed (ids: input faces).
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -45,7 +46,7 @@ pub fn degeneracy(positions: &[[f64; 3]], t: [u32; 3]) -> Option<RemovalReason> 
 pub fn drop_degenerate(work: &mut Work, drop_zero_area: bool) -> DegenerateOutcome {
     let dead: Vec<Option<RemovalReason>> = work
         .triangles
-        .iter()
+        .par_iter()
         .map(|&t| {
             degeneracy(&work.positions, t)
                 .filter(|r| drop_zero_area || *r != RemovalReason::ZeroArea)

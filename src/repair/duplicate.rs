@@ -1,8 +1,9 @@
 //! Step 3: drop duplicate faces: a face with the same three vertices as an
 //! earlier face, in either orientation. The first one is kept.
 
-use super::mesh_tables::Incidence;
+use super::mesh_tables::{Incidence, VERTEX_CHUNK};
 use super::{RemovalReason, StepReport, Work};
+use rayon::prelude::*;
 
 /// Removes duplicate faces of `work` (ids: the removed input faces).
 pub fn drop_duplicates(work: &mut Work) -> StepReport {
@@ -18,37 +19,47 @@ pub fn drop_duplicates(work: &mut Work) -> StepReport {
 /// random access), and within a row faces are in index order, so the first
 /// match is the first face with that vertex set.
 pub(crate) fn drop_with(work: &mut Work, inc: &Incidence) -> StepReport {
-    let mut dead: Vec<Option<RemovalReason>> = vec![None; work.triangles.len()];
-    let mut any = false;
-    let mut pairs: Vec<(u32, u32, u32)> = Vec::new(); // (low, high, face)
-    for v in 0..inc.n_vertices() {
-        pairs.clear();
-        for c in inc.corners(v) {
-            if c.next as usize > v && c.prev as usize > v {
-                pairs.push((c.next.min(c.prev), c.next.max(c.prev), c.face()));
+    let n = inc.n_vertices();
+    // (duplicate face, first face), row chunks in parallel, merged in order.
+    let found: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(VERTEX_CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut out = Vec::new();
+            let mut pairs: Vec<(u32, u32, u32)> = Vec::new(); // (low, high, face)
+            for v in c * VERTEX_CHUNK..n.min((c + 1) * VERTEX_CHUNK) {
+                pairs.clear();
+                for c in inc.corners(v) {
+                    if c.next as usize > v && c.prev as usize > v {
+                        pairs.push((c.next.min(c.prev), c.next.max(c.prev), c.face()));
+                    }
+                }
+                if pairs.len() < 2 {
+                    continue;
+                }
+                // Stable sort: equal pairs stay in face order.
+                pairs.sort_by_key(|&(a, b, _)| (a, b));
+                let mut start = 0; // first pair of the current run of equal pairs
+                for w in 1..pairs.len() {
+                    if (pairs[start].0, pairs[start].1) != (pairs[w].0, pairs[w].1) {
+                        start = w;
+                    } else {
+                        out.push((pairs[w].2, pairs[start].2));
+                    }
+                }
             }
-        }
-        if pairs.len() < 2 {
-            continue;
-        }
-        // Stable sort: equal pairs stay in face order.
-        pairs.sort_by_key(|&(a, b, _)| (a, b));
-        let mut start = 0; // first pair of the current run of equal pairs
-        for w in 1..pairs.len() {
-            let (a, b, f) = pairs[w];
-            if (pairs[start].0, pairs[start].1) != (a, b) {
-                start = w;
-                continue;
-            }
-            let of = work.face_source[pairs[start].2 as usize];
-            dead[f as usize] = Some(RemovalReason::Duplicate { of });
-            any = true;
-        }
-    }
+            out
+        })
+        .collect();
     let mut report = StepReport::default();
-    if any {
-        work.remove_faces(&dead, |_, f| report.push(f));
+    if found.iter().all(Vec::is_empty) {
+        return report;
     }
+    let mut dead: Vec<Option<RemovalReason>> = vec![None; work.triangles.len()];
+    for (f, first) in found.into_iter().flatten() {
+        let of = work.face_source[first as usize];
+        dead[f as usize] = Some(RemovalReason::Duplicate { of });
+    }
+    work.remove_faces(&dead, |_, f| report.push(f));
     report
 }
 

@@ -6,7 +6,11 @@
 //! form a fan) is answered from that vertex's row alone, without touching the
 //! triangle array. Rows are built by counting in linear time and visited in
 //! vertex order, which keeps memory access close to sequential even when the
-//! faces come in random order (a shuffled soup).
+//! faces come in random order (a shuffled soup). Rows are independent, so
+//! the row passes run in parallel over fixed chunks of vertices and merge
+//! their results in vertex order: the same output on any number of threads.
+
+use rayon::prelude::*;
 
 /// Neighbour entry of an edge with no other face.
 pub(crate) const BOUNDARY: u32 = u32::MAX;
@@ -137,6 +141,10 @@ fn edge_keys(row: &[Corner], keys: &mut Vec<(u32, u32)>) {
     keys.sort_unstable();
 }
 
+/// Vertices per chunk of the parallel row passes (fixed, so results never
+/// depend on the thread count).
+pub(crate) const VERTEX_CHUNK: usize = 1 << 14;
+
 /// Rows up to this length are matched pairwise (no sorting); longer ones
 /// (high-valence vertices) through sorted edge keys, to stay O(d log d).
 const SMALL_ROW: usize = 16;
@@ -144,7 +152,30 @@ const SMALL_ROW: usize = 16;
 /// `adj[3 f + e]`: the face across edge `e` (from corner `e` to corner
 /// `e + 1`) of face `f`; decode with [`across`].
 pub(crate) fn neighbours(inc: &Incidence, n_faces: usize) -> Vec<u32> {
+    // Rows are independent: chunks of vertices run in parallel, each
+    // listing (corner, entry); every corner is listed by exactly one row.
+    let n = inc.n_vertices();
+    let parts: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(VERTEX_CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut out = Vec::new();
+            neighbours_of(
+                inc,
+                c * VERTEX_CHUNK..n.min((c + 1) * VERTEX_CHUNK),
+                &mut out,
+            );
+            out
+        })
+        .collect();
     let mut adj = vec![BOUNDARY; n_faces * 3];
+    for (id, x) in parts.into_iter().flatten() {
+        adj[id as usize] = x;
+    }
+    adj
+}
+
+/// The [`neighbours`] entries of the corners of the vertices in `range`.
+fn neighbours_of(inc: &Incidence, range: std::ops::Range<usize>, out: &mut Vec<(u32, u32)>) {
     let mut keys = Vec::new();
     // The outgoing edge v → next of each corner is recorded at its tail v.
     let entry = |found: usize, other: Corner, same: bool| match found {
@@ -152,7 +183,7 @@ pub(crate) fn neighbours(inc: &Incidence, n_faces: usize) -> Vec<u32> {
         1 => other.face() | if same { SAME } else { 0 },
         _ => MULTIPLE,
     };
-    for v in 0..inc.n_vertices() {
+    for v in range {
         let row = inc.corners(v);
         if row.len() <= SMALL_ROW {
             for (i, c) in row.iter().enumerate() {
@@ -164,7 +195,7 @@ pub(crate) fn neighbours(inc: &Incidence, n_faces: usize) -> Vec<u32> {
                         same = d.next == c.next;
                     }
                 }
-                adj[c.id as usize] = entry(found, other, same);
+                out.push((c.id, entry(found, other, same)));
             }
             continue;
         }
@@ -179,23 +210,36 @@ pub(crate) fn neighbours(inc: &Incidence, n_faces: usize) -> Vec<u32> {
             for &(_, m) in group.iter().filter(|k| k.1 & 1 == 0) {
                 let o = group.iter().map(|k| k.1).find(|&x| x != m).unwrap_or(m);
                 let c = row[(m / 2) as usize];
-                adj[c.id as usize] = entry(group.len() - 1, row[(o / 2) as usize], o & 1 == 0);
+                out.push((
+                    c.id,
+                    entry(group.len() - 1, row[(o / 2) as usize], o & 1 == 0),
+                ));
             }
             s = e;
         }
     }
-    adj
 }
 
-/// For every vertex, groups its corners into fans (sets connected through
-/// shared edges at the vertex) and calls `fan(v, row, labels, n_fans)`, where
-/// `labels[i]` is the fan of `row[i]`, numbered in order of first corner (so
-/// fan 0 holds the lowest face). Edges with more than two faces connect all
-/// of them.
-pub(crate) fn for_each_vertex_fans(
-    inc: &Incidence,
-    mut fan: impl FnMut(u32, &[Corner], &[u32], u32),
-) {
+/// Groups the corners of every vertex into fans (sets connected through
+/// shared edges at the vertex) and, for each vertex with more than one fan,
+/// in vertex order, calls `fan(v, row, labels, n_fans)`, where `labels[i]`
+/// is the fan of `row[i]`, numbered in order of first corner (so fan 0
+/// holds the lowest face). Edges with more than two faces connect all of
+/// them. The rows are examined in parallel; the calls are sequential.
+pub(crate) fn for_each_bowtie(inc: &Incidence, mut fan: impl FnMut(u32, &[Corner], &[u32], u32)) {
+    let n = inc.n_vertices();
+    let found: Vec<Vec<(u32, Vec<u32>, u32)>> = (0..n.div_ceil(VERTEX_CHUNK))
+        .into_par_iter()
+        .map(|c| bowties_of(inc, c * VERTEX_CHUNK..n.min((c + 1) * VERTEX_CHUNK)))
+        .collect();
+    for (v, labels, n_fans) in found.into_iter().flatten() {
+        fan(v, inc.corners(v as usize), &labels, n_fans);
+    }
+}
+
+/// The vertices of `range` with several fans, with their fan labels.
+fn bowties_of(inc: &Incidence, range: std::ops::Range<usize>) -> Vec<(u32, Vec<u32>, u32)> {
+    let mut out = Vec::new();
     let mut keys = Vec::new();
     let mut parent: Vec<u32> = Vec::new();
     let mut labels: Vec<u32> = Vec::new();
@@ -212,13 +256,9 @@ pub(crate) fn for_each_vertex_fans(
         // The smaller index as root: fan order follows first corners.
         parent[a.max(b) as usize] = a.min(b);
     }
-    for v in 0..inc.n_vertices() {
+    for v in range {
         let row = inc.corners(v);
-        if row.is_empty() {
-            continue;
-        }
-        if row.len() == 1 {
-            fan(v as u32, row, &[0], 1);
+        if row.len() < 2 {
             continue;
         }
         parent.clear();
@@ -253,8 +293,11 @@ pub(crate) fn for_each_vertex_fans(
                 labels.push(l);
             }
         }
-        fan(v as u32, row, &labels, n_fans);
+        if n_fans > 1 {
+            out.push((v as u32, labels.clone(), n_fans));
+        }
     }
+    out
 }
 
 /// Which corner of `t` is `v`.
@@ -353,7 +396,7 @@ mod tests {
         );
         assert_eq!(adj[3 * m as usize], Across::Boundary);
         let mut fans = Vec::new();
-        for_each_vertex_fans(&inc, |v, _, labels, n| {
+        for_each_bowtie(&inc, |v, _, labels, n| {
             if v == 0 {
                 fans = labels.to_vec();
                 assert_eq!(n, 2);
@@ -370,7 +413,7 @@ mod tests {
         let tris = [[0, 1, 2], [0, 3, 4], [0, 2, 5]];
         let inc = Incidence::new(6, &tris);
         let mut seen = Vec::new();
-        for_each_vertex_fans(&inc, |v, row, labels, n| {
+        for_each_bowtie(&inc, |v, row, labels, n| {
             if v == 0 {
                 seen.push((
                     row.iter().map(|c| c.face()).collect::<Vec<_>>(),

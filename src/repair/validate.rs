@@ -3,7 +3,7 @@
 //! and a quick check for any indexed mesh.
 
 use super::hash::FastMap;
-use super::mesh_tables::{across, for_each_vertex_fans, neighbours, Across, Incidence};
+use super::mesh_tables::{across, for_each_bowtie, neighbours, Across, Incidence};
 use thiserror::Error;
 
 /// The first reason an indexed triangle mesh is not a valid oriented
@@ -106,7 +106,7 @@ pub fn validate(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), De
         }
     }
     let mut bowtie = None;
-    for_each_vertex_fans(&inc, |v, _, _, n_fans| {
+    for_each_bowtie(&inc, |v, _, _, n_fans| {
         if n_fans > 1 && bowtie.is_none() {
             bowtie = Some(v);
         }

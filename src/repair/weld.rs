@@ -10,6 +10,7 @@
 
 use super::hash::{FastMap, FoldHasher, Key3};
 use super::{RepairError, StepReport, Work, REMOVED};
+use rayon::prelude::*;
 use serde::Serialize;
 use std::hash::Hasher;
 
@@ -188,19 +189,24 @@ struct Item {
     hash: u32,
 }
 
+/// Vertices per chunk of the parallel passes. Fixed (not derived from the
+/// thread count), so the result never depends on the machine.
+const CHUNK: usize = 1 << 16;
+
 /// `map[v]` = new index of `v`'s representative (its first occurrence);
 /// representatives are numbered in order of first appearance.
 ///
 /// A soup visits its vertices in random order, so one big hash table would
-/// miss the cache on nearly every lookup. Instead the keys are first
-/// scattered by the top bits of their hash into buckets of a few thousand
-/// (two streaming passes), and each bucket is then welded with a small table
-/// that stays in cache. The scatter keeps index order within a bucket, so
-/// the first key seen in a bucket is the first occurrence.
-#[inline(never)]
+/// miss the cache on nearly every lookup. Instead each chunk of vertices
+/// sorts its keys by the top bits of their hash into buckets (a counting
+/// sort), and each bucket, gathered from the chunks in order, is welded with
+/// a small table that stays in cache. Chunks and buckets run in parallel;
+/// gathering in chunk order keeps index order within a bucket, so the first
+/// key seen in a bucket is the first occurrence, whatever the threads do.
 fn exact_map(positions: &[[f64; 3]]) -> Vec<u32> {
     let n = positions.len();
     let bits = (n / 2048).max(1).ilog2().min(16);
+    let nb = 1usize << bits;
     let bucket = |h: u64| {
         if bits == 0 {
             0
@@ -208,55 +214,76 @@ fn exact_map(positions: &[[f64; 3]]) -> Vec<u32> {
             (h >> (64 - bits)) as usize
         }
     };
-    let mut start = vec![0usize; (1 << bits) + 1];
-    for p in positions {
-        start[bucket(hash_of(&key_of(p))) + 1] += 1;
-    }
-    for b in 0..1 << bits {
-        start[b + 1] += start[b];
-    }
-    let mut fill = start.clone();
-    let mut items = vec![Item::default(); n];
-    for (i, p) in positions.iter().enumerate() {
-        let key = key_of(p);
-        let h = hash_of(&key);
-        let slot = &mut fill[bucket(h)];
-        items[*slot] = Item {
-            key,
-            idx: i as u32,
-            hash: h as u32,
-        };
-        *slot += 1;
-    }
-    drop(fill);
-    // first[v]: the first vertex with v's key.
-    let mut first = vec![0u32; n];
-    let mut table: Vec<u32> = Vec::new();
-    for b in 0..1 << bits {
-        let group = &items[start[b]..start[b + 1]];
-        let size = (2 * group.len()).next_power_of_two().max(4);
-        let mask = size - 1;
-        table.clear();
-        table.resize(size, u32::MAX);
-        for (j, it) in group.iter().enumerate() {
-            let mut s = it.hash as usize & mask;
-            loop {
-                let e = table[s];
-                if e == u32::MAX {
-                    table[s] = j as u32;
-                    first[it.idx as usize] = it.idx;
-                    break;
-                }
-                let o = &group[e as usize];
-                if o.hash == it.hash && o.key == it.key {
-                    first[it.idx as usize] = o.idx;
-                    break;
-                }
-                s = (s + 1) & mask;
+    // Per chunk: its items ordered by bucket, and the bucket offsets.
+    let chunks: Vec<(Vec<Item>, Vec<u32>)> = positions
+        .par_chunks(CHUNK)
+        .enumerate()
+        .map(|(c, part)| {
+            let mut start = vec![0u32; nb + 1];
+            let items: Vec<Item> = part
+                .iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    let key = key_of(p);
+                    let h = hash_of(&key);
+                    start[bucket(h) + 1] += 1;
+                    Item {
+                        key,
+                        idx: (c * CHUNK + i) as u32,
+                        hash: h as u32,
+                    }
+                })
+                .collect();
+            for b in 0..nb {
+                start[b + 1] += start[b];
             }
-        }
+            let mut fill = start.clone();
+            let mut sorted = vec![Item::default(); items.len()];
+            for it in items {
+                let slot = &mut fill[bucket(hash_of(&it.key))];
+                sorted[*slot as usize] = it;
+                *slot += 1;
+            }
+            (sorted, start)
+        })
+        .collect();
+    // Per bucket: (vertex, its first occurrence) for every vertex in it.
+    let firsts: Vec<Vec<(u32, u32)>> = (0..nb)
+        .into_par_iter()
+        .map(|b| {
+            let group: Vec<&Item> = chunks
+                .iter()
+                .flat_map(|(items, start)| &items[start[b] as usize..start[b + 1] as usize])
+                .collect();
+            let size = (2 * group.len()).next_power_of_two().max(4);
+            let mask = size - 1;
+            let mut table = vec![u32::MAX; size];
+            let mut out = Vec::with_capacity(group.len());
+            for (j, it) in group.iter().enumerate() {
+                let mut s = it.hash as usize & mask;
+                loop {
+                    let e = table[s];
+                    if e == u32::MAX {
+                        table[s] = j as u32;
+                        out.push((it.idx, it.idx));
+                        break;
+                    }
+                    let o = group[e as usize];
+                    if o.hash == it.hash && o.key == it.key {
+                        out.push((it.idx, o.idx));
+                        break;
+                    }
+                    s = (s + 1) & mask;
+                }
+            }
+            out
+        })
+        .collect();
+    drop(chunks);
+    let mut first = vec![0u32; n];
+    for (v, f) in firsts.into_iter().flatten() {
+        first[v as usize] = f;
     }
-    drop(items);
     // Number the representatives in index order; first[v] <= v, so the
     // representative is numbered before the vertices that join it.
     let mut next = 0u32;
@@ -276,7 +303,6 @@ fn exact_map(positions: &[[f64; 3]]) -> Vec<u32> {
 /// radius `tol` around a point then meets at most 2 cells per axis (the
 /// point's own and the nearer neighbour), so 8 cells are searched instead of
 /// 27 with tolerance-sized cells. Representatives in a cell form a chain.
-#[inline(never)]
 fn tolerance_map(positions: &[[f64; 3]], tol: f64) -> Vec<u32> {
     let (lo, _) = bbox(positions);
     let size = 2.0 * tol;
