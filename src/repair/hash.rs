@@ -1,8 +1,8 @@
-//! A small fast hasher for integer keys (vertex triples, cell coordinates).
+//! A small fast hasher for integer keys (vertex keys, cell coordinates).
 //!
-//! The default SipHash guards against adversarial keys, which costs about
-//! a third of the weld time on large soups; here keys are coordinates, and
-//! a multiply-rotate fold with a final avalanche spreads them well enough.
+//! A multiply-rotate fold with a final avalanche spreads coordinate and index
+//! keys well at a fraction of SipHash's cost. Unlike SipHash it is unkeyed:
+//! a file crafted to collide could slow a repair down, never make it wrong.
 
 use std::hash::{BuildHasherDefault, Hasher};
 
