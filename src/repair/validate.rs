@@ -10,6 +10,9 @@ use thiserror::Error;
 /// manifold (with boundary).
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 pub enum Defect {
+    /// More vertices or faces than the 32-bit tables address.
+    #[error("too many vertices or faces for 32-bit indices")]
+    TooLarge,
     /// A coordinate is NaN or infinite.
     #[error("vertex {vertex} has a non-finite coordinate")]
     NonFinite {
@@ -64,6 +67,10 @@ pub enum Defect {
 /// indices in range, no repeated vertex in a face, no duplicate faces, at
 /// most two faces per edge, consistent orientation, no bowtie vertex.
 pub fn validate(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), Defect> {
+    // The same limits as repair: corner ids and direction flags use 32 bits.
+    if positions.len() >= u32::MAX as usize || triangles.len() > (u32::MAX as usize / 2 - 2) / 3 {
+        return Err(Defect::TooLarge);
+    }
     if let Some(vertex) = positions
         .iter()
         .position(|p| p.iter().any(|x| !x.is_finite()))
