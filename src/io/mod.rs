@@ -14,6 +14,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
+pub mod gltf;
 pub mod msh;
 pub mod obj;
 pub mod render;
@@ -387,10 +388,7 @@ pub fn read(path: &Path, format: Option<Format>) -> Result<MeshData, IoError> {
         Format::Msh => msh::read_msh(path),
         Format::Vtk => vtk::read_vtk(path).map(|(m, _)| m),
         Format::Obj => obj::read_obj(path),
-        f @ (Format::Gltf | Format::Glb) => Err(IoError::Unsupported {
-            path: path.to_path_buf(),
-            what: format!("reading {f} is not available yet"),
-        }),
+        Format::Gltf | Format::Glb => gltf::read_gltf(path),
         f @ (Format::Svg | Format::Png) => Err(IoError::Unsupported {
             path: path.to_path_buf(),
             what: format!("{f} is an output-only format"),
@@ -417,6 +415,8 @@ pub fn write_guarded(
     let bytes = match format {
         Format::Msh => msh::msh_to_string(mesh).into_bytes(),
         Format::Obj => obj::obj_to_string(mesh).into_bytes(),
+        Format::Glb => gltf::glb_to_bytes(mesh),
+        Format::Gltf => gltf::gltf_embedded_to_string(mesh).into_bytes(),
         Format::Vtk => vtk::vtk_to_string(mesh, &vtk::VtkExtras::default(), true).into_bytes(),
         Format::Svg => render::svg_to_string(mesh, &render::RenderOptions::default())
             .map_err(|msg| IoError::Invalid {
@@ -431,12 +431,6 @@ pub fn write_guarded(
                     msg,
                 }
             })?
-        }
-        f => {
-            return Err(IoError::Unsupported {
-                path: path.to_path_buf(),
-                what: format!("writing {f} is not available yet"),
-            })
         }
     };
     write_atomic(path, inputs, |w| w.write_all(&bytes))
