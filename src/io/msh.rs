@@ -568,54 +568,102 @@ mod binary {
     }
 }
 
-/// Writes MSH 4.1 ASCII: `$PhysicalNames` for the groups, one curve entity per line tag
-/// and one surface entity per triangle tag (each carrying that physical tag), all nodes
-/// in one block (node tag = vertex index + 1), then the line and triangle elements.
-pub fn msh_to_string(mesh: &MeshData) -> String {
-    let mut s = String::with_capacity(64 + mesh.positions.len() * 48 + mesh.triangles.len() * 32);
-    s.push_str("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
-    let named: Vec<&Group> = mesh.groups.iter().filter(|g| g.tag != 0).collect();
-    if !named.is_empty() {
-        let _ = writeln!(s, "$PhysicalNames\n{}", named.len());
-        for g in named {
-            let name = g.name.replace('"', "'");
-            let _ = writeln!(s, "{} {} \"{}\"", g.dim, g.tag, name);
+/// What both MSH writers emit: the named groups, and one entity per distinct tag.
+struct Layout<'a> {
+    named: Vec<&'a Group>,
+    /// Each curve entity.
+    curves: Vec<Entity<2>>,
+    /// Each surface entity (at least one, so the nodes have a home).
+    surfaces: Vec<Entity<3>>,
+}
+
+/// (physical tag, entity tag, bounding box, elements) of one written entity.
+type Entity<const N: usize> = (u32, u32, [f64; 6], Vec<[u32; N]>);
+
+fn bbox(mesh: &MeshData, pts: impl Iterator<Item = u32>) -> [f64; 6] {
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for v in pts {
+        if let Some(p) = mesh.positions.get(v as usize) {
+            for k in 0..3 {
+                b[k] = b[k].min(p[k]);
+                b[k + 3] = b[k + 3].max(p[k]);
+            }
+        }
+    }
+    if b[0] > b[3] {
+        b = [0.0; 6];
+    }
+    b
+}
+
+fn layout(mesh: &MeshData) -> Layout<'_> {
+    let named = mesh.groups.iter().filter(|g| g.tag != 0).collect();
+    let mut curves = Vec::new();
+    for (&tag, &ent) in &distinct(&mesh.line_tags) {
+        let els: Vec<[u32; 2]> = mesh
+            .lines
+            .iter()
+            .zip(&mesh.line_tags)
+            .filter(|(_, &t)| t == tag)
+            .map(|(l, _)| *l)
+            .collect();
+        let b = bbox(mesh, els.iter().flatten().copied());
+        curves.push((tag, ent, b, els));
+    }
+    let mut surfaces = Vec::new();
+    for (&tag, &ent) in &distinct(&mesh.triangle_tags) {
+        let els: Vec<[u32; 3]> = mesh
+            .triangles
+            .iter()
+            .zip(&mesh.triangle_tags)
+            .filter(|(_, &t)| t == tag)
+            .map(|(f, _)| *f)
+            .collect();
+        let b = bbox(mesh, els.iter().flatten().copied());
+        surfaces.push((tag, ent, b, els));
+    }
+    if surfaces.is_empty() {
+        surfaces.push((0, 1, bbox(mesh, 0..mesh.positions.len() as u32), Vec::new()));
+    }
+    Layout {
+        named,
+        curves,
+        surfaces,
+    }
+}
+
+fn physical_names_text(l: &Layout<'_>) -> String {
+    let mut s = String::new();
+    if !l.named.is_empty() {
+        let _ = writeln!(s, "$PhysicalNames\n{}", l.named.len());
+        for g in &l.named {
+            let _ = writeln!(s, "{} {} \"{}\"", g.dim, g.tag, g.name.replace('"', "'"));
         }
         s.push_str("$EndPhysicalNames\n");
     }
-    // Entities: tag k+1 for the k-th distinct element tag, in increasing tag order.
-    let curves = distinct(&mesh.line_tags);
-    let mut surfaces = distinct(&mesh.triangle_tags);
-    if surfaces.is_empty() {
-        // The nodes need an entity to live on.
-        surfaces.insert(0, 1);
-    }
-    let bbox = |pts: &mut dyn Iterator<Item = u32>| {
-        let mut b = [
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        ];
-        for v in pts {
-            if let Some(p) = mesh.positions.get(v as usize) {
-                for k in 0..3 {
-                    b[k] = b[k].min(p[k]);
-                    b[k + 3] = b[k + 3].max(p[k]);
-                }
-            }
-        }
-        if b[0] > b[3] {
-            b = [0.0; 6];
-        }
-        b
-    };
-    let _ = writeln!(s, "$Entities\n0 {} {} 0", curves.len(), surfaces.len());
-    let entity = |s: &mut String, ent: u32, tag: u32, b: [f64; 6]| {
+    s
+}
+
+/// Writes MSH 4.1 ASCII: `$PhysicalNames` for the groups, one curve entity per line tag
+/// and one surface entity per triangle tag (each carrying that physical tag), all nodes
+/// in one block (node tag = vertex index + 1), then the line and triangle elements,
+/// grouped by tag.
+pub fn msh_to_string(mesh: &MeshData) -> String {
+    let l = layout(mesh);
+    let mut s = String::with_capacity(64 + mesh.positions.len() * 48 + mesh.triangles.len() * 32);
+    s.push_str("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
+    s.push_str(&physical_names_text(&l));
+    let _ = writeln!(s, "$Entities\n0 {} {} 0", l.curves.len(), l.surfaces.len());
+    let entity = |s: &mut String, ent: u32, tag: u32, b: &[f64; 6]| {
         let _ = write!(s, "{ent}");
-        for x in b {
+        for &x in b {
             s.push(' ');
             fmt_f64(s, x);
         }
@@ -625,34 +673,16 @@ pub fn msh_to_string(mesh: &MeshData) -> String {
             let _ = writeln!(s, " 1 {tag} 0");
         }
     };
-    for (&tag, &ent) in &curves {
-        let mut it = mesh
-            .lines
-            .iter()
-            .zip(&mesh.line_tags)
-            .filter(|(_, &t)| t == tag)
-            .flat_map(|(l, _)| l.iter().copied());
-        entity(&mut s, ent, tag, bbox(&mut it));
+    for (tag, ent, b, _) in &l.curves {
+        entity(&mut s, *ent, *tag, b);
     }
-    for (&tag, &ent) in &surfaces {
-        let mut it = mesh
-            .triangles
-            .iter()
-            .zip(&mesh.triangle_tags)
-            .filter(|(_, &t)| t == tag)
-            .flat_map(|(l, _)| l.iter().copied());
-        let b = if mesh.triangles.is_empty() {
-            bbox(&mut (0..mesh.positions.len() as u32))
-        } else {
-            bbox(&mut it)
-        };
-        entity(&mut s, ent, tag, b);
+    for (tag, ent, b, _) in &l.surfaces {
+        entity(&mut s, *ent, *tag, b);
     }
     s.push_str("$EndEntities\n");
     let n = mesh.positions.len();
-    let first_surface = surfaces.values().next().copied().unwrap_or(1);
     let _ = writeln!(s, "$Nodes\n1 {n} {} {n}", n.min(1));
-    let _ = writeln!(s, "2 {first_surface} 0 {n}");
+    let _ = writeln!(s, "2 {} 0 {n}", l.surfaces[0].1);
     for i in 1..=n {
         let _ = writeln!(s, "{i}");
     }
@@ -666,44 +696,113 @@ pub fn msh_to_string(mesh: &MeshData) -> String {
     }
     s.push_str("$EndNodes\n");
     let n_el = mesh.lines.len() + mesh.triangles.len();
-    let n_blocks = curves.len()
-        + if mesh.triangles.is_empty() {
-            0
-        } else {
-            surfaces.len()
-        };
-    let _ = writeln!(s, "$Elements\n{n_blocks} {n_el} {} {n_el}", n_el.min(1));
+    let blocks = l.curves.len() + l.surfaces.iter().filter(|x| !x.3.is_empty()).count();
+    let _ = writeln!(s, "$Elements\n{blocks} {n_el} {} {n_el}", n_el.min(1));
     let mut etag = 1usize;
-    for (&tag, &ent) in &curves {
-        let count = mesh.line_tags.iter().filter(|&&t| t == tag).count();
-        let _ = writeln!(s, "1 {ent} 1 {count}");
-        for (l, _) in mesh
-            .lines
-            .iter()
-            .zip(&mesh.line_tags)
-            .filter(|(_, &t)| t == tag)
-        {
-            let _ = writeln!(s, "{etag} {} {}", l[0] + 1, l[1] + 1);
+    for (_, ent, _, els) in &l.curves {
+        let _ = writeln!(s, "1 {ent} 1 {}", els.len());
+        for e in els {
+            let _ = writeln!(s, "{etag} {} {}", e[0] + 1, e[1] + 1);
             etag += 1;
         }
     }
-    if !mesh.triangles.is_empty() {
-        for (&tag, &ent) in &surfaces {
-            let count = mesh.triangle_tags.iter().filter(|&&t| t == tag).count();
-            let _ = writeln!(s, "2 {ent} 2 {count}");
-            for (f, _) in mesh
-                .triangles
-                .iter()
-                .zip(&mesh.triangle_tags)
-                .filter(|(_, &t)| t == tag)
-            {
-                let _ = writeln!(s, "{etag} {} {} {}", f[0] + 1, f[1] + 1, f[2] + 1);
-                etag += 1;
-            }
+    for (_, ent, _, els) in l.surfaces.iter().filter(|x| !x.3.is_empty()) {
+        let _ = writeln!(s, "2 {ent} 2 {}", els.len());
+        for e in els {
+            let _ = writeln!(s, "{etag} {} {} {}", e[0] + 1, e[1] + 1, e[2] + 1);
+            etag += 1;
         }
     }
     s.push_str("$EndElements\n");
     s
+}
+
+/// Writes MSH 4.1 binary (little endian, 8-byte size_t, 4-byte int): the same content as
+/// [`msh_to_string`], with positions stored as f64 bit for bit.
+pub fn msh_to_binary(mesh: &MeshData) -> Vec<u8> {
+    let l = layout(mesh);
+    let mut b: Vec<u8> =
+        Vec::with_capacity(256 + mesh.positions.len() * 32 + mesh.triangles.len() * 32);
+    let st = |b: &mut Vec<u8>, v: usize| b.extend_from_slice(&(v as u64).to_le_bytes());
+    let int = |b: &mut Vec<u8>, v: i32| b.extend_from_slice(&v.to_le_bytes());
+    let dbl = |b: &mut Vec<u8>, v: f64| b.extend_from_slice(&v.to_le_bytes());
+    b.extend_from_slice(b"$MeshFormat\n4.1 1 8\n");
+    int(&mut b, 1);
+    b.extend_from_slice(b"\n$EndMeshFormat\n");
+    b.extend_from_slice(physical_names_text(&l).as_bytes());
+    b.extend_from_slice(b"$Entities\n");
+    for c in [0, l.curves.len(), l.surfaces.len(), 0] {
+        st(&mut b, c);
+    }
+    let entity = |b: &mut Vec<u8>, ent: u32, tag: u32, bb: &[f64; 6]| {
+        int(b, ent as i32);
+        for &x in bb {
+            dbl(b, x);
+        }
+        st(b, usize::from(tag != 0));
+        if tag != 0 {
+            int(b, tag as i32);
+        }
+        st(b, 0);
+    };
+    for (tag, ent, bb, _) in &l.curves {
+        entity(&mut b, *ent, *tag, bb);
+    }
+    for (tag, ent, bb, _) in &l.surfaces {
+        entity(&mut b, *ent, *tag, bb);
+    }
+    b.extend_from_slice(b"\n$EndEntities\n$Nodes\n");
+    let n = mesh.positions.len();
+    for v in [1, n, n.min(1), n] {
+        st(&mut b, v);
+    }
+    int(&mut b, 2);
+    int(&mut b, l.surfaces[0].1 as i32);
+    int(&mut b, 0);
+    st(&mut b, n);
+    for i in 1..=n {
+        st(&mut b, i);
+    }
+    for p in &mesh.positions {
+        for &c in p {
+            dbl(&mut b, c);
+        }
+    }
+    b.extend_from_slice(b"\n$EndNodes\n$Elements\n");
+    let n_el = mesh.lines.len() + mesh.triangles.len();
+    let blocks = l.curves.len() + l.surfaces.iter().filter(|x| !x.3.is_empty()).count();
+    for v in [blocks, n_el, n_el.min(1), n_el] {
+        st(&mut b, v);
+    }
+    let mut etag = 1usize;
+    for (_, ent, _, els) in &l.curves {
+        for v in [1, *ent as i32, 1] {
+            int(&mut b, v);
+        }
+        st(&mut b, els.len());
+        for e in els {
+            st(&mut b, etag);
+            for &k in e {
+                st(&mut b, k as usize + 1);
+            }
+            etag += 1;
+        }
+    }
+    for (_, ent, _, els) in l.surfaces.iter().filter(|x| !x.3.is_empty()) {
+        for v in [2, *ent as i32, 2] {
+            int(&mut b, v);
+        }
+        st(&mut b, els.len());
+        for e in els {
+            st(&mut b, etag);
+            for &k in e {
+                st(&mut b, k as usize + 1);
+            }
+            etag += 1;
+        }
+    }
+    b.extend_from_slice(b"\n$EndElements\n");
+    b
 }
 
 /// Distinct tags in increasing order, each with its entity number (1, 2, ...).
