@@ -292,6 +292,37 @@ fn det3(m: &Mat) -> f64 {
         + m[2][0] * (m[0][1] * m[1][2] - m[1][1] * m[0][2])
 }
 
+/// Validates the document. The `gltf` validator itself indexes the accessor list with
+/// the primitives' attribute indices unchecked, so those are checked first; any other
+/// panic inside it is caught and reported as an invalid file.
+fn validate(root: gltf::json::Root, path: &Path) -> Result<gltf::Document, IoError> {
+    let n_acc = root.accessors.len();
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            let bad = prim
+                .attributes
+                .values()
+                .chain(prim.indices.as_ref())
+                .map(|i| i.value())
+                .find(|&i| i >= n_acc);
+            if let Some(i) = bad {
+                return Err(fmt_err(
+                    path,
+                    format!("mesh {m} primitive {p} refers to accessor {i}, but there are {n_acc}"),
+                ));
+            }
+        }
+    }
+    match std::panic::catch_unwind(move || gltf::Document::from_json(root)) {
+        Ok(Ok(doc)) => Ok(doc),
+        Ok(Err(e)) => Err(fmt_err(path, e.to_string())),
+        Err(_) => Err(fmt_err(
+            path,
+            "invalid glTF document (the validator gave up)",
+        )),
+    }
+}
+
 fn parse(bytes: &[u8], path: &Path, dir: Option<&Path>) -> Result<MeshData, IoError> {
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(IoError::Empty {
@@ -305,7 +336,7 @@ fn parse(bytes: &[u8], path: &Path, dir: Option<&Path>) -> Result<MeshData, IoEr
     };
     let root = gltf::json::deserialize::from_slice(json)
         .map_err(|e| fmt_err(path, format!("glTF JSON: {e}")))?;
-    let doc = gltf::Document::from_json(root).map_err(|e| fmt_err(path, e.to_string()))?;
+    let doc = validate(root, path)?;
     let buffers = load_buffers(&doc, bin, path, dir)?;
 
     // Root nodes: the default scene, else every scene, else every node without a parent.

@@ -419,14 +419,14 @@ mod binary {
                 what: "$Nodes section".into(),
             });
         }
+        // A binary node is at least a tag and three doubles; an element a tag and a node.
+        check(path, bytes, b"$Nodes", "number of nodes", 8 + 24, st)?;
         if find(bytes, b"$Elements").is_none() {
             return Err(IoError::Missing {
                 path: path.to_path_buf(),
                 what: "$Elements section".into(),
             });
         }
-        // A binary node is at least a tag and three doubles; an element a tag and a node.
-        check(path, bytes, b"$Nodes", "number of nodes", 8 + 24, st)?;
         check(path, bytes, b"$Elements", "number of elements", 16, st)?;
         let groups = physical_names_anywhere(bytes, path)?;
         let parsed =
