@@ -112,3 +112,39 @@ fn write_then_read_is_lossless() {
         assert_eq!(g1, g0);
     }
 }
+
+#[test]
+fn to_half_edge_mesh_with_boundary_tags_and_back() {
+    use halfmesh::io::convert;
+    let m = msh::read_msh(&bench("particles", "mesh.msh")).unwrap();
+    let mesh = convert::to_mesh2(&m).unwrap();
+    mesh.check().unwrap();
+    assert_eq!(mesh.n_vertices(), m.positions.len());
+    assert_eq!(mesh.n_faces(), m.triangles.len());
+    let r = reference("particles");
+    let per_group = r["boundary_vertices_per_group"].as_object().unwrap();
+    let ix = mesh.to_indexed();
+    for (name, n) in per_group {
+        let tag = m.group_tag(1, name).unwrap();
+        let count = ix.vertex_tags.iter().filter(|&&t| t == tag).count();
+        assert_eq!(count as u64, n.as_u64().unwrap(), "{name}");
+    }
+    // Every tagged edge is a boundary edge, and every boundary edge is tagged.
+    for e in mesh.edges() {
+        assert_eq!(mesh.is_boundary_edge(e), mesh.edge_tag(e) != Some(0));
+    }
+    let back = convert::from_mesh2(&mesh, &m.groups);
+    assert_eq!(back.positions, m.positions);
+    assert_eq!(back.triangles, m.triangles);
+    let key = |d: &MeshData| {
+        let mut v: Vec<_> = d
+            .lines
+            .iter()
+            .zip(&d.line_tags)
+            .map(|(l, &t)| (t, l[0].min(l[1]), l[0].max(l[1])))
+            .collect();
+        v.sort_unstable();
+        v
+    };
+    assert_eq!(key(&back), key(&m));
+}

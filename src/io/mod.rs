@@ -14,6 +14,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
+pub mod convert;
 pub mod gltf;
 pub mod msh;
 pub mod obj;
