@@ -1,5 +1,5 @@
 //! Repair: from a triangle soup (or any indexed triangle list) to arrays that
-//! `Mesh::from_indexed` accepts.
+//! [`Mesh::from_indexed`](crate::Mesh::from_indexed) accepts.
 //!
 //! Everything here works on flat indexed arrays (`&[[f64; 3]]` positions,
 //! `&[[u32; 3]]` triangles) and never on the half-edge structure, so a broken
@@ -13,7 +13,9 @@
 //! 5. [`orient`]: make neighbours agree, closed components face outward,
 //!    planar meshes counter-clockwise;
 //! 6. [`bowtie`]: give every separate fan around a vertex its own copy;
-//! 7. [`compact`]: drop unreferenced vertices.
+//! 7. optionally [`sliver`]: collapse zero-area faces with the mesh's validated
+//!    collapse (instead of step 2 deleting them);
+//! 8. [`compact`]: drop unreferenced vertices.
 //!
 //! Face removals come first because each can only simplify what the later
 //! steps see; orientation runs after the non-manifold edges are gone (it needs
@@ -24,6 +26,25 @@
 //! Nothing is dropped silently: every removed face is listed in
 //! [`Repaired::removed`] with the reason, and every step's changes are counted
 //! in the [`RepairReport`].
+//!
+//! ```
+//! use halfmesh::repair::{repair, RepairOptions};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! // A unit square as a soup of two triangles, the second one clockwise.
+//! let p = [
+//!     [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0],
+//!     [0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0],
+//! ];
+//! let t = [[0, 1, 2], [3, 4, 5]];
+//! let r = repair(&p, &t, &RepairOptions::default())?;
+//! assert_eq!((r.positions.len(), r.triangles.len()), (4, 2));
+//! assert_eq!(r.report.orientation.flipped.count, 1); // planar: made counter-clockwise
+//! let mesh = halfmesh::Mesh3::from_indexed(&r.positions, &r.triangles)?;
+//! assert_eq!(mesh.n_faces(), 2);
+//! println!("{}", r.report); // or r.report.to_json()
+//! # Ok(())
+//! # }
+//! ```
 
 use serde::Serialize;
 use std::fmt;
@@ -37,12 +58,14 @@ mod hash;
 mod mesh_tables;
 pub mod nonmanifold;
 pub mod orient;
+pub mod sliver;
 pub mod validate;
 pub mod weld;
 
 use mesh_tables::{neighbours, Incidence};
 pub use nonmanifold::EdgeReport;
 pub use orient::{NonOrientablePolicy, OrientReport};
+pub use sliver::SliverReport;
 pub use validate::{validate, Defect};
 pub use weld::WeldTolerance;
 
@@ -94,6 +117,9 @@ pub enum RepairError {
         /// Input index of the neighbour it conflicts with.
         neighbour: u32,
     },
+    /// The mesh builder rejected the repaired arrays (a defect of repair itself).
+    #[error("the repaired mesh was rejected by the builder: {0}")]
+    Build(crate::BuildError),
     /// Per-face tags whose count does not match the faces.
     #[error("{got} face tags given for {expected} faces")]
     TagCount {
@@ -124,6 +150,10 @@ pub enum RemovalReason {
     },
     /// Removed to cut a non-orientable component open.
     NonOrientable,
+    /// A zero-area face removed by collapsing one of its edges.
+    ZeroAreaCollapsed,
+    /// The neighbour across the edge collapsed to remove a zero-area face.
+    CollapsedNeighbour,
 }
 
 /// One face that repair removed.
@@ -195,6 +225,8 @@ pub struct RepairReport {
     pub bowtie_copies: usize,
     /// Vertices removed because no face uses them (ids: input vertices).
     pub unreferenced: StepReport,
+    /// Zero-area faces collapsed (only with [`RepairOptions::collapse_slivers`]).
+    pub slivers: Option<SliverReport>,
 }
 
 impl RepairReport {
@@ -205,6 +237,10 @@ impl RepairReport {
             + self.duplicate.count
             + self.non_manifold_faces.count
             + self.orientation.non_orientable_removed.count
+            + self
+                .slivers
+                .as_ref()
+                .map_or(0, |s| s.collapsed.count + s.neighbours_removed.count)
     }
 
     /// True when repair changed nothing at all.
@@ -214,6 +250,10 @@ impl RepairReport {
             && self.orientation.flipped.is_empty()
             && self.bowtie_vertices.is_empty()
             && self.unreferenced.is_empty()
+            && self
+                .slivers
+                .as_ref()
+                .is_none_or(|s| s.collapsed.is_empty() && s.kept.is_empty())
     }
 
     /// The report as pretty-printed JSON.
@@ -276,6 +316,20 @@ impl fmt::Display for RepairReport {
             "  {:>8}  vertex copies made at bowties",
             self.bowtie_copies
         )?;
+        if let Some(s) = &self.slivers {
+            let lines = [
+                ("zero-area faces collapsed", &s.collapsed),
+                (
+                    "neighbours removed by those collapses",
+                    &s.neighbours_removed,
+                ),
+                ("vertices merged by those collapses", &s.vertices_merged),
+                ("zero-area faces kept (every collapse refused)", &s.kept),
+            ];
+            for (what, s) in lines {
+                writeln!(f, "  {:>8}  {what}{}", s.count, ids(s))?;
+            }
+        }
         writeln!(
             f,
             "  {:>8}  unreferenced vertices removed{}",
@@ -308,6 +362,9 @@ pub struct RepairOptions {
     /// (default: true). When false, each component keeps the orientation of
     /// its first face.
     pub orient_outward: bool,
+    /// Collapse zero-area faces with the validated edge collapse instead of
+    /// deleting them (default: false). Keeps closed surfaces closed.
+    pub collapse_slivers: bool,
 }
 
 impl Default for RepairOptions {
@@ -316,6 +373,7 @@ impl Default for RepairOptions {
             weld: WeldTolerance::Exact,
             non_orientable: NonOrientablePolicy::RemoveFaces,
             orient_outward: true,
+            collapse_slivers: false,
         }
     }
 }
@@ -323,21 +381,65 @@ impl Default for RepairOptions {
 /// Working state of a repair: current arrays plus where each element came from.
 ///
 /// The steps mutate it in place; [`repair`] chains them, and each step can
-/// also be run alone (as the benchmark does).
+/// also be run alone (as the benchmark does). The fields are private so that
+/// the arrays stay consistent (every index in range) between steps; read
+/// them through the accessors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Work {
     /// Current vertex positions.
-    pub positions: Vec<[f64; 3]>,
+    positions: Vec<[f64; 3]>,
     /// For each current vertex, the input vertex it stands for.
-    pub vertex_source: Vec<u32>,
+    vertex_source: Vec<u32>,
     /// For each input vertex, the current vertex it became (`u32::MAX`: removed).
-    pub vertex_map: Vec<u32>,
+    vertex_map: Vec<u32>,
     /// Current triangles (indices into `positions`).
-    pub triangles: Vec<[u32; 3]>,
+    triangles: Vec<[u32; 3]>,
     /// For each current triangle, the input face it came from.
-    pub face_source: Vec<u32>,
+    face_source: Vec<u32>,
     /// Faces removed so far.
-    pub removed: Vec<RemovedFace>,
+    removed: Vec<RemovedFace>,
+}
+
+/// Finite coordinates, indices in range, counts within 32 bits.
+fn check_input(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), RepairError> {
+    // u32::MAX is reserved as a marker, so the last index is MAX - 1.
+    if positions.len() >= u32::MAX as usize {
+        return Err(RepairError::TooMany {
+            what: "vertices",
+            count: positions.len(),
+        });
+    }
+    // Corners (3 per face) are numbered in 31 bits (one bit flags direction).
+    if triangles.len() > (u32::MAX as usize / 2 - 2) / 3 {
+        return Err(RepairError::TooMany {
+            what: "faces",
+            count: triangles.len(),
+        });
+    }
+    for (vertex, p) in positions.iter().enumerate() {
+        for (axis, &value) in ['x', 'y', 'z'].into_iter().zip(p) {
+            if !value.is_finite() {
+                return Err(RepairError::NonFinite {
+                    vertex,
+                    axis,
+                    value,
+                });
+            }
+        }
+    }
+    let n = positions.len();
+    for (face, t) in triangles.iter().enumerate() {
+        for &index in t {
+            if index as usize >= n {
+                return Err(RepairError::IndexOutOfRange {
+                    face,
+                    index,
+                    n_vertices: n,
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Marks a removed vertex in [`Work::vertex_map`].
@@ -347,43 +449,8 @@ impl Work {
     /// Checks the input (finite coordinates, indices in range, counts within
     /// 32 bits) and copies it into a working state.
     pub fn new(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<Work, RepairError> {
-        // u32::MAX is reserved as a marker, so the last index is MAX - 1.
-        if positions.len() >= u32::MAX as usize {
-            return Err(RepairError::TooMany {
-                what: "vertices",
-                count: positions.len(),
-            });
-        }
-        // Corners (3 per face) are numbered in 32 bits too.
-        if triangles.len() > (u32::MAX as usize - 2) / 3 {
-            return Err(RepairError::TooMany {
-                what: "faces",
-                count: triangles.len(),
-            });
-        }
-        for (vertex, p) in positions.iter().enumerate() {
-            for (axis, &value) in ['x', 'y', 'z'].into_iter().zip(p) {
-                if !value.is_finite() {
-                    return Err(RepairError::NonFinite {
-                        vertex,
-                        axis,
-                        value,
-                    });
-                }
-            }
-        }
+        check_input(positions, triangles)?;
         let n = positions.len();
-        for (face, t) in triangles.iter().enumerate() {
-            for &index in t {
-                if index as usize >= n {
-                    return Err(RepairError::IndexOutOfRange {
-                        face,
-                        index,
-                        n_vertices: n,
-                    });
-                }
-            }
-        }
         Ok(Work {
             positions: positions.to_vec(),
             vertex_source: (0..n as u32).collect(),
@@ -392,6 +459,61 @@ impl Work {
             face_source: (0..triangles.len() as u32).collect(),
             removed: Vec::new(),
         })
+    }
+
+    /// Checks the input like [`Work::new`] and welds it on the way in, which
+    /// saves copying the unwelded positions (step 1 of [`repair`]).
+    pub fn welded(
+        positions: &[[f64; 3]],
+        triangles: &[[u32; 3]],
+        tol: WeldTolerance,
+    ) -> Result<(Work, weld::WeldOutcome), RepairError> {
+        check_input(positions, triangles)?;
+        let tolerance = weld::absolute_tolerance(positions, tol)?;
+        let (map, reps) = weld::weld_map(positions, tolerance);
+        let merged = weld::merged_report(&map, &reps, |v| v as u32);
+        let work = Work {
+            positions: reps.iter().map(|&r| positions[r as usize]).collect(),
+            triangles: triangles
+                .iter()
+                .map(|t| t.map(|v| map[v as usize]))
+                .collect(),
+            vertex_source: reps,
+            vertex_map: map,
+            face_source: (0..triangles.len() as u32).collect(),
+            removed: Vec::new(),
+        };
+        Ok((work, weld::WeldOutcome { tolerance, merged }))
+    }
+
+    /// Current vertex positions.
+    pub fn positions(&self) -> &[[f64; 3]] {
+        &self.positions
+    }
+
+    /// Current triangles.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
+    /// For each current vertex, the input vertex it stands for.
+    pub fn vertex_source(&self) -> &[u32] {
+        &self.vertex_source
+    }
+
+    /// For each input vertex, the current vertex it became ([`REMOVED`]: removed).
+    pub fn vertex_map(&self) -> &[u32] {
+        &self.vertex_map
+    }
+
+    /// For each current triangle, the input face it came from.
+    pub fn face_source(&self) -> &[u32] {
+        &self.face_source
+    }
+
+    /// Faces removed so far, with the reasons.
+    pub fn removed(&self) -> &[RemovedFace] {
+        &self.removed
     }
 
     /// Removes the faces whose `dead` flag is set, recording each with its
@@ -423,7 +545,7 @@ impl Work {
 pub struct Repaired {
     /// Output vertex positions.
     pub positions: Vec<[f64; 3]>,
-    /// Output triangles; `Mesh::from_indexed` accepts them with `positions`.
+    /// Output triangles; [`Mesh::from_indexed`](crate::Mesh::from_indexed) accepts them with `positions`.
     pub triangles: Vec<[u32; 3]>,
     /// For each input vertex, the output vertex it became, or `None` if it was
     /// dropped (unreferenced). A split bowtie vertex maps to the copy kept by
@@ -486,38 +608,41 @@ impl Repaired {
 }
 
 /// Repairs an indexed triangle list (a soup or a damaged mesh) into arrays
-/// that `Mesh::from_indexed` accepts.
+/// that [`Mesh::from_indexed`](crate::Mesh::from_indexed) accepts.
 ///
 /// Errors only on input no repair can fix: non-finite coordinates, indices
 /// out of range, more elements than 32-bit indices address (2³²−1 vertices,
-/// about 1.4 billion faces), a bad tolerance, or a
+/// about 715 million faces), a bad tolerance, or a
 /// non-orientable component under [`NonOrientablePolicy::Error`].
 pub fn repair(
     positions: &[[f64; 3]],
     triangles: &[[u32; 3]],
     options: &RepairOptions,
 ) -> Result<Repaired, RepairError> {
-    let mut work = Work::new(positions, triangles)?;
+    let (mut work, w) = Work::welded(positions, triangles, options.weld)?;
     let mut report = RepairReport {
         input_vertices: positions.len(),
         input_faces: triangles.len(),
         ..Default::default()
     };
-    let w = weld::weld(&mut work, options.weld)?;
     report.weld_tolerance = w.tolerance;
     report.welded = w.merged;
-    let d = degenerate::drop_degenerate(&mut work);
+    let d = degenerate::drop_degenerate(&mut work, !options.collapse_slivers);
     report.repeated_vertex = d.repeated_vertex;
     report.zero_area = d.zero_area;
-    report.duplicate = duplicate::drop_duplicates(&mut work);
-    // The connectivity tables are shared by steps 4 to 6 and rebuilt only
+    // The connectivity tables are shared by steps 3 to 6 and rebuilt only
     // when a step removed faces.
     let tables = |w: &Work| {
         let inc = Incidence::new(w.positions.len(), &w.triangles);
         let adj = neighbours(&inc, w.triangles.len());
         (inc, adj)
     };
-    let (mut inc, mut adj) = tables(&work);
+    let mut inc = Incidence::new(work.positions.len(), &work.triangles);
+    report.duplicate = duplicate::drop_with(&mut work, &inc);
+    if !report.duplicate.is_empty() {
+        inc = Incidence::new(work.positions.len(), &work.triangles);
+    }
+    let mut adj = neighbours(&inc, work.triangles.len());
     let nm = nonmanifold::resolve_with(&mut work, &inc, &adj);
     if !nm.faces_removed.is_empty() {
         (inc, adj) = tables(&work);
@@ -537,6 +662,9 @@ pub fn repair(
     report.orientation = o;
     let b = bowtie::split_with(&mut work, &inc);
     drop(inc);
+    if options.collapse_slivers {
+        report.slivers = Some(sliver::collapse_slivers(&mut work)?);
+    }
     report.bowtie_vertices = b.vertices;
     report.bowtie_copies = b.copies;
     report.unreferenced = compact::remove_unreferenced(&mut work);
