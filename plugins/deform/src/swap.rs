@@ -1,0 +1,94 @@
+//! Step 3, Delaunay edge swaps, through halfmesh's constrained Delaunay
+//! flipping (`halfmesh::improve::delaunay`: greedy by largest opposite
+//! angle, exact in-circle test, boundary edges kept, no inverting flip,
+//! at most 100 flips per edge).
+
+use halfmesh::improve::delaunay::{make_delaunay_with, DelaunayOptions};
+use halfmesh::Mesh2;
+use thiserror::Error;
+
+/// Why the swaps could not run.
+#[derive(Debug, Error)]
+pub enum SwapError {
+    /// The flat mesh could not be turned into a half-edge mesh.
+    #[error("cannot build the half-edge mesh: {0}")]
+    Build(#[from] halfmesh::BuildError),
+    /// The half-edge mesh came back with a different vertex set.
+    #[error("the vertex set changed during edge swaps")]
+    VerticesChanged,
+}
+
+/// Result of [`delaunay_swaps`].
+#[derive(Clone, Debug)]
+pub struct Swapped {
+    /// New triangles over the unchanged vertex array.
+    pub triangles: Vec<[u32; 3]>,
+    /// Flips made.
+    pub flips: usize,
+    /// Non-Delaunay interior edges left (refused flips or flip limit).
+    pub remaining: usize,
+}
+
+/// Flips interior edges of `positions` / `triangles` until the
+/// triangulation is constrained Delaunay; the vertex array is unchanged.
+pub fn delaunay_swaps(
+    positions: &[[f64; 2]],
+    triangles: &[[u32; 3]],
+) -> Result<Swapped, SwapError> {
+    let mut mesh = Mesh2::from_indexed(positions, triangles)?;
+    let before = mesh.to_indexed();
+    let rep = make_delaunay_with(&mut mesh, &DelaunayOptions::default());
+    let after = mesh.to_indexed();
+    if after.vertex_ids.len() != before.vertex_ids.len() {
+        return Err(SwapError::VerticesChanged);
+    }
+    // Map rows of the output back to input vertex indices through handles.
+    let mut row_to_input = vec![u32::MAX; after.vertex_ids.len()];
+    let same_order = after.vertex_ids == before.vertex_ids;
+    if same_order {
+        for (i, r) in row_to_input.iter_mut().enumerate() {
+            *r = i as u32;
+        }
+    } else {
+        let mut by_id: Vec<(halfmesh::VertexId, u32)> = before
+            .vertex_ids
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| (v, i as u32))
+            .collect();
+        by_id.sort_unstable_by_key(|e| e.0);
+        for (row, id) in after.vertex_ids.iter().enumerate() {
+            let k = by_id
+                .binary_search_by_key(id, |e| e.0)
+                .map_err(|_| SwapError::VerticesChanged)?;
+            row_to_input[row] = by_id[k].1;
+        }
+    }
+    let triangles = after
+        .faces
+        .iter()
+        .map(|f| f.map(|v| row_to_input[v as usize]))
+        .collect();
+    Ok(Swapped {
+        triangles,
+        flips: rep.flips,
+        remaining: rep.remaining,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flips_the_bad_diagonal_of_a_thin_quad() {
+        // Diagonal 0–2 of this kite is the long one: Delaunay wants 1–3.
+        let p = [[0.0, 0.0], [1.0, -0.2], [2.0, 0.0], [1.0, 0.2]];
+        let t = [[0, 1, 2], [0, 2, 3]];
+        let s = delaunay_swaps(&p, &t).unwrap();
+        assert_eq!(s.flips, 1);
+        assert_eq!(crate::topology::count_inverted(&p, &s.triangles), 0);
+        let has_13 = s.triangles.iter().all(|t| t.contains(&1) && t.contains(&3));
+        assert!(has_13, "{:?}", s.triangles);
+    }
+}

@@ -1,0 +1,167 @@
+//! Flat-array connectivity the numeric kernels need: boundary vertices,
+//! vertex–triangle incidence and vertex neighbours, all in compressed rows.
+
+use halfmesh::geom::orient2d;
+
+/// Compressed rows: row `i` is `items[start[i]..start[i + 1]]`.
+#[derive(Clone, Debug, Default)]
+pub struct Csr {
+    /// Row offsets, `rows + 1` entries.
+    pub start: Vec<u32>,
+    /// Concatenated rows.
+    pub items: Vec<u32>,
+}
+
+impl Csr {
+    /// Row `i`.
+    #[inline]
+    pub fn row(&self, i: usize) -> &[u32] {
+        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.start.len().saturating_sub(1)
+    }
+}
+
+/// For every vertex, the triangles that use it (ascending triangle index).
+pub fn vertex_triangles(n_vertices: usize, triangles: &[[u32; 3]]) -> Csr {
+    let mut count = vec![0u32; n_vertices + 1];
+    for t in triangles {
+        for &v in t {
+            count[v as usize + 1] += 1;
+        }
+    }
+    for i in 0..n_vertices {
+        count[i + 1] += count[i];
+    }
+    let mut fill = count.clone();
+    let mut items = vec![0u32; count[n_vertices] as usize];
+    for (ti, t) in triangles.iter().enumerate() {
+        for &v in t {
+            let slot = &mut fill[v as usize];
+            items[*slot as usize] = ti as u32;
+            *slot += 1;
+        }
+    }
+    Csr {
+        start: count,
+        items,
+    }
+}
+
+/// For every vertex, its distinct edge neighbours (ascending).
+pub fn vertex_neighbors(n_vertices: usize, triangles: &[[u32; 3]], vt: &Csr) -> Csr {
+    let mut start = Vec::with_capacity(n_vertices + 1);
+    let mut items = Vec::with_capacity(vt.items.len() * 2);
+    start.push(0u32);
+    let mut scratch = Vec::new();
+    for v in 0..n_vertices {
+        scratch.clear();
+        for &t in vt.row(v) {
+            for &w in &triangles[t as usize] {
+                if w as usize != v {
+                    scratch.push(w);
+                }
+            }
+        }
+        scratch.sort_unstable();
+        scratch.dedup();
+        items.extend_from_slice(&scratch);
+        start.push(items.len() as u32);
+    }
+    Csr { start, items }
+}
+
+/// `true` for every vertex on an edge used by exactly one triangle.
+pub fn boundary_vertices(n_vertices: usize, triangles: &[[u32; 3]]) -> Vec<bool> {
+    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(triangles.len() * 3);
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            edges.push((a.min(b), a.max(b)));
+        }
+    }
+    edges.sort_unstable();
+    let mut on_boundary = vec![false; n_vertices];
+    let mut i = 0;
+    while i < edges.len() {
+        let mut j = i + 1;
+        while j < edges.len() && edges[j] == edges[i] {
+            j += 1;
+        }
+        if j - i == 1 {
+            on_boundary[edges[i].0 as usize] = true;
+            on_boundary[edges[i].1 as usize] = true;
+        }
+        i = j;
+    }
+    on_boundary
+}
+
+/// Directed boundary edges `(a, b)` (edges used by one triangle, in that
+/// triangle's orientation).
+pub fn boundary_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
+    let mut edges: Vec<((u32, u32), [u32; 2])> = Vec::with_capacity(triangles.len() * 3);
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            edges.push(((a.min(b), a.max(b)), [a, b]));
+        }
+    }
+    edges.sort_unstable_by_key(|e| e.0);
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < edges.len() {
+        let mut j = i + 1;
+        while j < edges.len() && edges[j].0 == edges[i].0 {
+            j += 1;
+        }
+        if j - i == 1 {
+            out.push(edges[i].1);
+        }
+        i = j;
+    }
+    out
+}
+
+/// `true` when the triangle is strictly counter-clockwise (exact).
+#[inline]
+pub fn is_valid(positions: &[[f64; 2]], t: [u32; 3]) -> bool {
+    orient2d(
+        positions[t[0] as usize],
+        positions[t[1] as usize],
+        positions[t[2] as usize],
+    ) > 0.0
+}
+
+/// Number of triangles that are not strictly counter-clockwise (exact).
+pub fn count_inverted(positions: &[[f64; 2]], triangles: &[[u32; 3]]) -> usize {
+    triangles
+        .iter()
+        .filter(|t| !is_valid(positions, **t))
+        .count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn square_of_two_triangles() {
+        let tris = [[0, 1, 2], [0, 2, 3]];
+        let b = boundary_vertices(4, &tris);
+        assert_eq!(b, vec![true; 4]);
+        assert_eq!(boundary_edges(&tris).len(), 4);
+        let vt = vertex_triangles(4, &tris);
+        assert_eq!(vt.row(0), &[0, 1]);
+        assert_eq!(vt.row(1), &[0]);
+        let nb = vertex_neighbors(4, &tris, &vt);
+        assert_eq!(nb.row(0), &[1, 2, 3]);
+        assert_eq!(nb.row(1), &[0, 2]);
+        let p = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        assert_eq!(count_inverted(&p, &tris), 0);
+        assert_eq!(count_inverted(&p, &[[0, 2, 1]]), 1);
+    }
+}
