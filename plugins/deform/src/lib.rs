@@ -22,5 +22,14 @@
 pub mod bench;
 pub mod femwarp;
 pub mod kernels;
+pub mod motion;
+pub mod nlcg;
+pub mod pipeline;
+pub mod report;
+pub mod smooth;
 pub mod swap;
 pub mod topology;
+pub mod untangle;
+
+pub use pipeline::{deform, DeformError, Deformed, Optimizer, Options};
+pub use report::Report;

@@ -76,6 +76,57 @@ pub fn delaunay_swaps(
     })
 }
 
+/// Quality swaps: flips an interior edge whenever that lowers the larger
+/// IMR of its two triangles (by more than 1e-9 relative), in sweeps until
+/// none applies (at most 20 sweeps). Unlike the Delaunay criterion this can
+/// raise the valence of a fixed boundary corner, whose fan otherwise keeps
+/// obtuse triangles no smoothing can repair.
+pub fn quality_swaps(positions: &[[f64; 2]], triangles: &[[u32; 3]]) -> Result<Swapped, SwapError> {
+    use halfmesh::geom::imr;
+    let mut mesh = Mesh2::from_indexed(positions, triangles)?;
+    let before = mesh.to_indexed();
+    let mut flips = 0;
+    for _ in 0..20 {
+        let mut changed = 0;
+        let edges: Vec<_> = mesh.edges().collect();
+        for e in edges {
+            if mesh.is_boundary_edge(e) {
+                continue;
+            }
+            let h = e.halfedge(0);
+            let t = h.twin();
+            let quad = (|| {
+                let a = mesh.position(mesh.origin(h)?)?;
+                let b = mesh.position(mesh.origin(t)?)?;
+                let c = mesh.position(mesh.origin(mesh.prev(h)?)?)?;
+                let d = mesh.position(mesh.origin(mesh.prev(t)?)?)?;
+                Some((a, b, c, d))
+            })();
+            let Some((a, b, c, d)) = quad else { continue };
+            // Triangles (a, b, c) and (b, a, d); after the flip (c, d, b)... as
+            // (d, c, a) and (c, d, b).
+            let now = imr(a, b, c).max(imr(b, a, d));
+            let then = imr(d, c, a).max(imr(c, d, b));
+            if then < now * (1.0 - 1e-9) && mesh.flip(e).is_ok() {
+                changed += 1;
+            }
+        }
+        flips += changed;
+        if changed == 0 {
+            break;
+        }
+    }
+    let after = mesh.to_indexed();
+    if after.vertex_ids != before.vertex_ids {
+        return Err(SwapError::VerticesChanged);
+    }
+    Ok(Swapped {
+        triangles: after.faces,
+        flips,
+        remaining: 0,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -90,5 +141,10 @@ mod tests {
         assert_eq!(crate::topology::count_inverted(&p, &s.triangles), 0);
         let has_13 = s.triangles.iter().all(|t| t.contains(&1) && t.contains(&3));
         assert!(has_13, "{:?}", s.triangles);
+        // The quality criterion agrees here.
+        let q = quality_swaps(&p, &t).unwrap();
+        assert_eq!(q.flips, 1);
+        assert_eq!(crate::topology::count_inverted(&p, &q.triangles), 0);
+        assert_eq!(quality_swaps(&p, &q.triangles).unwrap().flips, 0);
     }
 }

@@ -1,0 +1,418 @@
+//! The four steps end to end: [`deform`] takes flat arrays and boundary
+//! targets and returns the deformed mesh with its [`Report`].
+//!
+//! Steps 1–2 run inside the sub-step fallback: when untangling stalls with
+//! inverted triangles, the motion is split into `k` equal sub-steps (each a
+//! FEMWARP refactorized on the previous result, then untangling), with `k`
+//! doubled up to [`Options::max_substeps`]. Steps 3–4 alternate (swaps let
+//! vertices redistribute, smoothing moves them) until a round makes no flip,
+//! at most [`Options::max_rounds`] rounds.
+
+use std::time::Instant;
+
+use halfmesh::geom::QualityStats;
+use thiserror::Error;
+
+use crate::femwarp::{Coefficients, Femwarp, FemwarpError};
+use crate::motion::{check_boundary, MotionError};
+use crate::report::{MeshSize, Report, StepReport};
+use crate::smooth::{smooth_local, smooth_paper, SmoothOptions};
+use crate::swap::{delaunay_swaps, quality_swaps, SwapError};
+use crate::topology::{boundary_edges, boundary_vertices, count_inverted};
+use crate::untangle::{untangle_local, untangle_paper, UntangleOptions};
+
+/// Which optimizers steps 2 and 4 use.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Optimizer {
+    /// Region Polak–Ribière+ untangling and Gauss–Seidel Newton smoothing,
+    /// with a final high-power pass for the worst elements.
+    #[default]
+    Default,
+    /// The paper's: Fletcher–Reeves NLCG for steps 2 and 4, Delaunay swaps.
+    Paper,
+}
+
+/// FEMWARP coefficients.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CoefficientChoice {
+    /// From the boundary displacements (absolute sums), floored at the value.
+    Auto {
+        /// Lower bound for the smaller coefficient (0 = none).
+        floor: f64,
+    },
+    /// α = β = 1 (classic FEMWARP).
+    Isotropic,
+    /// Given by the user.
+    Fixed(Coefficients),
+}
+
+/// Settings of [`deform`].
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Steps to run (1 = FEMWARP … 4 = smoothing); others are skipped.
+    pub steps: [bool; 4],
+    /// FEMWARP coefficients.
+    pub coefficients: CoefficientChoice,
+    /// Optimizers of steps 2 and 4.
+    pub optimizer: Optimizer,
+    /// Step 2 settings.
+    pub untangle: UntangleOptions,
+    /// Step 4 settings.
+    pub smooth: SmoothOptions,
+    /// Largest number of sub-steps the fallback tries (1 = no fallback).
+    pub max_substeps: usize,
+    /// Most swap + smoothing rounds.
+    pub max_rounds: usize,
+    /// Default optimizer: after the rounds, one more smoothing pass on
+    /// `Σ q^max_power` (no pass when not above `smooth.power`).
+    pub max_power: i32,
+    /// Swap by quality (max IMR of the pair) instead of Delaunay after the
+    /// first round. Measured worse on the bench (bar maximum 2.34 vs 2.02),
+    /// so off by default.
+    pub quality_swaps: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            steps: [true; 4],
+            coefficients: CoefficientChoice::Auto { floor: 0.0 },
+            optimizer: Optimizer::Default,
+            untangle: UntangleOptions::default(),
+            smooth: SmoothOptions::default(),
+            max_substeps: 16,
+            max_rounds: 6,
+            max_power: 8,
+            quality_swaps: false,
+        }
+    }
+}
+
+impl Options {
+    /// The paper's method: FR-NLCG for steps 2 and 4 (30 iterations of
+    /// smoothing per round) and Delaunay swaps only.
+    pub fn paper() -> Self {
+        Options {
+            optimizer: Optimizer::Paper,
+            smooth: SmoothOptions {
+                max_iterations: 30,
+                ..SmoothOptions::default()
+            },
+            ..Options::default()
+        }
+    }
+}
+
+/// Why [`deform`] could not run (a mesh that stays tangled is not an error:
+/// see [`Report::success`]).
+#[derive(Debug, Error)]
+pub enum DeformError {
+    /// Bad input arrays.
+    #[error("{0}")]
+    Input(String),
+    /// The motion is not acceptable.
+    #[error(transparent)]
+    Motion(#[from] MotionError),
+    /// FEMWARP failed.
+    #[error(transparent)]
+    Femwarp(#[from] FemwarpError),
+    /// Edge swaps failed.
+    #[error(transparent)]
+    Swap(#[from] SwapError),
+}
+
+/// Output of [`deform`].
+#[derive(Clone, Debug)]
+pub struct Deformed {
+    /// Final positions (same vertex order as the input).
+    pub positions: Vec<[f64; 2]>,
+    /// Final triangles (edge swaps change them; same count).
+    pub triangles: Vec<[u32; 3]>,
+    /// What happened, step by step.
+    pub report: Report,
+}
+
+/// Runs the selected steps. `targets` lists boundary vertices and where they
+/// move; all other boundary vertices stay fixed. `progress` is called after
+/// every step.
+pub fn deform(
+    positions: &[[f64; 2]],
+    triangles: &[[u32; 3]],
+    targets: &[(u32, [f64; 2])],
+    opt: &Options,
+) -> Result<Deformed, DeformError> {
+    deform_with_progress(positions, triangles, targets, opt, &mut |_| {})
+}
+
+/// [`deform`] with a callback after each step.
+pub fn deform_with_progress(
+    positions: &[[f64; 2]],
+    triangles: &[[u32; 3]],
+    targets: &[(u32, [f64; 2])],
+    opt: &Options,
+    progress: &mut dyn FnMut(&StepReport),
+) -> Result<Deformed, DeformError> {
+    let n = positions.len();
+    for (i, t) in triangles.iter().enumerate() {
+        if let Some(&v) = t.iter().find(|&&v| v as usize >= n) {
+            return Err(DeformError::Input(format!(
+                "triangle {i} refers to vertex {v}, but there are {n} vertices"
+            )));
+        }
+    }
+    if let Some(v) = positions
+        .iter()
+        .position(|p| !p[0].is_finite() || !p[1].is_finite())
+    {
+        return Err(DeformError::Input(format!(
+            "vertex {v} has a non-finite coordinate"
+        )));
+    }
+    let fixed = boundary_vertices(n, triangles);
+    let mut moved = positions.to_vec();
+    for &(v, p) in targets {
+        if v as usize >= n || !fixed[v as usize] {
+            return Err(DeformError::Input(format!(
+                "target vertex {v} is not a boundary vertex"
+            )));
+        }
+        if !p[0].is_finite() || !p[1].is_finite() {
+            return Err(DeformError::Input(format!(
+                "target of vertex {v} is not finite"
+            )));
+        }
+        moved[v as usize] = p;
+    }
+    check_boundary(&moved, &boundary_edges(triangles))?;
+    let initial = QualityStats::of(positions, triangles);
+    let coef = match opt.coefficients {
+        CoefficientChoice::Auto { floor } => {
+            Coefficients::from_displacements(positions, targets, floor)
+        }
+        CoefficientChoice::Isotropic => Coefficients::ISOTROPIC,
+        CoefficientChoice::Fixed(c) => c,
+    };
+    let mut steps = Vec::new();
+    let mut push = |s: StepReport, steps: &mut Vec<StepReport>| {
+        progress(&s);
+        steps.push(s);
+    };
+    let mut x = positions.to_vec();
+    let mut tris = triangles.to_vec();
+    let mut message = String::new();
+    if opt.steps[0] {
+        let (s1, s2, best) = warp_and_untangle(positions, triangles, &fixed, &moved, coef, opt)?;
+        x = best;
+        push(s1, &mut steps);
+        if let Some(s2) = s2 {
+            push(s2, &mut steps);
+        }
+    } else {
+        for &(v, p) in targets {
+            x[v as usize] = p;
+        }
+    }
+    let tangled = count_inverted(&x, &tris);
+    if tangled > 0 {
+        message =
+            format!("{tangled} triangles remain inverted after untangling; steps 3-4 skipped");
+    } else {
+        let (swap_on, smooth_on) = (opt.steps[2], opt.steps[3]);
+        let mut swap_time = 0.0;
+        let mut smooth_time = 0.0;
+        let (mut flips, mut smooth_it, mut rounds) = (0usize, 0usize, 0usize);
+        let mut first_swap: Option<QualityStats> = None;
+        let rounds_max = if swap_on && smooth_on {
+            opt.max_rounds.max(1)
+        } else {
+            1
+        };
+        for round in 0..rounds_max {
+            rounds += 1;
+            let mut f_round = 0;
+            if swap_on {
+                let t = Instant::now();
+                // Optionally swap by quality after the first round (the
+                // Delaunay criterion would undo those flips every round).
+                let s = if opt.quality_swaps && round > 0 {
+                    quality_swaps(&x, &tris)?
+                } else {
+                    delaunay_swaps(&x, &tris)?
+                };
+                tris = s.triangles;
+                f_round += s.flips;
+                swap_time += t.elapsed().as_secs_f64();
+                flips += f_round;
+                if first_swap.is_none() {
+                    first_swap = Some(QualityStats::of(&x, &tris));
+                }
+            }
+            if swap_on && round > 0 && f_round == 0 {
+                break;
+            }
+            if smooth_on {
+                let t = Instant::now();
+                let r = match opt.optimizer {
+                    Optimizer::Default => smooth_local(&mut x, &tris, &fixed, &opt.smooth),
+                    Optimizer::Paper => smooth_paper(&mut x, &tris, &fixed, &opt.smooth),
+                };
+                smooth_time += t.elapsed().as_secs_f64();
+                smooth_it += r.iterations;
+            }
+        }
+        if smooth_on && opt.optimizer == Optimizer::Default && opt.max_power > opt.smooth.power {
+            // A last pass on Σ q^p with a high p pulls the worst elements down.
+            let t = Instant::now();
+            let hi = SmoothOptions {
+                power: opt.max_power,
+                ..opt.smooth
+            };
+            smooth_it += smooth_local(&mut x, &tris, &fixed, &hi).iterations;
+            smooth_time += t.elapsed().as_secs_f64();
+        }
+        if swap_on {
+            let mut d = serde_json::Map::new();
+            d.insert("rounds".into(), rounds.into());
+            push(
+                StepReport {
+                    step: 3,
+                    name: "swap".into(),
+                    seconds: swap_time,
+                    iterations: flips,
+                    quality: first_swap.unwrap_or_else(|| QualityStats::of(&x, &tris)),
+                    details: d,
+                },
+                &mut steps,
+            );
+        }
+        if smooth_on {
+            let mut d = serde_json::Map::new();
+            d.insert("rounds".into(), rounds.into());
+            push(
+                StepReport {
+                    step: 4,
+                    name: "smooth".into(),
+                    seconds: smooth_time,
+                    iterations: smooth_it,
+                    quality: QualityStats::of(&x, &tris),
+                    details: d,
+                },
+                &mut steps,
+            );
+        }
+    }
+    let inverted = count_inverted(&x, &tris);
+    let success = inverted == 0;
+    if success && message.is_empty() {
+        message = "no inverted triangle".into();
+    }
+    let report = Report {
+        mesh: MeshSize {
+            triangles: tris.len(),
+            vertices: n,
+        },
+        initial,
+        steps,
+        success,
+        message,
+    };
+    Ok(Deformed {
+        positions: x,
+        triangles: tris,
+        report,
+    })
+}
+
+/// FEMWARP report, untangling report, best positions.
+type WarpOutcome = (StepReport, Option<StepReport>, Vec<[f64; 2]>);
+
+/// Steps 1 and 2 with the sub-step fallback. Returns the FEMWARP report (of
+/// the single-step attempt, as in the paper's tables; its time covers every
+/// FEMWARP solve), the untangling report (if step 2 runs) and the best
+/// positions found (fewest inverted triangles).
+fn warp_and_untangle(
+    init: &[[f64; 2]],
+    tris: &[[u32; 3]],
+    fixed: &[bool],
+    moved: &[[f64; 2]],
+    coef: Coefficients,
+    opt: &Options,
+) -> Result<WarpOutcome, DeformError> {
+    let mut femwarp_time = 0.0;
+    let mut untangle_time = 0.0;
+    let mut untangle_it = 0;
+    let mut first: Option<(QualityStats, serde_json::Map<String, serde_json::Value>)> = None;
+    let mut best: Option<(usize, Vec<[f64; 2]>, usize)> = None;
+    let mut k = 1usize;
+    loop {
+        let mut x = init.to_vec();
+        let mut left = 0;
+        for j in 1..=k {
+            let f = j as f64 / k as f64;
+            let target: Vec<[f64; 2]> = init
+                .iter()
+                .zip(moved)
+                .map(|(p, q)| [p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1])])
+                .collect();
+            let t = Instant::now();
+            let op = Femwarp::new(&x, tris, fixed, coef)?;
+            x = op.solve(&target)?;
+            femwarp_time += t.elapsed().as_secs_f64();
+            if first.is_none() {
+                let mut d = serde_json::Map::new();
+                d.insert("alpha".into(), coef.alpha.into());
+                d.insert("beta".into(), coef.beta.into());
+                d.insert("assemble_seconds".into(), op.timings.assemble.into());
+                d.insert("factor_seconds".into(), op.timings.factor.into());
+                first = Some((QualityStats::of(&x, tris), d));
+            }
+            if !opt.steps[1] {
+                break;
+            }
+            let t = Instant::now();
+            let r = match opt.optimizer {
+                Optimizer::Default => untangle_local(init, &mut x, tris, fixed, &opt.untangle),
+                Optimizer::Paper => untangle_paper(init, &mut x, tris, fixed, &opt.untangle),
+            };
+            untangle_time += t.elapsed().as_secs_f64();
+            untangle_it += r.iterations;
+            left = r.inverted;
+            if left > 0 {
+                break;
+            }
+        }
+        if !opt.steps[1] {
+            left = count_inverted(&x, tris);
+        }
+        if best.as_ref().is_none_or(|b| left < b.0) {
+            best = Some((left, x, k));
+        }
+        if left == 0 || !opt.steps[1] || k * 2 > opt.max_substeps {
+            break;
+        }
+        k *= 2;
+    }
+    let (q1, d1) = first.unwrap_or_else(|| (QualityStats::of(init, tris), Default::default()));
+    let s1 = StepReport {
+        step: 1,
+        name: "femwarp".into(),
+        seconds: femwarp_time,
+        iterations: 1,
+        quality: q1,
+        details: d1,
+    };
+    let (_, x, k) = best.unwrap_or((usize::MAX, init.to_vec(), 1));
+    let s2 = opt.steps[1].then(|| {
+        let mut d = serde_json::Map::new();
+        d.insert("substeps".into(), k.into());
+        StepReport {
+            step: 2,
+            name: "untangle".into(),
+            seconds: untangle_time,
+            iterations: untangle_it,
+            quality: QualityStats::of(&x, tris),
+            details: d,
+        }
+    });
+    Ok((s1, s2, x))
+}

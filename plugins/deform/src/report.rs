@@ -1,0 +1,153 @@
+//! The per-step report: the figures of the paper's Tables 2–5 (IMR minimum,
+//! average, RMS, maximum, standard deviation, inverted count; seconds and
+//! iterations), as JSON and as an aligned text table.
+
+use halfmesh::geom::QualityStats;
+use serde::Serialize;
+
+/// Mesh size.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct MeshSize {
+    /// Triangle count.
+    pub triangles: usize,
+    /// Vertex count.
+    pub vertices: usize,
+}
+
+/// One step of the pipeline.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StepReport {
+    /// 1 = FEMWARP, 2 = untangle, 3 = edge swaps, 4 = smoothing.
+    pub step: u32,
+    /// `femwarp`, `untangle`, `swap`, `smooth`.
+    pub name: String,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Iterations (NLCG iterations or sweeps; flips for step 3).
+    pub iterations: usize,
+    /// Quality of the mesh after the step.
+    pub quality: QualityStats,
+    /// Step-specific details (timings of phases, flips, rounds, …).
+    #[serde(skip_serializing_if = "serde_json::Map::is_empty")]
+    pub details: serde_json::Map<String, serde_json::Value>,
+}
+
+/// The whole run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Report {
+    /// Mesh size (after the run; swaps keep both counts).
+    pub mesh: MeshSize,
+    /// Quality of the input mesh.
+    pub initial: QualityStats,
+    /// The steps run, in order.
+    pub steps: Vec<StepReport>,
+    /// `true` only when the final mesh has no inverted triangle.
+    pub success: bool,
+    /// Human-readable outcome (why it failed, when it did).
+    pub message: String,
+}
+
+impl Report {
+    /// The report as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+
+    /// An aligned table, one row per step, like the paper's tables.
+    pub fn table(&self) -> String {
+        let mut rows: Vec<[String; 9]> = vec![[
+            "step".into(),
+            "min".into(),
+            "avg".into(),
+            "rms".into(),
+            "max".into(),
+            "std".into(),
+            "inverted".into(),
+            "seconds".into(),
+            "iterations".into(),
+        ]];
+        let fmt = |x: f64| {
+            if x.abs() >= 1e4 {
+                format!("{x:.3e}")
+            } else {
+                format!("{x:.4}")
+            }
+        };
+        let mut row = |label: String, q: &QualityStats, s: String, it: String| {
+            rows.push([
+                label,
+                fmt(q.min),
+                fmt(q.avg),
+                fmt(q.rms),
+                fmt(q.max),
+                fmt(q.std),
+                q.inverted.to_string(),
+                s,
+                it,
+            ]);
+        };
+        row("initial".into(), &self.initial, "".into(), "".into());
+        for s in &self.steps {
+            row(
+                format!("{} {}", s.step, s.name),
+                &s.quality,
+                format!("{:.4}", s.seconds),
+                s.iterations.to_string(),
+            );
+        }
+        let mut w = [0usize; 9];
+        for r in &rows {
+            for (k, c) in r.iter().enumerate() {
+                w[k] = w[k].max(c.chars().count());
+            }
+        }
+        let mut out = String::new();
+        for r in &rows {
+            let mut line = format!("{:<width$}", r[0], width = w[0]);
+            for k in 1..9 {
+                line.push_str(&format!("  {:>width$}", r[k], width = w[k]));
+            }
+            out.push_str(line.trim_end());
+            out.push('\n');
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_has_the_agreed_shape() {
+        let q = QualityStats::of(&[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], &[[0, 1, 2]]);
+        let r = Report {
+            mesh: MeshSize {
+                triangles: 1,
+                vertices: 3,
+            },
+            initial: q,
+            steps: vec![StepReport {
+                step: 1,
+                name: "femwarp".into(),
+                seconds: 0.5,
+                iterations: 1,
+                quality: q,
+                details: Default::default(),
+            }],
+            success: true,
+            message: String::new(),
+        };
+        let v: serde_json::Value = serde_json::from_str(&r.to_json()).unwrap();
+        assert_eq!(v["mesh"]["triangles"], 1);
+        assert_eq!(v["steps"][0]["name"], "femwarp");
+        for k in ["min", "avg", "rms", "max", "std", "inverted"] {
+            assert!(v["initial"].get(k).is_some(), "{k}");
+            assert!(v["steps"][0]["quality"].get(k).is_some(), "{k}");
+        }
+        assert_eq!(v["success"], true);
+        let t = r.table();
+        assert_eq!(t.lines().count(), 3);
+        assert!(t.contains("1 femwarp"));
+    }
+}

@@ -1,0 +1,70 @@
+//! The four steps on the bench cases: acceptance figures of the deformation
+//! issue (zero inverted after steps 2 and 4, final IMR average ≤ 1.05× and
+//! maximum ≤ 1.5× the initial ones).
+
+mod common;
+
+use halfmesh_deform::{deform, Options};
+
+fn check_case(name: &str) {
+    let case = common::load(name);
+    let d = deform(
+        &case.mesh.positions,
+        &case.mesh.triangles,
+        &case.targets(),
+        &Options::default(),
+    )
+    .unwrap();
+    let r = &d.report;
+    assert_eq!(r.steps.len(), 4, "{name}");
+    assert!(
+        r.steps[0].quality.inverted > 0,
+        "{name}: FEMWARP alone leaves inversions"
+    );
+    assert_eq!(
+        r.steps[1].quality.inverted,
+        0,
+        "{name}: after step 2\n{}",
+        r.table()
+    );
+    assert_eq!(
+        r.steps[3].quality.inverted,
+        0,
+        "{name}: after step 4\n{}",
+        r.table()
+    );
+    assert!(r.success);
+    assert_eq!(
+        halfmesh_deform::topology::count_inverted(&d.positions, &d.triangles),
+        0
+    );
+    // Boundary vertices are at their targets.
+    for (v, p) in case.targets() {
+        assert_eq!(d.positions[v as usize], p, "{name}: vertex {v}");
+    }
+    let fin = r.steps[3].quality;
+    assert!(
+        fin.avg <= 1.05 * r.initial.avg,
+        "{name}: avg {} vs initial {}\n{}",
+        fin.avg,
+        r.initial.avg,
+        r.table()
+    );
+    assert!(
+        fin.max <= 1.5 * r.initial.max,
+        "{name}: max {} vs initial {}\n{}",
+        fin.max,
+        r.initial.max,
+        r.table()
+    );
+}
+
+#[test]
+fn cylinder_meets_the_acceptance_figures() {
+    check_case("cylinder");
+}
+
+#[test]
+fn bar_meets_the_acceptance_figures() {
+    check_case("bar");
+}
