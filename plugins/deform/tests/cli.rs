@@ -1,0 +1,138 @@
+//! The `halfmesh-deform` command line, end to end.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn exe() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_halfmesh-deform"))
+}
+
+fn bench(case: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/bench")
+        .join(case)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("halfmesh-deform-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn cylinder_case_succeeds_and_writes_everything() {
+    let out = tmp("cyl");
+    let o = exe()
+        .arg(bench("cylinder").join("mesh.msh"))
+        .arg(bench("cylinder").join("motion.json"))
+        .arg("-o")
+        .arg(&out)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(report["success"], true);
+    assert_eq!(report["mesh"]["triangles"], 1991);
+    assert_eq!(report["mesh"]["vertices"], 1061);
+    let steps = report["steps"].as_array().unwrap();
+    let names: Vec<_> = steps.iter().map(|s| s["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["femwarp", "untangle", "swap", "smooth"]);
+    assert_eq!(steps[0]["quality"]["inverted"], 19);
+    assert_eq!(steps[3]["quality"]["inverted"], 0);
+    for key in ["min", "avg", "rms", "max", "std", "inverted"] {
+        assert!(report["initial"].get(key).is_some(), "{key}");
+    }
+    let on_disk: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(on_disk, report);
+    for f in [
+        "00_initial.vtk",
+        "00_initial.png",
+        "01_boundary_moved_zoom.png",
+        "02_final.vtk",
+        "02_final_zoom.png",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    // The final mesh keeps its physical groups and reads back as a valid mesh.
+    let m = halfmesh::io::read(&out.join("deformed.msh"), None).unwrap();
+    assert_eq!(m.triangles.len(), 1991);
+    assert!(m.group_tag(1, "cylinder").is_some());
+    let hm = halfmesh::Mesh2::from_indexed(&m.positions_2d(), &m.triangles).unwrap();
+    hm.check().unwrap();
+}
+
+#[test]
+fn bad_motion_is_a_clear_error_with_exit_1() {
+    let out = tmp("bad");
+    let motion = out.join("motion.json");
+    std::fs::write(
+        &motion,
+        r#"{"moves": [{"boundary": "nosuchbody", "translate": [1, 0]}]}"#,
+    )
+    .unwrap();
+    let o = exe()
+        .arg(bench("cylinder").join("mesh.msh"))
+        .arg(&motion)
+        .arg("-o")
+        .arg(out.join("res"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("nosuchbody"), "{err}");
+    assert!(err.contains("motion.json"), "{err}");
+    assert!(!out.join("res").join("report.json").exists());
+
+    let o = exe()
+        .arg(out.join("missing.msh"))
+        .arg(&motion)
+        .arg("-o")
+        .arg(out.join("res"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("missing.msh"));
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    let o = exe().arg("demo").arg("--steps").arg("7").output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let o = exe().arg("--no-such-flag").output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let o = exe().output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn demo_runs_without_files() {
+    let out = tmp("demo");
+    let o = exe()
+        .arg("demo")
+        .arg("-o")
+        .arg(out.join("d"))
+        .arg("--no-pictures")
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(report["success"], true);
+    let fin = report["steps"].as_array().unwrap().last().unwrap()["quality"].clone();
+    assert_eq!(fin["inverted"], 0);
+    // The demo mesh ends better than it started (edge swaps + smoothing).
+    assert!(fin["avg"].as_f64().unwrap() <= report["initial"]["avg"].as_f64().unwrap());
+}
