@@ -74,7 +74,7 @@ type EntityTags = HashMap<(u8, i64), u32>;
 fn ascii(mut t: Tokens<'_>) -> Result<MeshData, IoError> {
     let mut mesh = MeshData::default();
     let mut entities = EntityTags::new();
-    let mut nodes: Option<HashMap<u64, u32>> = None;
+    let mut nodes: Option<NodeMap> = None;
     let mut have_elements = false;
     while let Some((word, line)) = t.next() {
         match word {
@@ -205,10 +205,46 @@ fn entities_section(t: &mut Tokens<'_>) -> Result<EntityTags, IoError> {
     Ok(map)
 }
 
-fn nodes_section(
-    t: &mut Tokens<'_>,
-    positions: &mut Vec<[f64; 3]>,
-) -> Result<HashMap<u64, u32>, IoError> {
+/// Node tag → vertex index: a table indexed by tag while tags stay compact (Gmsh's usual
+/// 1..N), a hash map for the far-out ones. The table never grows beyond twice the nodes
+/// read so far, so a bogus tag cannot make it allocate.
+#[derive(Default)]
+struct NodeMap {
+    dense: Vec<u32>,
+    sparse: HashMap<u64, u32>,
+    len: usize,
+}
+
+impl NodeMap {
+    const NONE: u32 = u32::MAX;
+
+    /// Adds `tag`; false when it was already there.
+    fn insert(&mut self, tag: u64, index: u32) -> bool {
+        if tag <= 2 * self.len as u64 + 1024 {
+            let t = tag as usize;
+            if t >= self.dense.len() {
+                self.dense.resize(t + 1, Self::NONE);
+            }
+            if self.dense[t] != Self::NONE || self.sparse.contains_key(&tag) {
+                return false;
+            }
+            self.dense[t] = index;
+        } else if self.sparse.insert(tag, index).is_some() {
+            return false;
+        }
+        self.len += 1;
+        true
+    }
+
+    fn get(&self, tag: u64) -> Option<u32> {
+        match usize::try_from(tag).ok().and_then(|t| self.dense.get(t)) {
+            Some(&i) if i != Self::NONE => Some(i),
+            _ => self.sparse.get(&tag).copied(),
+        }
+    }
+}
+
+fn nodes_section(t: &mut Tokens<'_>, positions: &mut Vec<[f64; 3]>) -> Result<NodeMap, IoError> {
     let n_blocks = t.count("number of node entity blocks", 8)?;
     // A node takes at least "t\nx y z\n": 8 bytes.
     let n_nodes = t.count("number of nodes", 8)?;
@@ -218,7 +254,7 @@ fn nodes_section(
         return Err(t.err(format!("{n_nodes} nodes exceed the 32-bit vertex index")));
     }
     positions.reserve(n_nodes as usize);
-    let mut map = HashMap::with_capacity(n_nodes as usize);
+    let mut map = NodeMap::default();
     let mut tags = Vec::new();
     for _ in 0..n_blocks {
         let dim = t.u64("node block entity dimension")?;
@@ -253,7 +289,7 @@ fn nodes_section(
                     line: Some(line),
                 });
             }
-            if map.insert(tag, index as u32).is_some() {
+            if !map.insert(tag, index as u32) {
                 return Err(t.err_at(tag_line, format!("node tag {tag} appears twice")));
             }
             positions.push(p);
@@ -271,7 +307,7 @@ fn nodes_section(
 
 fn elements_section(
     t: &mut Tokens<'_>,
-    nodes: &HashMap<u64, u32>,
+    nodes: &NodeMap,
     entities: &EntityTags,
     mesh: &mut MeshData,
 ) -> Result<(), IoError> {
@@ -310,11 +346,11 @@ fn elements_section(
             let (etag, line) = t.parse::<u64>("element tag")?;
             for slot in v.iter_mut().take(n_nodes) {
                 let nt = t.u64("element node tag")?;
-                *slot = *nodes.get(&nt).ok_or_else(|| IoError::IndexOutOfRange {
+                *slot = nodes.get(nt).ok_or_else(|| IoError::IndexOutOfRange {
                     path: t.path.to_path_buf(),
                     element: format!("element {etag} (line {line})"),
                     index: i64::try_from(nt).unwrap_or(i64::MAX),
-                    count: nodes.len(),
+                    count: nodes.len,
                 })?;
             }
             match ty {
@@ -484,7 +520,7 @@ mod binary {
             groups,
             ..MeshData::default()
         };
-        let mut map: HashMap<u64, u32> = HashMap::new();
+        let mut map = NodeMap::default();
         for block in &nodes.node_blocks {
             // Without explicit sparse tags mshio means tags min_node_tag, min_node_tag+1, ...
             let mut by_index: Vec<u64> = vec![0; block.nodes.len()];
@@ -517,7 +553,7 @@ mod binary {
                     path: path.to_path_buf(),
                     what: "more than 2^32 nodes".into(),
                 })?;
-                if map.insert(tag, index).is_some() {
+                if !map.insert(tag, index) {
                     return Err(IoError::Format {
                         path: path.to_path_buf(),
                         msg: format!("node tag {tag} appears twice"),
@@ -544,11 +580,11 @@ mod binary {
             for e in &block.elements {
                 let mut v = [0u32; 3];
                 for (slot, nt) in v.iter_mut().zip(&e.nodes) {
-                    *slot = *map.get(nt).ok_or_else(|| IoError::IndexOutOfRange {
+                    *slot = map.get(*nt).ok_or_else(|| IoError::IndexOutOfRange {
                         path: path.to_path_buf(),
                         element: format!("element {}", e.element_tag),
                         index: i64::try_from(*nt).unwrap_or(i64::MAX),
-                        count: map.len(),
+                        count: map.len,
                     })?;
                 }
                 match ty {
@@ -812,4 +848,31 @@ fn distinct(tags: &[u32]) -> BTreeMap<u32, u32> {
         *v = k as u32 + 1;
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn file(tags: [u64; 3]) -> String {
+        format!(
+            "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 3 1 {m}\n2 1 0 3\n{a}\n{b}\n{c}\n\
+             0 0 0\n1 0 0\n0 1 0\n$EndNodes\n$Elements\n1 1 1 1\n2 1 2 1\n1 {c} {a} {b}\n$EndElements\n",
+            m = tags.iter().max().unwrap(),
+            a = tags[0],
+            b = tags[1],
+            c = tags[2]
+        )
+    }
+
+    #[test]
+    fn sparse_and_duplicate_node_tags() {
+        let m = read_msh_bytes(file([10, 5_000_000_000, 7]).as_bytes(), "s.msh").unwrap();
+        assert_eq!(m.triangles, vec![[2, 0, 1]]);
+        let e = read_msh_bytes(file([10, 9, 10]).as_bytes(), "d.msh").unwrap_err();
+        assert!(matches!(e, IoError::Parse { line: 9, .. }), "{e}");
+        let e = read_msh_bytes(file([5_000_000_000, 9, 5_000_000_000]).as_bytes(), "d.msh")
+            .unwrap_err();
+        assert!(matches!(e, IoError::Parse { line: 9, .. }), "{e}");
+    }
 }

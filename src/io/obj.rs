@@ -2,7 +2,8 @@
 //!
 //! The reader is the project's own rather than `tobj`: `tobj` renumbers vertices per
 //! object/group (so a vertex shared by two groups becomes two vertices and the mesh falls
-//! apart at group borders) and reports no line numbers. Read: `v x y z [w]` (w and vertex
+//! apart at group borders), stores f32 unless its `use_f64` feature is on (so the
+//! 17-digit bench coordinates would not round-trip), and reports no line numbers. Read: `v x y z [w]` (w and vertex
 //! colours ignored), `f` with `i`, `i/t`, `i//n`, `i/t/n` corners and 1-based or negative
 //! (relative) indices, `l` polylines (as [`MeshData::lines`], tag 0), and `g`/`o` names as
 //! triangle tags (1, 2, ... in order of first appearance, each named in
@@ -32,10 +33,12 @@ pub fn read_obj_bytes(bytes: &[u8], name: &str) -> Result<MeshData, IoError> {
     parse(bytes, Path::new(name))
 }
 
-/// A face waiting for the final vertex count (OBJ allows forward references).
-struct PendingFace {
+/// A face or polyline waiting for the final vertex count (OBJ allows forward
+/// references); its corners are `pool[start..start + len]`.
+struct Pending {
     line: usize,
-    corners: Vec<i64>,
+    start: usize,
+    len: usize,
     tag: u32,
 }
 
@@ -63,8 +66,9 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
         }
     };
     let mut mesh = MeshData::default();
-    let mut faces: Vec<PendingFace> = Vec::new();
-    let mut polylines: Vec<(usize, Vec<i64>)> = Vec::new();
+    let mut pool: Vec<i64> = Vec::new();
+    let mut faces: Vec<Pending> = Vec::new();
+    let mut polylines: Vec<Pending> = Vec::new();
     let mut names: HashMap<String, u32> = HashMap::new();
     let mut tag = 0u32;
     for (k, raw) in bytes.split(|&b| b == b'\n').enumerate() {
@@ -99,7 +103,7 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
             }
             "f" | "l" => {
                 let n = mesh.positions.len() as i64;
-                let mut corners = Vec::new();
+                let start = pool.len();
                 for w in it {
                     let first = w.split('/').next().unwrap_or("");
                     let i: i64 = first
@@ -118,21 +122,28 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
                             count: n as usize,
                         });
                     }
-                    corners.push(abs);
+                    pool.push(abs);
                 }
+                let len = pool.len() - start;
+                let item = Pending {
+                    line,
+                    start,
+                    len,
+                    tag,
+                };
                 if kw == "f" {
-                    if corners.len() < 3 {
+                    if len < 3 {
                         return Err(err(
                             line,
-                            format!("a face needs at least 3 vertices, found {}", corners.len()),
+                            format!("a face needs at least 3 vertices, found {len}"),
                         ));
                     }
-                    faces.push(PendingFace { line, corners, tag });
+                    faces.push(item);
                 } else {
-                    if corners.len() < 2 {
+                    if len < 2 {
                         return Err(err(line, "a line needs at least 2 vertices".into()));
                     }
-                    polylines.push((line, corners));
+                    polylines.push(item);
                 }
             }
             "g" | "o" => {
@@ -172,17 +183,24 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
         }
         Ok((i - 1) as u32)
     };
+    let corners = |p: &Pending| pool.get(p.start..p.start + p.len).unwrap_or_default();
+    mesh.triangles.reserve(faces.len());
+    mesh.triangle_tags.reserve(faces.len());
     for f in &faces {
-        let v = f
-            .corners
-            .iter()
-            .map(|&i| index(f.line, "face", i))
-            .collect::<Result<Vec<u32>, _>>()?;
-        if v.len() == 3 {
-            mesh.triangles.push([v[0], v[1], v[2]]);
+        if let &[a, b, c] = corners(f) {
+            let t = [
+                index(f.line, "face", a)?,
+                index(f.line, "face", b)?,
+                index(f.line, "face", c)?,
+            ];
+            mesh.triangles.push(t);
             mesh.triangle_tags.push(f.tag);
             continue;
         }
+        let v = corners(f)
+            .iter()
+            .map(|&i| index(f.line, "face", i))
+            .collect::<Result<Vec<u32>, _>>()?;
         let pts: Vec<[f64; 3]> = v.iter().map(|&k| mesh.positions[k as usize]).collect();
         let tris = triangulate(&pts)
             .map_err(|m| err(f.line, format!("face of {} vertices: {m}", v.len())))?;
@@ -191,10 +209,10 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
             mesh.triangle_tags.push(f.tag);
         }
     }
-    for (line, corners) in &polylines {
-        let v = corners
+    for l in &polylines {
+        let v = corners(l)
             .iter()
-            .map(|&i| index(*line, "line", i))
+            .map(|&i| index(l.line, "line", i))
             .collect::<Result<Vec<u32>, _>>()?;
         for w in v.windows(2) {
             mesh.lines.push([w[0], w[1]]);
