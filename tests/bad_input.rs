@@ -213,6 +213,33 @@ fn prefixes_and_corruptions_do_not_panic() {
             }
         }
     }
+    let square = io::read(&data.join("square.msh"), None).unwrap();
+    let texts = [
+        vtk::vtk_to_string(&square, &vtk::VtkExtras::default(), true),
+        gltf::gltf_embedded_to_string(&square),
+    ];
+    for (k, text) in texts.iter().enumerate() {
+        let bytes = text.as_bytes();
+        for cut in 0..bytes.len() {
+            let b = &bytes[..cut];
+            if k == 0 {
+                let _ = vtk::read_vtk_bytes(b, "cut.vtk");
+            } else {
+                let _ = gltf::read_gltf_bytes(b, "cut.gltf");
+            }
+        }
+        for at in 0..bytes.len() {
+            for v in [b'0', b'9', b'-', b' ', b'"', 0xff] {
+                let mut b = bytes.to_vec();
+                b[at] = v;
+                if k == 0 {
+                    let _ = vtk::read_vtk_bytes(&b, "flip.vtk");
+                } else {
+                    let _ = gltf::read_gltf_bytes(&b, "flip.gltf");
+                }
+            }
+        }
+    }
     let glb = gltf::glb_to_bytes(&io::read(&data.join("square.obj"), None).unwrap());
     for cut in 0..glb.len() {
         let _ = gltf::read_gltf_bytes(&glb[..cut], "cut.glb");

@@ -157,7 +157,7 @@ fn elements<'b>(
     elem_size: usize,
     path: &Path,
     what: &str,
-) -> Result<Vec<&'b [u8]>, IoError> {
+) -> Result<impl Iterator<Item = &'b [u8]> + 'b, IoError> {
     let a = acc.index();
     if acc.sparse().is_some() {
         return Err(IoError::Unsupported {
@@ -190,7 +190,7 @@ fn elements<'b>(
         .and_then(|x| x.checked_add(acc.offset()))
         .and_then(|x| x.checked_add(elem_size));
     match need {
-        None if count == 0 => return Ok(Vec::new()),
+        None if count == 0 => {}
         Some(n) if n <= data.len() => {}
         _ => {
             return Err(IoError::CountTooLarge {
@@ -201,9 +201,10 @@ fn elements<'b>(
             })
         }
     }
+    // Streamed rather than collected: no table of slices the size of the buffer.
+    let offset = acc.offset();
     Ok((0..count)
-        .filter_map(|k| data.get(acc.offset() + k * stride..acc.offset() + k * stride + elem_size))
-        .collect())
+        .filter_map(move |k| data.get(offset + k * stride..offset + k * stride + elem_size)))
 }
 
 fn read_positions(
@@ -219,7 +220,6 @@ fn read_positions(
     }
     let els = elements(acc, buffers, 12, path, "POSITION")?;
     Ok(els
-        .iter()
         .map(|e| {
             let f =
                 |k: usize| f32::from_le_bytes([e[4 * k], e[4 * k + 1], e[4 * k + 2], e[4 * k + 3]]);
@@ -252,7 +252,6 @@ fn read_indices(
     }
     let els = elements(acc, buffers, size, path, "indices")?;
     Ok(els
-        .iter()
         .map(|e| match e.len() {
             1 => u32::from(e[0]),
             2 => u32::from(u16::from_le_bytes([e[0], e[1]])),
@@ -469,6 +468,16 @@ fn add_mesh(
                 index: i64::from(bad),
                 count: n,
             });
+        }
+        if mode == Mode::Triangles && idx.len() % 3 != 0 {
+            return Err(fmt_err(
+                path,
+                format!(
+                    "mesh {} primitive {p}: {} indices is not a multiple of 3",
+                    m.index(),
+                    idx.len()
+                ),
+            ));
         }
         let mut tris: Vec<[u32; 3]> = match mode {
             Mode::Triangles => idx.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
