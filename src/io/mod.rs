@@ -1,14 +1,15 @@
 //! Reading and writing meshes: OBJ, glTF 2.0 / GLB, Gmsh MSH 4.1, legacy VTK, SVG and PNG.
 //!
 //! Every reader produces the same format-neutral [`MeshData`] (an indexed triangle list
-//! with tags and named groups); every writer takes one. [`read`] and [`write`] pick the
+//! with tags and named groups); every writer takes one. [`read()`] and [`write()`] pick the
 //! format from the file extension unless a [`Format`] is given. Readers never panic on bad
 //! input and never allocate by an untrusted count before the data is seen to exist: they
 //! return an [`IoError`] that names the file, the line or element, and what is wrong.
 //! Each reader also has a `*_bytes` variant that parses an in-memory buffer.
 //!
 //! Outputs are written atomically ([`write_atomic`]): to a temporary file in the same
-//! folder, renamed over the target only on success.
+//! folder, renamed over the target only on success. [`convert`] moves between
+//! [`MeshData`] and the half-edge [`Mesh2`](crate::Mesh2) / [`Mesh3`](crate::Mesh3).
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -403,7 +404,7 @@ pub fn write(path: &Path, mesh: &MeshData, format: Option<Format>) -> Result<(),
     write_guarded(path, mesh, format, &[])
 }
 
-/// Like [`write`], but refuses to write onto any of `inputs` (the files the mesh was read
+/// Like [`write()`], but refuses to write onto any of `inputs` (the files the mesh was read
 /// from), so an input is never clobbered by mistake.
 pub fn write_guarded(
     path: &Path,

@@ -3,7 +3,7 @@
 //! The writer emits `DATASET UNSTRUCTURED_GRID` with the triangles as cells (type 5),
 //! coordinates in shortest round-trip form (at most 17 significant digits), and
 //! `CELL_DATA`: the triangle `tag`, and for planar meshes the `imr` quality (capped at
-//! [`IMR_CAP`](crate::geom::IMR_CAP)) and `inverted` (1 when the exact orientation is
+//! [`crate::geom::IMR_CAP`]) and `inverted` (1 when the exact orientation is
 //! ≤ 0); plus any extra arrays of a [`VtkExtras`]. The reader accepts legacy ASCII
 //! unstructured grids (classic `CELLS` or the 5.1 `OFFSETS`/`CONNECTIVITY` layout) made of
 //! triangles, lines (kept as [`MeshData::lines`]) and vertices (ignored), and returns the
