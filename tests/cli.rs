@@ -1,0 +1,624 @@
+//! The `halfmesh` binary end to end: reports, JSON, exit codes, atomic outputs, bad input.
+
+use halfmesh::improve::delaunay::{is_delaunay, DelaunayOptions};
+use halfmesh::io::{self, MeshData};
+use halfmesh::Mesh2;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn shared(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared")
+        .join(rel)
+}
+
+fn cylinder() -> PathBuf {
+    shared("bench/cylinder/mesh.msh")
+}
+
+fn bunny() -> PathBuf {
+    shared("realworld/bunny.obj")
+}
+
+/// A fresh empty directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("halfmesh-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run<I, S>(args: I) -> Output
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    Command::new(env!("CARGO_BIN_EXE_halfmesh"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().expect("exited normally, not by a signal")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Runs a command that must succeed with `--json` and returns the parsed report.
+fn json<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Value {
+    let mut all: Vec<std::ffi::OsString> = vec!["--json".into()];
+    all.extend(args.iter().map(|a| a.as_ref().to_os_string()));
+    let o = run(&all);
+    assert_eq!(code(&o), 0, "{all:?} failed: {}", stderr(&o));
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{e}: {}", stdout(&o)))
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn info_cylinder() {
+    let j = json(&["info".as_ref(), cylinder().as_os_str()]);
+    assert_eq!(j["kind"], "planar");
+    assert_eq!(j["format"], "msh");
+    assert_eq!(j["vertices"], 1061);
+    assert_eq!(j["faces"], 1991);
+    // An annulus: V − E + F = 0, so E = V + F.
+    assert_eq!(j["edges"], 1061 + 1991);
+    assert_eq!(j["euler_characteristic"], 0);
+    assert_eq!(j["isolated_vertices"], 0);
+    let comps = j["components"].as_array().unwrap();
+    assert_eq!(comps.len(), 1);
+    assert_eq!(comps[0]["boundary_loops"], 2);
+    assert_eq!(comps[0]["closed"], false);
+    assert_eq!(comps[0]["genus"], 0);
+    // The boundary groups of the bench README: outer 76 vertices, cylinder 55.
+    let loops = j["boundary_loops"].as_array().unwrap();
+    let mut got: Vec<(String, u64)> = loops
+        .iter()
+        .map(|l| {
+            let g = l["groups"].as_array().unwrap();
+            assert_eq!(g.len(), 1, "{l}");
+            assert_eq!(l["untagged_edges"], 0);
+            (
+                g[0].as_str().unwrap().to_string(),
+                l["edges"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    got.sort();
+    assert_eq!(
+        got,
+        [("cylinder".to_string(), 55), ("outer".to_string(), 76)]
+    );
+    let groups = j["groups"].as_array().unwrap();
+    let domain = groups.iter().find(|g| g["name"] == "domain").unwrap();
+    assert_eq!(
+        (domain["dim"].as_u64(), domain["elements"].as_u64()),
+        (Some(2), Some(1991))
+    );
+    assert_eq!(j["quality"]["inverted"], 0);
+
+    let text = run(["info".as_ref(), cylinder().as_os_str()]);
+    assert_eq!(code(&text), 0);
+    let t = stdout(&text);
+    assert!(
+        t.contains("1061 vertices, 3052 edges, 1991 triangles"),
+        "{t}"
+    );
+    assert!(
+        t.contains("outer") && t.contains("cylinder") && t.contains("genus 0"),
+        "{t}"
+    );
+}
+
+#[test]
+fn info_bunny() {
+    let j = json(&["info".as_ref(), bunny().as_os_str()]);
+    assert_eq!(j["kind"], "surface");
+    assert_eq!(
+        (&j["vertices"], &j["edges"], &j["faces"]),
+        (&Value::from(2050), &Value::from(6144), &Value::from(4096))
+    );
+    assert_eq!(j["boundary_loops"].as_array().unwrap().len(), 0);
+    assert_eq!(j["euler_characteristic"], 2);
+    let comps = j["components"].as_array().unwrap();
+    assert_eq!(comps.len(), 1);
+    assert_eq!(comps[0]["closed"], true);
+    assert_eq!(comps[0]["genus"], 0);
+    assert!(j["quality"].is_null());
+    let t = stdout(&run(["info".as_ref(), bunny().as_os_str()]));
+    assert!(
+        t.contains("2050 vertices, 6144 edges, 4096 triangles; Euler characteristic 2"),
+        "{t}"
+    );
+    assert!(t.contains("boundary: none") && t.contains("genus 0"), "{t}");
+}
+
+fn reference(section: &str) -> Value {
+    let text = std::fs::read_to_string(shared("bench/cylinder/reference.json")).unwrap();
+    let r: Value = serde_json::from_str(&text).unwrap();
+    r[section].clone()
+}
+
+fn close(a: &Value, b: &Value) -> bool {
+    (a.as_f64().unwrap() - b.as_f64().unwrap()).abs() <= 1e-12 * b.as_f64().unwrap().abs()
+}
+
+#[test]
+fn quality_matches_the_reference_figures() {
+    // The reference figures were computed when the bench was made, not by halfmesh.
+    for (file, section) in [
+        ("bench/cylinder/mesh.msh", "initial"),
+        ("bench/cylinder/moved_boundary.vtk", "moved_boundary"),
+    ] {
+        let r = reference(section);
+        let j = json(&["quality".as_ref(), shared(file).as_os_str()]);
+        assert_eq!(j["triangles"], r["triangles"]);
+        assert_eq!(j["inverted"], r["inverted"], "{file}");
+        for k in ["min", "avg", "rms", "max", "std"] {
+            assert!(close(&j[k], &r[&format!("imr_{k}")]), "{file} {k}: {j}");
+        }
+        let t = stdout(&run(["quality".as_ref(), shared(file).as_os_str()]));
+        assert!(t.contains("inverted") && t.contains("RMS"), "{t}");
+    }
+    // Quality is a planar measure.
+    let o = run(["quality".as_ref(), bunny().as_os_str()]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("bunny.obj") && stderr(&o).contains("planar"));
+}
+
+#[test]
+fn check_ok_and_inverted() {
+    for f in [cylinder(), bunny()] {
+        let o = run(["check".as_ref(), f.as_os_str()]);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        assert!(stdout(&o).starts_with("OK"), "{}", stdout(&o));
+        let j = json(&["check".as_ref(), f.as_os_str()]);
+        assert_eq!(j["ok"], true);
+    }
+    // 55 triangles are inverted after the boundary moved: the invariant check fails.
+    let moved = shared("bench/cylinder/moved_boundary.vtk");
+    let o = run(["check".as_ref(), moved.as_os_str()]);
+    assert_eq!(code(&o), 1);
+    let e = stderr(&o);
+    assert!(
+        e.starts_with("halfmesh: error: ") && e.contains("moved_boundary.vtk"),
+        "{e}"
+    );
+    assert!(e.contains("invariant violated"), "{e}");
+    let o = run(["--json".as_ref(), "check".as_ref(), moved.as_os_str()]);
+    assert_eq!(code(&o), 1);
+    let j: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["ok"], false);
+    assert!(j["error"].as_str().unwrap().contains("invariant"));
+}
+
+#[test]
+fn convert_round_trips_through_every_mesh_format() {
+    let dir = scratch("convert");
+    let input = io::read(&cylinder(), None).unwrap();
+    for ext in ["msh", "vtk", "obj"] {
+        let out = dir.join(format!("c.{ext}"));
+        let j = json(&["convert".as_ref(), cylinder().as_os_str(), out.as_os_str()]);
+        assert_eq!(
+            (j["vertices"].as_u64(), j["triangles"].as_u64()),
+            (Some(1061), Some(1991))
+        );
+        let back = io::read(&out, None).unwrap();
+        assert_eq!(back.positions, input.positions, "{ext}");
+        assert_eq!(back.triangles, input.triangles, "{ext}");
+        // Whatever a format cannot hold is reported, never dropped silently.
+        let warnings = j["warnings"].as_array().unwrap();
+        if ext == "msh" {
+            assert_eq!(back, input);
+            assert!(warnings.is_empty(), "{j}");
+        } else {
+            let groups_kept = input
+                .groups
+                .iter()
+                .all(|g| back.group_tag(g.dim, &g.name).is_some());
+            let lost =
+                back.lines != input.lines || back.line_tags != input.line_tags || !groups_kept;
+            assert!(lost, "{ext} now keeps everything: tighten this test");
+            assert!(!warnings.is_empty(), "{ext}: {j}");
+        }
+    }
+    // --format overrides the extension of the output.
+    let odd = dir.join("c.data");
+    let j = json(&[
+        "convert".as_ref(),
+        cylinder().as_os_str(),
+        odd.as_os_str(),
+        "--format".as_ref(),
+        "msh".as_ref(),
+    ]);
+    assert_eq!(j["format"], "msh");
+    assert_eq!(io::read(&odd, Some(io::Format::Msh)).unwrap(), input);
+    // Without --input-format an unknown extension is an input error.
+    let o = run(["info".as_ref(), odd.as_os_str()]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("c.data"));
+    let o = run([
+        "info".as_ref(),
+        odd.as_os_str(),
+        "--format".as_ref(),
+        "msh".as_ref(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(files_in(&dir), ["c.data", "c.msh", "c.obj", "c.vtk"]);
+}
+
+#[test]
+fn never_overwrites_an_input_without_in_place() {
+    let dir = scratch("clobber");
+    let copy = dir.join("m.msh");
+    std::fs::copy(cylinder(), &copy).unwrap();
+    let before = std::fs::read(&copy).unwrap();
+    for cmd in ["convert", "delaunay", "repair"] {
+        let o = run([cmd.as_ref(), copy.as_os_str(), copy.as_os_str()]);
+        assert_eq!(code(&o), 2, "{cmd}");
+        let e = stderr(&o);
+        assert!(e.contains("m.msh") && e.contains("--in-place"), "{e}");
+        assert_eq!(std::fs::read(&copy).unwrap(), before, "{cmd}");
+    }
+    // The same file through another path is recognised too.
+    let other = dir.join(".").join("m.msh");
+    let o = run(["convert".as_ref(), copy.as_os_str(), other.as_os_str()]);
+    assert_eq!(code(&o), 2);
+    assert_eq!(std::fs::read(&copy).unwrap(), before);
+    // With --in-place the rewrite happens, atomically: no temporary is left behind.
+    let o = run(["convert".as_ref(), copy.as_os_str(), "--in-place".as_ref()]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(
+        io::read(&copy, None).unwrap(),
+        io::read(&cylinder(), None).unwrap()
+    );
+    assert_eq!(files_in(&dir), ["m.msh"]);
+}
+
+/// The cylinder with as many interior edges flipped as the mesh allows, so it is far
+/// from Delaunay; the line elements (boundary groups) are kept.
+fn scrambled_cylinder(path: &Path) -> MeshData {
+    let data = io::read(&cylinder(), None).unwrap();
+    let mut m = Mesh2::from_indexed(&data.positions_2d(), &data.triangles).unwrap();
+    let edges: Vec<_> = m.edges().collect();
+    let mut flipped = 0;
+    for (i, e) in edges.into_iter().enumerate() {
+        if i % 3 == 0 && m.flip(e).is_ok() {
+            flipped += 1;
+        }
+    }
+    assert!(flipped > 100, "only {flipped} flips");
+    let ix = m.to_indexed();
+    let out = MeshData {
+        positions: ix.positions.iter().map(|p| [p[0], p[1], 0.0]).collect(),
+        triangle_tags: ix.face_tags.iter().map(|_| 3).collect(),
+        triangles: ix.faces,
+        ..data
+    };
+    io::write(path, &out, None).unwrap();
+    out
+}
+
+#[test]
+fn delaunay_restores_the_delaunay_property_and_keeps_groups() {
+    let dir = scratch("delaunay");
+    let input = dir.join("scrambled.msh");
+    let scrambled = scrambled_cylinder(&input);
+    let out = dir.join("fixed.msh");
+    let j = json(&["delaunay".as_ref(), input.as_os_str(), out.as_os_str()]);
+    assert!(j["flips"].as_u64().unwrap() > 100, "{j}");
+    assert_eq!(j["remaining"], 0);
+    let (b, a) = (&j["quality_before"], &j["quality_after"]);
+    assert!(a["avg"].as_f64() < b["avg"].as_f64(), "{j}");
+    assert_eq!(a["inverted"], 0);
+    let fixed = io::read(&out, None).unwrap();
+    assert_eq!(fixed.positions, scrambled.positions);
+    assert_eq!(fixed.lines, scrambled.lines);
+    assert_eq!(fixed.line_tags, scrambled.line_tags);
+    assert_eq!(fixed.groups, scrambled.groups);
+    assert_eq!(fixed.triangles.len(), scrambled.triangles.len());
+    assert!(fixed.triangle_tags.iter().all(|&t| t == 3));
+    let m = Mesh2::from_indexed(&fixed.positions_2d(), &fixed.triangles).unwrap();
+    m.check().unwrap();
+    assert!(is_delaunay(&m, &DelaunayOptions::default()));
+    // The cylinder itself comes from a Delaunay mesher: nothing to flip, and the
+    // output is the same mesh.
+    let same = dir.join("same.msh");
+    let j = json(&[
+        "delaunay".as_ref(),
+        cylinder().as_os_str(),
+        same.as_os_str(),
+    ]);
+    assert_eq!(j["flips"], 0);
+    assert_eq!(
+        io::read(&same, None).unwrap(),
+        io::read(&cylinder(), None).unwrap()
+    );
+    // A surface has no in-circle test.
+    let o = run([
+        "delaunay".as_ref(),
+        bunny().as_os_str(),
+        dir.join("b.obj").as_os_str(),
+    ]);
+    assert_eq!(code(&o), 1);
+    assert!(!dir.join("b.obj").exists());
+}
+
+#[test]
+fn render_svg_and_png() {
+    let dir = scratch("render");
+    let svg = dir.join("c.svg");
+    let j = json(&[
+        "render".as_ref(),
+        cylinder().as_os_str(),
+        svg.as_os_str(),
+        "--window".as_ref(),
+        "1.5,1,3.5,3".as_ref(),
+    ]);
+    assert_eq!(j["format"], "svg");
+    assert_eq!(j["window"], serde_json::json!([1.5, 1.0, 3.5, 3.0]));
+    let s = std::fs::read_to_string(&svg).unwrap();
+    assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
+    let png = dir.join("c.png");
+    let o = run([
+        "render".as_ref(),
+        cylinder().as_os_str(),
+        png.as_os_str(),
+        "--width".as_ref(),
+        "300".as_ref(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    // Width from the IHDR chunk.
+    assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 300);
+    // A surface cannot be drawn: exit 1, nothing written.
+    let o = run([
+        "render".as_ref(),
+        bunny().as_os_str(),
+        dir.join("b.svg").as_os_str(),
+    ]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("bunny.obj"));
+    assert_eq!(files_in(&dir), ["c.png", "c.svg"]);
+}
+
+/// The bunny as a soup (three own vertices per triangle), plus one duplicate face and
+/// one face with a repeated vertex.
+fn bunny_soup(path: &Path) {
+    let b = io::read(&bunny(), None).unwrap();
+    let mut s = MeshData::default();
+    for t in &b.triangles {
+        let base = s.positions.len() as u32;
+        s.positions
+            .extend(t.iter().map(|&v| b.positions[v as usize]));
+        s.triangles.push([base, base + 1, base + 2]);
+    }
+    s.triangles.push([0, 1, 2]);
+    s.triangles.push([3, 4, 3]);
+    s.triangle_tags = vec![0; s.triangles.len()];
+    io::write(path, &s, None).unwrap();
+}
+
+#[test]
+fn repair_a_soup_and_keep_the_removed_faces() {
+    let dir = scratch("repair");
+    let soup = dir.join("soup.obj");
+    bunny_soup(&soup);
+    let out = dir.join("fixed.msh");
+    let removed = dir.join("removed.obj");
+    let j = json(&[
+        "repair".as_ref(),
+        soup.as_os_str(),
+        out.as_os_str(),
+        "--keep-removed".as_ref(),
+        removed.as_os_str(),
+    ]);
+    let r = &j["repair"];
+    assert_eq!(r["input_vertices"], 3 * 4096);
+    assert_eq!(r["input_faces"], 4098);
+    assert_eq!(r["duplicate"]["count"], 1);
+    assert_eq!(r["repeated_vertex"]["count"], 1);
+    assert_eq!(r["welded"]["count"], 3 * 4096 - 2050);
+    let res = &j["result"];
+    assert_eq!(
+        (res["vertices"].as_u64(), res["faces"].as_u64()),
+        (Some(2050), Some(4096))
+    );
+    assert_eq!(res["edges"], 6144);
+    assert_eq!(res["euler_characteristic"], 2);
+    assert_eq!(
+        (
+            res["components"].as_u64(),
+            res["closed_components"].as_u64()
+        ),
+        (Some(1), Some(1))
+    );
+    let fixed = io::read(&out, None).unwrap();
+    assert_eq!((fixed.positions.len(), fixed.triangles.len()), (2050, 4096));
+    let gone = io::read(&removed, None).unwrap();
+    assert_eq!(gone.triangles.len(), 2);
+    // The text report names each step.
+    let o = run([
+        "repair".as_ref(),
+        soup.as_os_str(),
+        dir.join("t.obj").as_os_str(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let t = stdout(&o);
+    assert!(
+        t.contains("duplicate faces removed") && t.contains("2050 vertices, 6144 edges"),
+        "{t}"
+    );
+    // --keep-removed may not name the input.
+    let o = run([
+        "repair".as_ref(),
+        soup.as_os_str(),
+        dir.join("u.obj").as_os_str(),
+        "--keep-removed".as_ref(),
+        soup.as_os_str(),
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(!dir.join("u.obj").exists());
+}
+
+#[test]
+fn repair_with_a_weld_tolerance() {
+    let dir = scratch("weld");
+    // Two triangles sharing an edge whose copies differ by 1e-9.
+    let soup = dir.join("near.obj");
+    std::fs::write(
+        &soup,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1.000000001 0 0\nv 0 1.000000001 0\nv 1 1 0\n\
+         f 1 2 3\nf 4 6 5\n",
+    )
+    .unwrap();
+    let out = dir.join("welded.obj");
+    let exact = json(&["repair".as_ref(), soup.as_os_str(), out.as_os_str()]);
+    assert_eq!(exact["result"]["components"], 2);
+    let welded = json(&[
+        "repair".as_ref(),
+        soup.as_os_str(),
+        out.as_os_str(),
+        "--weld-tolerance".as_ref(),
+        "1e-6".as_ref(),
+    ]);
+    assert_eq!(welded["repair"]["welded"]["count"], 2);
+    assert_eq!(welded["result"]["vertices"], 4);
+    assert_eq!(welded["result"]["components"], 1);
+    assert_eq!(welded["result"]["boundary_loops"], 1);
+}
+
+/// Malformed inputs that the command line itself must reject (the I/O corpus has more).
+fn cli_bad_inputs(dir: &Path) -> Vec<PathBuf> {
+    let files: [(&str, &[u8]); 6] = [
+        ("empty.obj", b""),
+        ("garbage.msh", b"\x00\xff\x13garbage\x01\x02"),
+        (
+            "nonmanifold.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n",
+        ),
+        (
+            "bowtie.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\nf 1 2 3\nf 1 4 5\n",
+        ),
+        (
+            "line_off_edges.obj",
+            b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\nl 2 4\n",
+        ),
+        ("index.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"),
+    ];
+    files
+        .iter()
+        .map(|(name, bytes)| {
+            let p = dir.join(name);
+            std::fs::write(&p, bytes).unwrap();
+            p
+        })
+        .collect()
+}
+
+#[test]
+fn bad_input_exits_1_names_the_file_and_writes_nothing() {
+    let dir = scratch("bad");
+    let inputs = dir.join("in");
+    std::fs::create_dir_all(&inputs).unwrap();
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let bad = cli_bad_inputs(&inputs);
+    for f in &bad {
+        let name = f.file_name().unwrap().to_string_lossy().into_owned();
+        let runs: Vec<Vec<std::ffi::OsString>> = vec![
+            vec!["info".into(), f.into()],
+            vec!["--json".into(), "info".into(), f.into()],
+            vec!["check".into(), f.into()],
+            vec!["quality".into(), f.into()],
+            vec!["convert".into(), f.into(), out.join("x.msh").into()],
+            vec!["delaunay".into(), f.into(), out.join("x.vtk").into()],
+            vec!["render".into(), f.into(), out.join("x.png").into()],
+        ];
+        for args in runs {
+            let o = run(&args);
+            let e = stderr(&o);
+            assert_eq!(code(&o), 1, "{args:?}: {e}");
+            assert!(e.starts_with("halfmesh: error: "), "{args:?}: {e}");
+            assert!(e.contains(&name), "{args:?}: {e}");
+            assert!(!e.contains("panicked"), "{args:?}: {e}");
+            assert!(
+                files_in(&out).is_empty(),
+                "{args:?} left {:?}",
+                files_in(&out)
+            );
+        }
+    }
+}
+
+#[test]
+fn repair_fixes_what_it_can_and_rejects_the_rest() {
+    let dir = scratch("repair-bad");
+    let inputs = dir.join("in");
+    std::fs::create_dir_all(&inputs).unwrap();
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    for f in cli_bad_inputs(&inputs) {
+        let name = f.file_name().unwrap().to_string_lossy().into_owned();
+        let target = out.join(format!("{name}.obj"));
+        let o = run(["repair".as_ref(), f.as_os_str(), target.as_os_str()]);
+        // The line off the triangle edges is dropped (and counted) by repair.
+        let fixable = matches!(
+            name.as_str(),
+            "nonmanifold.obj" | "bowtie.obj" | "line_off_edges.obj"
+        );
+        if fixable {
+            assert_eq!(code(&o), 0, "{name}: {}", stderr(&o));
+            let o = run(["check".as_ref(), target.as_os_str()]);
+            assert_eq!(code(&o), 0, "{name}: {}", stderr(&o));
+        } else {
+            assert_eq!(code(&o), 1, "{name}");
+            assert!(stderr(&o).contains(&name), "{}", stderr(&o));
+            assert!(!target.exists(), "{name}");
+        }
+    }
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    let c = cylinder();
+    let c = c.to_str().unwrap();
+    let cases: [&[&str]; 9] = [
+        &[],
+        &["frobnicate"],
+        &["info"],
+        &["convert", c],
+        &["info", c, "--format", "stl"],
+        &["render", c, "x.svg", "--width", "0"],
+        &["render", c, "x.svg", "--window", "1,2,3"],
+        &["repair", c, "x.obj", "--weld-tolerance", "-1"],
+        &["render", c, "x.obj"],
+    ];
+    for args in cases {
+        let o = run(args);
+        assert_eq!(code(&o), 2, "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).is_empty());
+        assert!(!Path::new("x.svg").exists() && !Path::new("x.obj").exists());
+    }
+    let o = run(["--help"]);
+    assert_eq!(code(&o), 0);
+    assert!(stdout(&o).contains("repair"));
+}
