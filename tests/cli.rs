@@ -212,7 +212,7 @@ fn check_ok_and_inverted() {
 fn convert_round_trips_through_every_mesh_format() {
     let dir = scratch("convert");
     let input = io::read(&cylinder(), None).unwrap();
-    for ext in ["msh", "vtk", "obj"] {
+    for ext in ["msh", "vtk", "obj", "glb", "gltf"] {
         let out = dir.join(format!("c.{ext}"));
         let j = json(&["convert".as_ref(), cylinder().as_os_str(), out.as_os_str()]);
         assert_eq!(
@@ -220,7 +220,15 @@ fn convert_round_trips_through_every_mesh_format() {
             (Some(1061), Some(1991))
         );
         let back = io::read(&out, None).unwrap();
-        assert_eq!(back.positions, input.positions, "{ext}");
+        if ext.starts_with("gl") {
+            // glTF stores f32 positions.
+            assert_eq!(back.positions.len(), input.positions.len());
+            for (a, b) in back.positions.iter().zip(&input.positions) {
+                assert!((0..3).all(|k| (a[k] - b[k]).abs() <= 1e-6 * (1.0 + b[k].abs())));
+            }
+        } else {
+            assert_eq!(back.positions, input.positions, "{ext}");
+        }
         assert_eq!(back.triangles, input.triangles, "{ext}");
         // Whatever a format cannot hold is reported, never dropped silently.
         let warnings = j["warnings"].as_array().unwrap();
@@ -260,7 +268,10 @@ fn convert_round_trips_through_every_mesh_format() {
         "msh".as_ref(),
     ]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
-    assert_eq!(files_in(&dir), ["c.data", "c.msh", "c.obj", "c.vtk"]);
+    assert_eq!(
+        files_in(&dir),
+        ["c.data", "c.glb", "c.gltf", "c.msh", "c.obj", "c.vtk"]
+    );
 }
 
 #[test]
@@ -505,53 +516,49 @@ fn repair_with_a_weld_tolerance() {
     assert_eq!(welded["result"]["boundary_loops"], 1);
 }
 
-/// Malformed inputs that the command line itself must reject (the I/O corpus has more).
-fn cli_bad_inputs(dir: &Path) -> Vec<PathBuf> {
-    let files: [(&str, &[u8]); 6] = [
-        ("empty.obj", b""),
-        ("garbage.msh", b"\x00\xff\x13garbage\x01\x02"),
-        (
-            "nonmanifold.obj",
-            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n",
-        ),
-        (
-            "bowtie.obj",
-            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\nf 1 2 3\nf 1 4 5\n",
-        ),
-        (
-            "line_off_edges.obj",
-            b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\nl 2 4\n",
-        ),
-        ("index.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"),
-    ];
+/// The bad-input corpus of the readers, plus a file only the command line rejects (a
+/// line element that is no triangle edge).
+fn bad_inputs(scratch: &Path) -> Vec<PathBuf> {
+    let corpus = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&corpus)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e != "md"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 20, "the corpus shrank: {files:?}");
+    let off = scratch.join("line_off_edges.obj");
+    std::fs::write(
+        &off,
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\nl 2 4\n",
+    )
+    .unwrap();
+    files.push(off);
     files
-        .iter()
-        .map(|(name, bytes)| {
-            let p = dir.join(name);
-            std::fs::write(&p, bytes).unwrap();
-            p
-        })
-        .collect()
 }
+
+/// Files of [`bad_inputs`] that read, and that `repair` turns into valid meshes.
+const REPAIRABLE: [&str; 3] = ["bowtie.obj", "nonmanifold_edge.obj", "line_off_edges.obj"];
 
 #[test]
 fn bad_input_exits_1_names_the_file_and_writes_nothing() {
     let dir = scratch("bad");
-    let inputs = dir.join("in");
-    std::fs::create_dir_all(&inputs).unwrap();
     let out = dir.join("out");
     std::fs::create_dir_all(&out).unwrap();
-    let bad = cli_bad_inputs(&inputs);
-    for f in &bad {
+    for f in bad_inputs(&dir) {
         let name = f.file_name().unwrap().to_string_lossy().into_owned();
         let runs: Vec<Vec<std::ffi::OsString>> = vec![
-            vec!["info".into(), f.into()],
-            vec!["--json".into(), "info".into(), f.into()],
-            vec!["check".into(), f.into()],
-            vec!["quality".into(), f.into()],
-            vec!["convert".into(), f.into(), out.join("x.msh").into()],
-            vec!["delaunay".into(), f.into(), out.join("x.vtk").into()],
-            vec!["render".into(), f.into(), out.join("x.png").into()],
+            vec!["info".into(), f.clone().into()],
+            vec!["--json".into(), "info".into(), f.clone().into()],
+            vec!["check".into(), f.clone().into()],
+            vec!["quality".into(), f.clone().into()],
+            vec!["convert".into(), f.clone().into(), out.join("x.msh").into()],
+            vec![
+                "delaunay".into(),
+                f.clone().into(),
+                out.join("x.vtk").into(),
+            ],
+            vec!["render".into(), f.clone().into(), out.join("x.png").into()],
         ];
         for args in runs {
             let o = run(&args);
@@ -560,6 +567,7 @@ fn bad_input_exits_1_names_the_file_and_writes_nothing() {
             assert!(e.starts_with("halfmesh: error: "), "{args:?}: {e}");
             assert!(e.contains(&name), "{args:?}: {e}");
             assert!(!e.contains("panicked"), "{args:?}: {e}");
+            assert!(o.stdout.is_empty(), "{args:?}: {}", stdout(&o));
             assert!(
                 files_in(&out).is_empty(),
                 "{args:?} left {:?}",
@@ -572,21 +580,25 @@ fn bad_input_exits_1_names_the_file_and_writes_nothing() {
 #[test]
 fn repair_fixes_what_it_can_and_rejects_the_rest() {
     let dir = scratch("repair-bad");
-    let inputs = dir.join("in");
-    std::fs::create_dir_all(&inputs).unwrap();
     let out = dir.join("out");
     std::fs::create_dir_all(&out).unwrap();
-    for f in cli_bad_inputs(&inputs) {
+    for f in bad_inputs(&dir) {
         let name = f.file_name().unwrap().to_string_lossy().into_owned();
         let target = out.join(format!("{name}.obj"));
-        let o = run(["repair".as_ref(), f.as_os_str(), target.as_os_str()]);
-        // The line off the triangle edges is dropped (and counted) by repair.
-        let fixable = matches!(
-            name.as_str(),
-            "nonmanifold.obj" | "bowtie.obj" | "line_off_edges.obj"
-        );
-        if fixable {
+        let o = run([
+            "--json".as_ref(),
+            "repair".as_ref(),
+            f.as_os_str(),
+            target.as_os_str(),
+        ]);
+        if REPAIRABLE.contains(&name.as_str()) {
             assert_eq!(code(&o), 0, "{name}: {}", stderr(&o));
+            let j: Value = serde_json::from_slice(&o.stdout).unwrap();
+            let count = |v: &Value| v.as_u64().unwrap();
+            let changed = count(&j["repair"]["non_manifold_faces"]["count"])
+                + count(&j["repair"]["bowtie_copies"])
+                + count(&j["lines"]["dropped"]);
+            assert!(changed > 0, "{name}: repair reported no change: {j}");
             let o = run(["check".as_ref(), target.as_os_str()]);
             assert_eq!(code(&o), 0, "{name}: {}", stderr(&o));
         } else {
@@ -595,6 +607,46 @@ fn repair_fixes_what_it_can_and_rejects_the_rest() {
             assert!(!target.exists(), "{name}");
         }
     }
+    assert_eq!(files_in(&out).len(), REPAIRABLE.len());
+}
+
+#[test]
+fn box_gltf_components_and_weld() {
+    let gltf = shared("realworld/Box.gltf");
+    let j = json(&["info".as_ref(), gltf.as_os_str()]);
+    assert_eq!(
+        (j["vertices"].as_u64(), j["faces"].as_u64()),
+        (Some(24), Some(12))
+    );
+    let comps = j["components"].as_array().unwrap();
+    assert_eq!(comps.len(), 6);
+    assert!(comps
+        .iter()
+        .all(|c| c["faces"] == 2 && c["boundary_loops"] == 1));
+    let dir = scratch("box");
+    let out = dir.join("box.glb");
+    let j = json(&[
+        "repair".as_ref(),
+        gltf.as_os_str(),
+        out.as_os_str(),
+        "--weld-tolerance".as_ref(),
+        "1e-6".as_ref(),
+    ]);
+    assert_eq!(j["repair"]["welded"]["count"], 16);
+    let r = &j["result"];
+    assert_eq!(
+        (
+            r["vertices"].as_u64(),
+            r["faces"].as_u64(),
+            r["edges"].as_u64()
+        ),
+        (Some(8), Some(12), Some(18))
+    );
+    assert_eq!(r["euler_characteristic"], 2);
+    let j = json(&["info".as_ref(), out.as_os_str()]);
+    assert_eq!(j["euler_characteristic"], 2);
+    assert_eq!(j["components"][0]["closed"], true);
+    assert_eq!(j["components"][0]["genus"], 0);
 }
 
 #[test]

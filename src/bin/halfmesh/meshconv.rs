@@ -1,23 +1,16 @@
 //! Between the format-neutral [`MeshData`] of the readers and the half-edge [`Mesh`].
 //!
-//! A mesh whose every `z` is 0 becomes a planar [`Mesh2`] (exact orientation rules),
-//! anything else a surface [`Mesh3`]. Triangle tags become face tags; each line element
-//! must be an edge of the triangles and tags that edge and its two vertices, so boundary
-//! groups survive edits that keep those edges.
+//! Building goes through [`halfmesh::io::convert::to_mesh`] (planar [`Mesh2`] when every
+//! `z` is 0, else a surface; line elements tag their edges and vertices); this module
+//! adds the file name to its errors and remembers the handle of every input vertex, so
+//! that [`to_data`] can give the line elements back in their input order.
 
 use crate::error::{CliError, CliResult};
+pub use halfmesh::io::convert::AnyMesh;
+use halfmesh::io::convert::{to_mesh, ConvertError};
 use halfmesh::io::MeshData;
-use halfmesh::{BuildError, Mesh, Mesh2, Mesh3, Point, VertexId};
+use halfmesh::{BuildError, Mesh, Point, VertexId};
 use std::path::Path;
-
-/// A half-edge mesh of either kind.
-#[derive(Debug, Clone)]
-pub enum AnyMesh {
-    /// All `z = 0`.
-    Planar(Mesh2),
-    /// A surface in 3D.
-    Surface(Mesh3),
-}
 
 /// A mesh built from [`MeshData`], with the handle of every input vertex.
 #[derive(Debug, Clone)]
@@ -28,88 +21,62 @@ pub struct Built {
     pub vertex_ids: Vec<VertexId>,
 }
 
-/// True for the build errors that `halfmesh repair` removes.
-fn repairable(e: &BuildError) -> bool {
+/// True for the errors that `halfmesh repair` removes.
+fn repairable(e: &ConvertError) -> bool {
     matches!(
         e,
-        BuildError::RepeatedVertex { .. }
-            | BuildError::DuplicateFace { .. }
-            | BuildError::NonManifoldEdge { .. }
-            | BuildError::InconsistentOrientation { .. }
-            | BuildError::NonManifoldVertex { .. }
+        ConvertError::LineNotAnEdge { .. }
+            | ConvertError::Build(
+                BuildError::RepeatedVertex { .. }
+                    | BuildError::DuplicateFace { .. }
+                    | BuildError::NonManifoldEdge { .. }
+                    | BuildError::InconsistentOrientation { .. }
+                    | BuildError::NonManifoldVertex { .. }
+            )
     )
 }
 
 /// Builds the half-edge mesh of `data` (read from `path`, named in errors).
 pub fn build(data: &MeshData, path: &Path) -> CliResult<Built> {
+    // The reader's own check names the file, line or element for index and NaN errors.
     data.validate(path)?;
-    if data.is_planar() {
-        let (mesh, ids) = build_tagged(&data.positions_2d(), data, path)?;
-        Ok(Built {
-            mesh: AnyMesh::Planar(mesh),
-            vertex_ids: ids,
-        })
-    } else {
-        let (mesh, ids) = build_tagged(&data.positions, data, path)?;
-        Ok(Built {
-            mesh: AnyMesh::Surface(mesh),
-            vertex_ids: ids,
-        })
-    }
-}
-
-fn build_tagged<P: Point>(
-    positions: &[P],
-    data: &MeshData,
-    path: &Path,
-) -> CliResult<(Mesh<P>, Vec<VertexId>)> {
-    let mut mesh = Mesh::from_indexed(positions, &data.triangles).map_err(|e| {
+    let mesh = to_mesh(data).map_err(|e| {
         let hint = if repairable(&e) {
             " (`halfmesh repair` can fix this)"
         } else {
             ""
         };
-        CliError::input(path, format!("not a valid mesh: {e}{hint}"))
+        // "line N" could be read as a line of the file: say "line element".
+        let what = match &e {
+            ConvertError::LineNotAnEdge { line, a, b } => {
+                format!("line element {line} (vertices {a}, {b}) is not an edge of any triangle")
+            }
+            e => e.to_string(),
+        };
+        CliError::input(path, format!("not a valid mesh: {what}{hint}"))
     })?;
-    // A fresh mesh lists vertices and faces in input order.
-    let ids: Vec<VertexId> = mesh.vertices().collect();
-    let faces: Vec<_> = mesh.faces().collect();
-    if ids.len() != positions.len() || faces.len() != data.triangles.len() {
-        return Err(CliError::input(path, "mesh build lost elements"));
+    // A fresh mesh lists its vertices in input order.
+    let vertex_ids: Vec<VertexId> = match &mesh {
+        AnyMesh::Planar(m) => m.vertices().collect(),
+        AnyMesh::Surface(m) => m.vertices().collect(),
+    };
+    if vertex_ids.len() != data.positions.len() {
+        return Err(CliError::input(
+            path,
+            "internal: the mesh build lost vertices",
+        ));
     }
-    for (&f, &t) in faces.iter().zip(&data.triangle_tags) {
-        mesh.set_face_tag(f, t);
-    }
-    for (i, (l, &t)) in data.lines.iter().zip(&data.line_tags).enumerate() {
-        let (Some(&a), Some(&b)) = (ids.get(l[0] as usize), ids.get(l[1] as usize)) else {
-            return Err(CliError::input(
-                path,
-                format!("line element {i}: vertex index out of range"),
-            ));
-        };
-        let Some(e) = mesh.find_edge(a, b) else {
-            return Err(CliError::input(
-                path,
-                format!(
-                    "line element {i} (vertices {}, {}) is not an edge of any triangle",
-                    l[0], l[1]
-                ),
-            ));
-        };
-        if t != 0 {
-            mesh.set_edge_tag(e, t);
-            mesh.set_vertex_tag(a, t);
-            mesh.set_vertex_tag(b, t);
-        }
-    }
-    Ok((mesh, ids))
+    Ok(Built { mesh, vertex_ids })
 }
 
 /// The mesh back as [`MeshData`], after edits that kept every vertex (such as flips).
 ///
 /// Triangles and their tags come from `mesh`; the line elements and group names of
 /// `original` are carried over, renumbered through `vertex_ids` (the handles of the
-/// original vertices). Fails if a vertex or a line's edge no longer exists.
+/// original vertices). Unlike `io::convert::from_mesh2`, which rebuilds lines from the
+/// tagged edges in slot order, this keeps every line (untagged ones too) in the input
+/// order, so an unchanged boundary is written unchanged. Fails if a vertex or a line's
+/// edge no longer exists.
 pub fn to_data<P: Point>(
     mesh: &Mesh<P>,
     original: &MeshData,
