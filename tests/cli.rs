@@ -674,3 +674,68 @@ fn usage_errors_exit_2() {
     assert_eq!(code(&o), 0);
     assert!(stdout(&o).contains("repair"));
 }
+
+/// A Möbius strip of `n` quads (two triangles each).
+fn moebius(path: &Path, n: usize) {
+    let mut s = String::new();
+    let point = |i: usize, side: f64| {
+        let t = std::f64::consts::TAU * i as f64 / n as f64;
+        let (r, w) = (
+            2.0 + 0.5 * side * (t / 2.0).cos(),
+            0.5 * side * (t / 2.0).sin(),
+        );
+        (r * t.cos(), r * t.sin(), w)
+    };
+    for i in 0..n {
+        for side in [1.0, -1.0] {
+            let (x, y, z) = point(i, side);
+            s.push_str(&format!("v {x} {y} {z}\n"));
+        }
+    }
+    // OBJ indices: top of quad i is 2i+1, bottom 2i+2; the last quad joins swapped.
+    for i in 0..n {
+        let (t0, b0) = (2 * i + 1, 2 * i + 2);
+        let (t1, b1) = if i + 1 < n {
+            (2 * i + 3, 2 * i + 4)
+        } else {
+            (2, 1)
+        };
+        s.push_str(&format!("f {t0} {b0} {b1}\nf {t0} {b1} {t1}\n"));
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+#[test]
+fn repair_options_in_place_and_non_orientable() {
+    let dir = scratch("repair-opts");
+    let strip = dir.join("moebius.obj");
+    moebius(&strip, 8);
+    let fixed = dir.join("cut.obj");
+    let o = run([
+        "repair".as_ref(),
+        strip.as_os_str(),
+        fixed.as_os_str(),
+        "--fail-on-non-orientable".as_ref(),
+    ]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("moebius.obj") && stderr(&o).contains("non-orientable"));
+    assert!(!fixed.exists());
+    let j = json(&["repair".as_ref(), strip.as_os_str(), fixed.as_os_str()]);
+    assert!(j["repair"]["orientation"]["non_orientable_removed"]["count"].as_u64() > Some(0));
+    let o = run(["check".as_ref(), fixed.as_os_str()]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    // --in-place rewrites the input itself, atomically.
+    let soup = dir.join("soup.obj");
+    bunny_soup(&soup);
+    let j = json(&[
+        "repair".as_ref(),
+        soup.as_os_str(),
+        "--in-place".as_ref(),
+        "--collapse-slivers".as_ref(),
+    ]);
+    assert_eq!(j["output"], soup.display().to_string());
+    assert!(j["repair"]["slivers"].is_object(), "{j}");
+    let back = io::read(&soup, None).unwrap();
+    assert_eq!((back.positions.len(), back.triangles.len()), (2050, 4096));
+    assert_eq!(files_in(&dir), ["cut.obj", "moebius.obj", "soup.obj"]);
+}

@@ -100,6 +100,14 @@ pub struct RepairArgs {
     /// Also write the faces repair removed to this mesh file (in input coordinates).
     #[arg(long, value_name = "FILE")]
     pub keep_removed: Option<PathBuf>,
+    /// Collapse zero-area faces with the validated edge collapse instead of deleting
+    /// them (keeps closed surfaces closed).
+    #[arg(long)]
+    pub collapse_slivers: bool,
+    /// Fail on a non-orientable component (like a Möbius strip) instead of removing
+    /// faces to cut it open.
+    #[arg(long)]
+    pub fail_on_non_orientable: bool,
 }
 
 /// Arguments of `render`.

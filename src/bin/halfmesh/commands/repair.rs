@@ -7,7 +7,7 @@ use crate::meshconv::{build, AnyMesh};
 use crate::progress::with_spinner;
 use crate::topology::topology;
 use halfmesh::io::{self, MeshData};
-use halfmesh::repair::{repair, RepairOptions, RepairReport, Repaired};
+use halfmesh::repair::{repair, NonOrientablePolicy, RepairOptions, RepairReport, Repaired};
 use serde::Serialize;
 use std::collections::HashSet;
 use std::path::Path;
@@ -119,6 +119,12 @@ pub fn run(a: &RepairArgs, json: bool) -> CliResult {
     data.validate(&o.input)?;
     let options = RepairOptions {
         weld: a.weld_tolerance,
+        collapse_slivers: a.collapse_slivers,
+        non_orientable: if a.fail_on_non_orientable {
+            NonOrientablePolicy::Error
+        } else {
+            NonOrientablePolicy::RemoveFaces
+        },
         ..RepairOptions::default()
     };
     let rep = with_spinner("repairing", || {
