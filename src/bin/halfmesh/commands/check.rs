@@ -9,6 +9,7 @@ use serde::Serialize;
 /// The `check` report.
 #[derive(Debug, Serialize)]
 struct CheckReport {
+    /// The input path as given.
     file: String,
     /// True when the mesh builds and passes every invariant.
     ok: bool,

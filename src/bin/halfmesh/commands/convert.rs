@@ -9,9 +9,13 @@ use serde::Serialize;
 /// The `convert` report.
 #[derive(Debug, Serialize)]
 struct ConvertReport {
+    /// The input path as given.
     input: String,
+    /// The file written.
     output: String,
+    /// Its format.
     format: Option<String>,
+    /// vertices, triangles, lines written (flattened).
     #[serde(flatten)]
     counts: DataCounts,
     /// What the output format could not keep (also printed on stderr).

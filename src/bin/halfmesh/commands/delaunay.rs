@@ -13,13 +13,17 @@ use serde::Serialize;
 /// The `delaunay` report.
 #[derive(Debug, Serialize)]
 struct DelaunayOut {
+    /// The input path as given.
     input: String,
+    /// The file written.
     output: String,
     /// Edge flips made.
     flips: usize,
     /// Unconstrained edges still failing the in-circle test (flip refused or limit hit).
     remaining: usize,
+    /// IMR statistics of the input.
     quality_before: QualityStats,
+    /// IMR statistics of the output.
     quality_after: QualityStats,
     /// What the output format could not keep (also printed on stderr).
     warnings: Vec<String>,

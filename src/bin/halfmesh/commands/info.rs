@@ -29,14 +29,18 @@ struct GroupInfo {
 /// The `info` report.
 #[derive(Debug, Serialize)]
 struct Info {
+    /// The input path as given.
     file: String,
+    /// The format it was read as.
     format: Option<String>,
     /// `planar` (every z = 0) or `surface`.
     kind: &'static str,
+    /// Counts, components and boundary loops (flattened into the report).
     #[serde(flatten)]
     topology: Topology,
+    /// Every named group and every tag in use.
     groups: Vec<GroupInfo>,
-    /// IMR statistics, planar meshes only.
+    /// IMR statistics, planar meshes with at least one triangle only.
     quality: Option<QualityStats>,
 }
 
@@ -83,7 +87,11 @@ pub fn run(a: &Report, json: bool) -> CliResult {
     let data = read_input(&a.input, a.format)?;
     let built = build(&data, &a.input)?;
     let (kind, topology, quality) = match &built.mesh {
-        AnyMesh::Planar(m) => ("planar", topology(m, &data), Some(planar_quality(m))),
+        AnyMesh::Planar(m) => {
+            // No triangles, no statistics (rather than a row of zeros).
+            let q = (m.n_faces() > 0).then(|| planar_quality(m));
+            ("planar", topology(m, &data), q)
+        }
         AnyMesh::Surface(m) => ("surface", topology(m, &data), None),
     };
     let info = Info {

@@ -11,10 +11,13 @@ use serde::Serialize;
 /// The `quality` report.
 #[derive(Debug, Serialize)]
 struct QualityReport {
+    /// The input path as given.
     file: String,
+    /// Number of triangles.
     triangles: usize,
     /// |IMR| values above this are capped before the statistics are taken.
     imr_cap: f64,
+    /// min, avg, rms, max, std (capped |IMR|) and inverted (flattened).
     #[serde(flatten)]
     stats: QualityStats,
 }

@@ -12,11 +12,17 @@ use serde::Serialize;
 /// The `render` report.
 #[derive(Debug, Serialize)]
 struct RenderReport {
+    /// The input path as given.
     input: String,
+    /// The picture written.
     output: String,
+    /// `svg` or `png`.
     format: String,
+    /// Width in pixels.
     width: u32,
+    /// The zoom window, if one was given.
     window: Option<[f64; 4]>,
+    /// Size of the picture file.
     bytes: usize,
 }
 

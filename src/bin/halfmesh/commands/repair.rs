@@ -25,24 +25,36 @@ struct LineReport {
 /// The repaired mesh, as the half-edge structure sees it.
 #[derive(Debug, Serialize)]
 struct ResultSummary {
+    /// Vertices.
     vertices: usize,
+    /// Edges.
     edges: usize,
+    /// Triangles.
     faces: usize,
+    /// `V − E + F`.
     euler_characteristic: i64,
+    /// Connected components.
     components: usize,
+    /// Components without boundary.
     closed_components: usize,
+    /// Boundary loops.
     boundary_loops: usize,
 }
 
 /// The `repair` report.
 #[derive(Debug, Serialize)]
 struct RepairOut {
+    /// The input path as given.
     input: String,
+    /// The file written.
     output: String,
+    /// What each repair step changed.
     repair: RepairReport,
+    /// What happened to the line elements.
     lines: LineReport,
     /// Where the removed faces were written (`--keep-removed`).
     removed_file: Option<String>,
+    /// The repaired mesh.
     result: ResultSummary,
     /// What the output format could not keep (also printed on stderr).
     warnings: Vec<String>,
