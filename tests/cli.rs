@@ -739,3 +739,116 @@ fn repair_options_in_place_and_non_orientable() {
     assert_eq!((back.positions.len(), back.triangles.len()), (2050, 4096));
     assert_eq!(files_in(&dir), ["cut.obj", "moebius.obj", "soup.obj"]);
 }
+
+fn keys(v: &Value) -> Vec<&str> {
+    let mut k: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    k.sort_unstable();
+    k
+}
+
+/// Scripts depend on the JSON field names: renaming one must be a deliberate change.
+#[test]
+fn json_field_names_are_stable() {
+    let c = cylinder();
+    let info = json(&["info".as_ref(), c.as_os_str()]);
+    assert_eq!(
+        keys(&info),
+        [
+            "boundary_loops",
+            "components",
+            "edges",
+            "euler_characteristic",
+            "faces",
+            "file",
+            "format",
+            "groups",
+            "isolated_vertices",
+            "kind",
+            "quality",
+            "vertices"
+        ]
+    );
+    assert_eq!(
+        keys(&info["components"][0]),
+        [
+            "boundary_loops",
+            "closed",
+            "edges",
+            "euler_characteristic",
+            "faces",
+            "genus",
+            "vertices"
+        ]
+    );
+    assert_eq!(
+        keys(&info["boundary_loops"][0]),
+        ["component", "edges", "groups", "untagged_edges"]
+    );
+    assert_eq!(
+        keys(&info["groups"][0]),
+        ["dim", "elements", "name", "tag", "vertices"]
+    );
+    let q = json(&["quality".as_ref(), c.as_os_str()]);
+    assert_eq!(
+        keys(&q),
+        [
+            "avg",
+            "file",
+            "imr_cap",
+            "inverted",
+            "max",
+            "min",
+            "rms",
+            "std",
+            "triangles"
+        ]
+    );
+    assert_eq!(
+        keys(&json(&["check".as_ref(), c.as_os_str()])),
+        ["error", "file", "kind", "ok"]
+    );
+    let dir = scratch("keys");
+    let out = dir.join("r.msh");
+    let r = json(&["repair".as_ref(), c.as_os_str(), out.as_os_str()]);
+    assert_eq!(
+        keys(&r),
+        [
+            "input",
+            "lines",
+            "output",
+            "removed_file",
+            "repair",
+            "result",
+            "warnings"
+        ]
+    );
+    assert_eq!(
+        keys(&r["result"]),
+        [
+            "boundary_loops",
+            "closed_components",
+            "components",
+            "edges",
+            "euler_characteristic",
+            "faces",
+            "vertices"
+        ]
+    );
+    let d = json(&[
+        "delaunay".as_ref(),
+        c.as_os_str(),
+        dir.join("d.msh").as_os_str(),
+    ]);
+    assert_eq!(
+        keys(&d),
+        [
+            "flips",
+            "input",
+            "output",
+            "quality_after",
+            "quality_before",
+            "remaining",
+            "warnings"
+        ]
+    );
+}
