@@ -1,9 +1,10 @@
 //! Between the format-neutral [`MeshData`] of the readers and the half-edge [`Mesh`].
 //!
-//! Building goes through [`halfmesh::io::convert::to_mesh`] (planar [`Mesh2`] when every
-//! `z` is 0, else a surface; line elements tag their edges and vertices); this module
-//! adds the file name to its errors and remembers the handle of every input vertex, so
-//! that [`to_data`] can give the line elements back in their input order.
+//! Building goes through [`halfmesh::io::convert::to_mesh`] (a planar
+//! [`Mesh2`](halfmesh::Mesh2) when every `z` is 0, else a surface; line elements tag
+//! their edges and vertices); this module adds the file name to its errors and
+//! remembers the handle of every input vertex, so that [`to_data`] can give the line
+//! elements back in their input order.
 
 use crate::error::{CliError, CliResult};
 pub use halfmesh::io::convert::AnyMesh;
