@@ -89,7 +89,8 @@ pub(crate) fn write_output(o: &Output, data: &MeshData) -> CliResult<Vec<String>
 /// What the file just written at `path` no longer holds of `data`, found by reading it
 /// back (so the answer follows what each format really stores).
 fn lost_in_writing(path: &Path, format: Option<Format>, data: &MeshData) -> Vec<String> {
-    let back = match io::read(path, format) {
+    let msg = format!("verifying {}", path.display());
+    let back = match with_spinner(msg, || io::read(path, format)) {
         Ok(b) => b,
         Err(e) => return vec![format!("could not read the output back to verify it: {e}")],
     };
@@ -132,7 +133,7 @@ fn lost_in_writing(path: &Path, format: Option<Format>, data: &MeshData) -> Vec<
 pub(crate) fn print_json<T: Serialize>(value: &T) {
     // Reports hold only numbers, strings, options and vectors: serialising cannot fail.
     match serde_json::to_string_pretty(value) {
-        Ok(s) => println!("{s}"),
+        Ok(s) => outln!("{s}"),
         Err(e) => eprintln!("halfmesh: error: cannot serialise the report: {e}"),
     }
 }

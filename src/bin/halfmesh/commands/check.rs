@@ -46,7 +46,7 @@ pub fn run(a: &Report, json: bool) -> CliResult {
                     error: None,
                 });
             } else {
-                println!("OK: {file}: {kind} mesh, {v} vertices, {e} edges, {f} triangles");
+                outln!("OK: {file}: {kind} mesh, {v} vertices, {e} edges, {f} triangles");
             }
             Ok(())
         }

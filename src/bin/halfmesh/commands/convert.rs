@@ -41,7 +41,7 @@ pub fn run(a: &Transform, json: bool) -> CliResult {
     if json {
         print_json(&r);
     } else {
-        println!(
+        outln!(
             "wrote {} ({}): {} vertices, {} triangles, {} line elements",
             r.output,
             r.format.as_deref().unwrap_or("?"),

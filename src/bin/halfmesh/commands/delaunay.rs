@@ -67,12 +67,14 @@ pub fn run(a: &Transform, json: bool) -> CliResult {
     if json {
         print_json(&r);
     } else {
-        println!(
+        outln!(
             "{} flips, {} non-Delaunay edges left; wrote {}",
-            r.flips, r.remaining, r.output
+            r.flips,
+            r.remaining,
+            r.output
         );
         for (what, q) in [("before", &r.quality_before), ("after", &r.quality_after)] {
-            println!(
+            outln!(
                 "  IMR {what:<6}: min {:.4}  avg {:.4}  RMS {:.4}  max {:.4}  std {:.4}  inverted {}",
                 q.min, q.avg, q.rms, q.max, q.std, q.inverted
             );

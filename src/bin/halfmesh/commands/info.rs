@@ -112,20 +112,23 @@ pub fn run(a: &Report, json: bool) -> CliResult {
 
 fn print_text(i: &Info) {
     let t = &i.topology;
-    println!(
+    outln!(
         "{} ({}): {} mesh",
         i.file,
         i.format.as_deref().unwrap_or("?"),
         i.kind
     );
-    println!(
+    outln!(
         "  {} vertices, {} edges, {} triangles; Euler characteristic {}",
-        t.vertices, t.edges, t.faces, t.euler_characteristic
+        t.vertices,
+        t.edges,
+        t.faces,
+        t.euler_characteristic
     );
     if t.isolated_vertices > 0 {
-        println!("  {} isolated vertices", t.isolated_vertices);
+        outln!("  {} isolated vertices", t.isolated_vertices);
     }
-    println!("components: {}", t.components.len());
+    outln!("components: {}", t.components.len());
     for (k, c) in t.components.iter().enumerate() {
         let genus = c
             .genus
@@ -136,15 +139,15 @@ fn print_text(i: &Info) {
         } else {
             format!("{} boundary loops", c.boundary_loops)
         };
-        println!(
+        outln!(
             "  #{k}: {} vertices, {} edges, {} triangles, {shape}, Euler characteristic {}, {genus}",
             c.vertices, c.edges, c.faces, c.euler_characteristic
         );
     }
     if t.boundary_loops.is_empty() {
-        println!("boundary: none");
+        outln!("boundary: none");
     } else {
-        println!("boundary loops: {}", t.boundary_loops.len());
+        outln!("boundary loops: {}", t.boundary_loops.len());
         for (k, l) in t.boundary_loops.iter().enumerate() {
             let mut g = l.groups.join(", ");
             if l.untagged_edges > 0 {
@@ -153,14 +156,14 @@ fn print_text(i: &Info) {
                 }
                 g.push_str(&format!("{} edges in no group", l.untagged_edges));
             }
-            println!("  #{k}: {} edges, component {}: {g}", l.edges, l.component);
+            outln!("  #{k}: {} edges, component {}: {g}", l.edges, l.component);
         }
     }
     if !i.groups.is_empty() {
-        println!("groups:");
+        outln!("groups:");
         for g in &i.groups {
             let what = if g.dim == 2 { "triangles" } else { "lines" };
-            println!(
+            outln!(
                 "  {}D tag {:>3}  {:<16} {:>8} {what}, {} vertices",
                 g.dim,
                 g.tag,
@@ -171,9 +174,14 @@ fn print_text(i: &Info) {
         }
     }
     if let Some(q) = &i.quality {
-        println!(
+        outln!(
             "quality (IMR): min {:.4}  avg {:.4}  RMS {:.4}  max {:.4}  std {:.4}  inverted {}",
-            q.min, q.avg, q.rms, q.max, q.std, q.inverted
+            q.min,
+            q.avg,
+            q.rms,
+            q.max,
+            q.std,
+            q.inverted
         );
     }
 }

@@ -42,17 +42,28 @@ pub fn run(a: &Report, json: bool) -> CliResult {
         print_json(&r);
     } else {
         let s = &r.stats;
-        println!(
+        outln!(
             "IMR quality of {} ({} triangles; 1 = equilateral)",
-            r.file, r.triangles
+            r.file,
+            r.triangles
         );
-        println!(
+        outln!(
             "{:>10} {:>10} {:>10} {:>10} {:>10} {:>9}",
-            "min", "avg", "RMS", "max", "std", "inverted"
+            "min",
+            "avg",
+            "RMS",
+            "max",
+            "std",
+            "inverted"
         );
-        println!(
+        outln!(
             "{:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>9}",
-            s.min, s.avg, s.rms, s.max, s.std, s.inverted
+            s.min,
+            s.avg,
+            s.rms,
+            s.max,
+            s.std,
+            s.inverted
         );
     }
     Ok(())

@@ -71,7 +71,7 @@ pub fn run(a: &RenderArgs, json: bool) -> CliResult {
     if json {
         print_json(&r);
     } else {
-        println!("wrote {} ({}, {} bytes)", r.output, r.format, r.bytes);
+        outln!("wrote {} ({}, {} bytes)", r.output, r.format, r.bytes);
     }
     Ok(())
 }

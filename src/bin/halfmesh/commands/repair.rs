@@ -189,15 +189,16 @@ pub fn run(a: &RepairArgs, json: bool) -> CliResult {
     if json {
         print_json(&r);
     } else {
-        println!("{}", r.repair);
+        outln!("{}", r.repair);
         if !data.lines.is_empty() {
-            println!(
+            outln!(
                 "  line elements: {} kept, {} dropped",
-                r.lines.kept, r.lines.dropped
+                r.lines.kept,
+                r.lines.dropped
             );
         }
         let s = &r.result;
-        println!(
+        outln!(
             "result: {} vertices, {} edges, {} triangles, Euler characteristic {}, \
              {} components ({} closed), {} boundary loops",
             s.vertices,
@@ -208,9 +209,9 @@ pub fn run(a: &RepairArgs, json: bool) -> CliResult {
             s.closed_components,
             s.boundary_loops
         );
-        println!("wrote {}", r.output);
+        outln!("wrote {}", r.output);
         if let Some(k) = &r.removed_file {
-            println!(
+            outln!(
                 "wrote the {} removed faces to {k}",
                 r.repair.faces_removed()
             );
