@@ -16,8 +16,9 @@ trap 'rm -rf "$work"' EXIT
 python3 -m venv "$work/venv"
 "$work/venv/bin/pip" install --quiet --disable-pip-version-check meshio
 
-cargo build --release --quiet --manifest-path "$root/Cargo.toml" --bin halfmesh
-bin="$root/target/release/halfmesh"
+# The dev build is already there after `cargo test`; a release build would double CI time.
+cargo build --quiet --manifest-path "$root/Cargo.toml" --bin halfmesh
+bin="$root/target/debug/halfmesh"
 "$bin" convert "$input" "$work/out.msh"
 "$bin" convert "$input" "$work/out.vtk"
 

@@ -4,7 +4,7 @@
 //! with the largest opposite angle first (the paper's order: the worst
 //! violations go first, which converges in fewer flips than an arbitrary
 //! order). Boundary edges, and optionally tagged edges, are constraints and
-//! never flipped; every flip goes through [`Mesh::flip`], so a flip that
+//! never flipped; every flip goes through [`Mesh::flip`](crate::Mesh::flip), so a flip that
 //! would invert a triangle is never made. The result is the constrained
 //! Delaunay triangulation of the vertices (for points in general position).
 
