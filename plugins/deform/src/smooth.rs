@@ -35,8 +35,8 @@ pub struct SmoothOptions {
 impl Default for SmoothOptions {
     fn default() -> Self {
         SmoothOptions {
-            max_iterations: 100,
-            tolerance: 1e-5,
+            max_iterations: 50,
+            tolerance: 1e-4,
             power: 2,
         }
     }

@@ -54,7 +54,7 @@ impl Default for UntangleOptions {
         UntangleOptions {
             beta: 0.05,
             c: 0.1,
-            max_iterations: 3000,
+            max_iterations: 1000,
             rings: 3,
             round: 200,
         }

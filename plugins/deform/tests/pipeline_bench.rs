@@ -68,3 +68,8 @@ fn cylinder_meets_the_acceptance_figures() {
 fn bar_meets_the_acceptance_figures() {
     check_case("bar");
 }
+
+#[test]
+fn particles_meets_the_acceptance_figures() {
+    check_case("particles");
+}
