@@ -3,6 +3,10 @@
 //! table of each, and speed-ups over the paper's and the peers' times.
 //!
 //! `cargo run --release -p halfmesh-deform --example deform_bench [RUNS] [CASE...]`
+//!
+//! Environment overrides for experiments: `ONLY=default|paper`, `ROUNDS`,
+//! `TOL`, `SWEEPS` (smoothing), `UIT`, `BETA`, `RINGS` (untangling),
+//! `JSON=1` (step details), `WORST=1` (the five worst final triangles).
 
 use std::path::PathBuf;
 
@@ -58,6 +62,26 @@ fn main() {
         for (label, opt) in [("default", Options::default()), ("paper", Options::paper())] {
             if !which.is_empty() && which != label {
                 continue;
+            }
+            let mut opt = opt;
+            let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
+            if let Some(v) = env("ROUNDS") {
+                opt.max_rounds = v as usize;
+            }
+            if let Some(v) = env("TOL") {
+                opt.smooth.tolerance = v;
+            }
+            if let Some(v) = env("SWEEPS") {
+                opt.smooth.max_iterations = v as usize;
+            }
+            if let Some(v) = env("UIT") {
+                opt.untangle.max_iterations = v as usize;
+            }
+            if let Some(v) = env("BETA") {
+                opt.untangle.beta = v;
+            }
+            if let Some(v) = env("RINGS") {
+                opt.untangle.rings = v as usize;
             }
             // The paper's optimizer is slow on particles: fewer runs there.
             let n_runs = if label == "paper" && name == "particles" {
@@ -115,6 +139,15 @@ fn main() {
             println!("== {name}, {label} optimizer ({n_runs} runs; last run's table)");
             print!("{}", rep.table());
             println!("success: {} ({})", rep.success, rep.message);
+            if std::env::var("JSON").is_ok() {
+                for s in &rep.steps {
+                    println!(
+                        "  step {} details {}",
+                        s.step,
+                        serde_json::Value::Object(s.details.clone())
+                    );
+                }
+            }
             let fin = rep.steps.last().map(|s| s.quality).unwrap_or(rep.initial);
             let med: Vec<f64> = per_step
                 .into_iter()

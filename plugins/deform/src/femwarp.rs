@@ -126,6 +126,7 @@ pub struct Femwarp {
     /// Entries of A_IB: (interior index, fixed vertex, value), summed.
     a_ib: Vec<(u32, u32, f64)>,
     llt: Option<Llt<usize, f64>>,
+    symbolic: Option<SymbolicLlt<usize>>,
     /// Phase timings of construction (assemble, factor).
     pub timings: FemwarpTimings,
 }
@@ -138,6 +139,25 @@ impl Femwarp {
         triangles: &[[u32; 3]],
         fixed: &[bool],
         coef: Coefficients,
+    ) -> Result<Self, FemwarpError> {
+        Self::with_symbolic(positions, triangles, fixed, coef, None)
+    }
+
+    /// The symbolic factorization (ordering and elimination tree), shared
+    /// cheaply; it depends only on the connectivity and the fixed set.
+    pub fn symbolic(&self) -> Option<SymbolicLlt<usize>> {
+        self.symbolic.clone()
+    }
+
+    /// [`Femwarp::new`] reusing the symbolic factorization of an operator on
+    /// the same triangles and fixed set (the sub-steps of one motion): only
+    /// the numeric factorization is redone.
+    pub fn with_symbolic(
+        positions: &[[f64; 2]],
+        triangles: &[[u32; 3]],
+        fixed: &[bool],
+        coef: Coefficients,
+        symbolic: Option<SymbolicLlt<usize>>,
     ) -> Result<Self, FemwarpError> {
         let n = positions.len();
         if fixed.len() != n {
@@ -218,6 +238,7 @@ impl Femwarp {
             }
         });
         let mut timings = FemwarpTimings::default();
+        let mut symbolic_out = None;
         let llt = if ni == 0 {
             timings.assemble = t0.elapsed().as_secs_f64();
             None
@@ -226,8 +247,12 @@ impl Femwarp {
                 .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
             timings.assemble = t0.elapsed().as_secs_f64();
             let t1 = Instant::now();
-            let sym = SymbolicLlt::try_new(a.symbolic(), Side::Upper)
-                .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
+            let sym = match symbolic {
+                Some(s) => s,
+                None => SymbolicLlt::try_new(a.symbolic(), Side::Upper)
+                    .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?,
+            };
+            symbolic_out = Some(sym.clone());
             let llt = Llt::try_new_with_symbolic(sym, a.as_ref(), Side::Upper)
                 .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
             timings.factor = t1.elapsed().as_secs_f64();
@@ -239,6 +264,7 @@ impl Femwarp {
             interior,
             a_ib,
             llt,
+            symbolic: symbolic_out,
             timings,
         })
     }

@@ -89,11 +89,15 @@ impl Default for Options {
 }
 
 impl Options {
-    /// The paper's method: FR-NLCG for steps 2 and 4 (30 iterations of
-    /// smoothing per round) and Delaunay swaps only.
+    /// The paper's method: FR-NLCG for steps 2 (up to 5000 iterations per
+    /// attempt) and 4 (30 iterations per round), Delaunay swaps only.
     pub fn paper() -> Self {
         Options {
             optimizer: Optimizer::Paper,
+            untangle: UntangleOptions {
+                max_iterations: 5000,
+                ..UntangleOptions::default()
+            },
             smooth: SmoothOptions {
                 max_iterations: 30,
                 ..SmoothOptions::default()
@@ -344,6 +348,8 @@ fn warp_and_untangle(
     let mut first: Option<(QualityStats, serde_json::Map<String, serde_json::Value>)> = None;
     let mut best: Option<(usize, Vec<[f64; 2]>, usize)> = None;
     let mut k = 1usize;
+    // Connectivity and fixed set never change here: one symbolic analysis.
+    let mut symbolic = None;
     loop {
         let mut x = init.to_vec();
         let mut left = 0;
@@ -355,7 +361,10 @@ fn warp_and_untangle(
                 .map(|(p, q)| [p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1])])
                 .collect();
             let t = Instant::now();
-            let op = Femwarp::new(&x, tris, fixed, coef)?;
+            let op = Femwarp::with_symbolic(&x, tris, fixed, coef, symbolic.clone())?;
+            if symbolic.is_none() {
+                symbolic = op.symbolic();
+            }
             x = op.solve(&target)?;
             femwarp_time += t.elapsed().as_secs_f64();
             if first.is_none() {
@@ -415,4 +424,63 @@ fn warp_and_untangle(
         }
     });
     Ok((s1, s2, x))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A square [0, 4]² with a square hole [1.5, 2.5]²: eight triangles,
+    /// no interior vertex — enough to exercise the input checks.
+    fn annulus() -> (Vec<[f64; 2]>, Vec<[u32; 3]>) {
+        let p = vec![
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [4.0, 4.0],
+            [0.0, 4.0],
+            [1.5, 1.5],
+            [2.5, 1.5],
+            [2.5, 2.5],
+            [1.5, 2.5],
+        ];
+        let t = vec![
+            [0, 1, 5],
+            [0, 5, 4],
+            [1, 2, 6],
+            [1, 6, 5],
+            [2, 3, 7],
+            [2, 7, 6],
+            [3, 0, 4],
+            [3, 4, 7],
+        ];
+        (p, t)
+    }
+
+    #[test]
+    fn rejects_bad_targets_and_crossing_boundaries() {
+        let (p, t) = annulus();
+        let opt = Options::default();
+        assert!(matches!(
+            deform(&p, &t, &[(99, [0.0, 0.0])], &opt),
+            Err(DeformError::Input(_))
+        ));
+        // The hole pushed through the right wall.
+        let through: Vec<(u32, [f64; 2])> = (4..8)
+            .map(|v| (v, [p[v as usize][0] + 2.0, p[v as usize][1]]))
+            .collect();
+        assert!(matches!(
+            deform(&p, &t, &through, &opt),
+            Err(DeformError::Motion(MotionError::SelfIntersection { .. }))
+        ));
+        // A small move of the hole works and reports success honestly.
+        let small: Vec<(u32, [f64; 2])> = (4..8)
+            .map(|v| (v, [p[v as usize][0] + 0.3, p[v as usize][1]]))
+            .collect();
+        let d = deform(&p, &t, &small, &opt).unwrap();
+        assert_eq!(
+            d.report.success,
+            count_inverted(&d.positions, &d.triangles) == 0
+        );
+        assert_eq!(d.positions[4], [1.8, 1.5]);
+    }
 }
