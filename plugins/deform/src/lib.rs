@@ -20,10 +20,12 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bench;
+pub mod demo;
 pub mod femwarp;
 pub mod kernels;
 pub mod motion;
 pub mod nlcg;
+pub mod output;
 pub mod pipeline;
 pub mod report;
 pub mod smooth;
