@@ -250,6 +250,31 @@ impl Motion {
     }
 }
 
+/// The named boundary groups of a mesh read by `halfmesh::io` (MSH
+/// physical curve groups): `(name, vertices)` for every 1D group, vertices
+/// ascending. Unnamed tags are called `tag<N>`.
+pub fn boundary_groups(mesh: &halfmesh::io::MeshData) -> Vec<(String, Vec<u32>)> {
+    let mut by_tag: std::collections::BTreeMap<u32, Vec<u32>> = Default::default();
+    for (l, &tag) in mesh.lines.iter().zip(&mesh.line_tags) {
+        if tag != 0 {
+            by_tag.entry(tag).or_default().extend_from_slice(l);
+        }
+    }
+    by_tag
+        .into_iter()
+        .map(|(tag, mut v)| {
+            v.sort_unstable();
+            v.dedup();
+            let name = mesh
+                .groups
+                .iter()
+                .find(|g| g.dim == 1 && g.tag == tag)
+                .map_or_else(|| format!("tag{tag}"), |g| g.name.clone());
+            (name, v)
+        })
+        .collect()
+}
+
 fn bbox_diagonal(p: &[[f64; 2]]) -> f64 {
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for q in p {
