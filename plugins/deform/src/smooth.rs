@@ -8,9 +8,12 @@
 //! * [`smooth_local`] (default) — Gauss–Seidel sweeps of per-vertex Newton
 //!   steps on the vertex's star (analytic 2×2 Hessian, backtracking under the
 //!   exact validity check), worst stars first, revisiting only vertices
-//!   whose neighbourhood changed. Each vertex move solves its small problem
-//!   almost exactly, which pulls the worst elements down far faster than a
-//!   global gradient method.
+//!   whose neighbourhood changed; the objective is `Σ q^p` (`p = 2` by
+//!   default; the pipeline ends with a `p = 8` pass for the worst elements).
+//!   Measured in the full pipeline (deform_bench): final IMR max/avg on bar
+//!   1.91 / 1.071 against the paper's 2.32 / 1.143, on particles 1.68 /
+//!   1.046 against 2.78 / 1.060; on cylinder the paper's optimizer ends
+//!   better (1.51 / 1.058 against 1.67 / 1.069).
 
 use halfmesh::geom::orient2d;
 

@@ -24,6 +24,11 @@
 //!   Per-vertex (Gauss–Seidel) untangling was tried and measured first: it
 //!   stalls (13–18 inverted left on cylinder and bar, more than it started
 //!   with on particles) because the vertices must move together.
+//!
+//! Neither untangles bar or particles in one go within the default
+//! iteration limits: vertices that the moving body swept over must travel
+//! around it. The pipeline's sub-step fallback handles that (bar: 4
+//! sub-steps, particles: 8 with the default optimizer).
 
 use halfmesh::geom::orient2d;
 
