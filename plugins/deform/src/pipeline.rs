@@ -16,7 +16,7 @@ use thiserror::Error;
 use crate::femwarp::{Coefficients, Femwarp, FemwarpError};
 use crate::motion::{check_boundary, MotionError};
 use crate::report::{MeshSize, Report, StepReport};
-use crate::smooth::{smooth_local, smooth_paper, SmoothOptions};
+use crate::smooth::{smooth_local, smooth_local_from, smooth_paper, SmoothOptions};
 use crate::swap::{delaunay_swaps, quality_swaps, SwapError};
 use crate::topology::{boundary_edges, boundary_vertices, count_inverted};
 use crate::untangle::{untangle_local, untangle_paper, UntangleOptions};
@@ -226,6 +226,7 @@ pub fn deform_with_progress(
         let mut smooth_time = 0.0;
         let (mut flips, mut smooth_it, mut rounds) = (0usize, 0usize, 0usize);
         let mut first_swap: Option<QualityStats> = None;
+        let mut changed = vec![true; n];
         let rounds_max = if swap_on && smooth_on {
             opt.max_rounds.max(1)
         } else {
@@ -243,6 +244,7 @@ pub fn deform_with_progress(
                 } else {
                     delaunay_swaps(&x, &tris)?
                 };
+                changed = changed_vertices(n, &tris, &s.triangles);
                 tris = s.triangles;
                 f_round += s.flips;
                 swap_time += t.elapsed().as_secs_f64();
@@ -256,8 +258,13 @@ pub fn deform_with_progress(
             }
             if smooth_on {
                 let t = Instant::now();
+                // After the first round only the neighbourhoods of flipped
+                // edges need smoothing again (others were converged).
+                let start = (round > 0 && swap_on).then_some(changed.as_slice());
                 let r = match opt.optimizer {
-                    Optimizer::Default => smooth_local(&mut x, &tris, &fixed, &opt.smooth),
+                    Optimizer::Default => {
+                        smooth_local_from(&mut x, &tris, &fixed, &opt.smooth, start)
+                    }
                     Optimizer::Paper => smooth_paper(&mut x, &tris, &fixed, &opt.smooth),
                 };
                 smooth_time += t.elapsed().as_secs_f64();
@@ -325,6 +332,26 @@ pub fn deform_with_progress(
         triangles: tris,
         report,
     })
+}
+
+/// Vertices of triangles of `new` that are not in `old` (as vertex sets).
+fn changed_vertices(n: usize, old: &[[u32; 3]], new: &[[u32; 3]]) -> Vec<bool> {
+    let key = |t: &[u32; 3]| {
+        let mut k = *t;
+        k.sort_unstable();
+        k
+    };
+    let mut before: Vec<[u32; 3]> = old.iter().map(key).collect();
+    before.sort_unstable();
+    let mut out = vec![false; n];
+    for t in new {
+        if before.binary_search(&key(t)).is_err() {
+            for &v in t {
+                out[v as usize] = true;
+            }
+        }
+    }
+    out
 }
 
 /// FEMWARP report, untangling report, best positions.

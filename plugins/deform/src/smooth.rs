@@ -90,10 +90,25 @@ pub fn smooth_local(
     fixed: &[bool],
     opt: &SmoothOptions,
 ) -> SmoothReport {
+    smooth_local_from(x, tris, fixed, opt, None)
+}
+
+/// [`smooth_local`] starting from the vertices marked in `start` only (all
+/// free vertices when `None`); others join when a neighbour moves.
+pub fn smooth_local_from(
+    x: &mut [[f64; 2]],
+    tris: &[[u32; 3]],
+    fixed: &[bool],
+    opt: &SmoothOptions,
+    start: Option<&[bool]>,
+) -> SmoothReport {
     let n = x.len();
     let vt = vertex_triangles(n, tris);
     let nb = vertex_neighbors(n, tris, &vt);
-    let mut dirty: Vec<bool> = fixed.iter().map(|f| !f).collect();
+    let mut dirty: Vec<bool> = match start {
+        Some(s) if s.len() == n => (0..n).map(|v| s[v] && !fixed[v]).collect(),
+        _ => fixed.iter().map(|f| !f).collect(),
+    };
     let mut rep = SmoothReport::default();
     let mut order: Vec<(f64, u32)> = Vec::new();
     while rep.iterations < opt.max_iterations {
