@@ -58,6 +58,30 @@ fn main() {
             }
         };
         let targets = case.targets();
+        {
+            // FEMWARP alone: phases, medians (scipy + SuperLU in the bench README).
+            use halfmesh_deform::femwarp::{femwarp, Coefficients};
+            let m = &case.mesh;
+            let fixed =
+                halfmesh_deform::topology::boundary_vertices(m.positions.len(), &m.triangles);
+            let coef = Coefficients::from_displacements(&m.positions, &targets, 0.0);
+            let (mut a, mut f, mut s) = (Vec::new(), Vec::new(), Vec::new());
+            for _ in 0..runs.max(3) {
+                if let Ok(r) = femwarp(&m.positions, &m.triangles, &fixed, &case.moved, coef) {
+                    a.push(r.timings.assemble);
+                    f.push(r.timings.factor);
+                    s.push(r.timings.solve);
+                }
+            }
+            if !a.is_empty() {
+                println!(
+                    "{name}: FEMWARP assemble / factor / solve (median): {:.4} / {:.4} / {:.4} s",
+                    median(a),
+                    median(f),
+                    median(s)
+                );
+            }
+        }
         let which = std::env::var("ONLY").unwrap_or_default();
         for (label, opt) in [("default", Options::default()), ("paper", Options::paper())] {
             if !which.is_empty() && which != label {
