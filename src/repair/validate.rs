@@ -3,13 +3,16 @@
 //! and a quick check for any indexed mesh.
 
 use super::hash::FastMap;
-use super::mesh_tables::{across, for_each_vertex_fans, neighbours, Across, Incidence};
+use super::mesh_tables::{across, for_each_bowtie, neighbours, Across, Incidence};
 use thiserror::Error;
 
 /// The first reason an indexed triangle mesh is not a valid oriented
 /// manifold (with boundary).
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 pub enum Defect {
+    /// More vertices or faces than the 32-bit tables address.
+    #[error("too many vertices or faces for 32-bit indices")]
+    TooLarge,
     /// A coordinate is NaN or infinite.
     #[error("vertex {vertex} has a non-finite coordinate")]
     NonFinite {
@@ -64,6 +67,10 @@ pub enum Defect {
 /// indices in range, no repeated vertex in a face, no duplicate faces, at
 /// most two faces per edge, consistent orientation, no bowtie vertex.
 pub fn validate(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), Defect> {
+    // The same limits as repair: corner ids and direction flags use 32 bits.
+    if positions.len() >= u32::MAX as usize || triangles.len() > (u32::MAX as usize / 2 - 2) / 3 {
+        return Err(Defect::TooLarge);
+    }
     if let Some(vertex) = positions
         .iter()
         .position(|p| p.iter().any(|x| !x.is_finite()))
@@ -106,7 +113,7 @@ pub fn validate(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), De
         }
     }
     let mut bowtie = None;
-    for_each_vertex_fans(&inc, |v, _, _, n_fans| {
+    for_each_bowtie(&inc, |v, _, _, n_fans| {
         if n_fans > 1 && bowtie.is_none() {
             bowtie = Some(v);
         }
