@@ -16,7 +16,7 @@ use thiserror::Error;
 use crate::femwarp::{Coefficients, Femwarp, FemwarpError};
 use crate::motion::{check_boundary, MotionError};
 use crate::report::{MeshSize, Report, StepReport};
-use crate::smooth::{smooth_local, smooth_paper, SmoothOptions};
+use crate::smooth::{smooth_local, smooth_local_from, smooth_paper, SmoothOptions};
 use crate::swap::{delaunay_swaps, quality_swaps, SwapError};
 use crate::topology::{boundary_edges, boundary_vertices, count_inverted};
 use crate::untangle::{untangle_local, untangle_paper, UntangleOptions};
@@ -89,11 +89,15 @@ impl Default for Options {
 }
 
 impl Options {
-    /// The paper's method: FR-NLCG for steps 2 and 4 (30 iterations of
-    /// smoothing per round) and Delaunay swaps only.
+    /// The paper's method: FR-NLCG for steps 2 (up to 5000 iterations per
+    /// attempt) and 4 (30 iterations per round), Delaunay swaps only.
     pub fn paper() -> Self {
         Options {
             optimizer: Optimizer::Paper,
+            untangle: UntangleOptions {
+                max_iterations: 5000,
+                ..UntangleOptions::default()
+            },
             smooth: SmoothOptions {
                 max_iterations: 30,
                 ..SmoothOptions::default()
@@ -222,6 +226,7 @@ pub fn deform_with_progress(
         let mut smooth_time = 0.0;
         let (mut flips, mut smooth_it, mut rounds) = (0usize, 0usize, 0usize);
         let mut first_swap: Option<QualityStats> = None;
+        let mut changed = vec![true; n];
         let rounds_max = if swap_on && smooth_on {
             opt.max_rounds.max(1)
         } else {
@@ -239,6 +244,7 @@ pub fn deform_with_progress(
                 } else {
                     delaunay_swaps(&x, &tris)?
                 };
+                changed = changed_vertices(n, &tris, &s.triangles);
                 tris = s.triangles;
                 f_round += s.flips;
                 swap_time += t.elapsed().as_secs_f64();
@@ -252,8 +258,13 @@ pub fn deform_with_progress(
             }
             if smooth_on {
                 let t = Instant::now();
+                // After the first round only the neighbourhoods of flipped
+                // edges need smoothing again (others were converged).
+                let start = (round > 0 && swap_on).then_some(changed.as_slice());
                 let r = match opt.optimizer {
-                    Optimizer::Default => smooth_local(&mut x, &tris, &fixed, &opt.smooth),
+                    Optimizer::Default => {
+                        smooth_local_from(&mut x, &tris, &fixed, &opt.smooth, start)
+                    }
                     Optimizer::Paper => smooth_paper(&mut x, &tris, &fixed, &opt.smooth),
                 };
                 smooth_time += t.elapsed().as_secs_f64();
@@ -323,6 +334,26 @@ pub fn deform_with_progress(
     })
 }
 
+/// Vertices of triangles of `new` that are not in `old` (as vertex sets).
+fn changed_vertices(n: usize, old: &[[u32; 3]], new: &[[u32; 3]]) -> Vec<bool> {
+    let key = |t: &[u32; 3]| {
+        let mut k = *t;
+        k.sort_unstable();
+        k
+    };
+    let mut before: Vec<[u32; 3]> = old.iter().map(key).collect();
+    before.sort_unstable();
+    let mut out = vec![false; n];
+    for t in new {
+        if before.binary_search(&key(t)).is_err() {
+            for &v in t {
+                out[v as usize] = true;
+            }
+        }
+    }
+    out
+}
+
 /// FEMWARP report, untangling report, best positions.
 type WarpOutcome = (StepReport, Option<StepReport>, Vec<[f64; 2]>);
 
@@ -344,6 +375,8 @@ fn warp_and_untangle(
     let mut first: Option<(QualityStats, serde_json::Map<String, serde_json::Value>)> = None;
     let mut best: Option<(usize, Vec<[f64; 2]>, usize)> = None;
     let mut k = 1usize;
+    // Connectivity and fixed set never change here: one symbolic analysis.
+    let mut symbolic = None;
     loop {
         let mut x = init.to_vec();
         let mut left = 0;
@@ -355,7 +388,10 @@ fn warp_and_untangle(
                 .map(|(p, q)| [p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1])])
                 .collect();
             let t = Instant::now();
-            let op = Femwarp::new(&x, tris, fixed, coef)?;
+            let op = Femwarp::with_symbolic(&x, tris, fixed, coef, symbolic.clone())?;
+            if symbolic.is_none() {
+                symbolic = op.symbolic();
+            }
             x = op.solve(&target)?;
             femwarp_time += t.elapsed().as_secs_f64();
             if first.is_none() {
@@ -415,4 +451,63 @@ fn warp_and_untangle(
         }
     });
     Ok((s1, s2, x))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A square [0, 4]² with a square hole [1.5, 2.5]²: eight triangles,
+    /// no interior vertex — enough to exercise the input checks.
+    fn annulus() -> (Vec<[f64; 2]>, Vec<[u32; 3]>) {
+        let p = vec![
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [4.0, 4.0],
+            [0.0, 4.0],
+            [1.5, 1.5],
+            [2.5, 1.5],
+            [2.5, 2.5],
+            [1.5, 2.5],
+        ];
+        let t = vec![
+            [0, 1, 5],
+            [0, 5, 4],
+            [1, 2, 6],
+            [1, 6, 5],
+            [2, 3, 7],
+            [2, 7, 6],
+            [3, 0, 4],
+            [3, 4, 7],
+        ];
+        (p, t)
+    }
+
+    #[test]
+    fn rejects_bad_targets_and_crossing_boundaries() {
+        let (p, t) = annulus();
+        let opt = Options::default();
+        assert!(matches!(
+            deform(&p, &t, &[(99, [0.0, 0.0])], &opt),
+            Err(DeformError::Input(_))
+        ));
+        // The hole pushed through the right wall.
+        let through: Vec<(u32, [f64; 2])> = (4..8)
+            .map(|v| (v, [p[v as usize][0] + 2.0, p[v as usize][1]]))
+            .collect();
+        assert!(matches!(
+            deform(&p, &t, &through, &opt),
+            Err(DeformError::Motion(MotionError::SelfIntersection { .. }))
+        ));
+        // A small move of the hole works and reports success honestly.
+        let small: Vec<(u32, [f64; 2])> = (4..8)
+            .map(|v| (v, [p[v as usize][0] + 0.3, p[v as usize][1]]))
+            .collect();
+        let d = deform(&p, &t, &small, &opt).unwrap();
+        assert_eq!(
+            d.report.success,
+            count_inverted(&d.positions, &d.triangles) == 0
+        );
+        assert_eq!(d.positions[4], [1.8, 1.5]);
+    }
 }

@@ -8,9 +8,12 @@
 //! * [`smooth_local`] (default) — Gauss–Seidel sweeps of per-vertex Newton
 //!   steps on the vertex's star (analytic 2×2 Hessian, backtracking under the
 //!   exact validity check), worst stars first, revisiting only vertices
-//!   whose neighbourhood changed. Each vertex move solves its small problem
-//!   almost exactly, which pulls the worst elements down far faster than a
-//!   global gradient method.
+//!   whose neighbourhood changed; the objective is `Σ q^p` (`p = 2` by
+//!   default; the pipeline ends with a `p = 8` pass for the worst elements).
+//!   Measured in the full pipeline (deform_bench): final IMR max/avg on bar
+//!   1.91 / 1.071 against the paper's 2.32 / 1.143, on particles 1.68 /
+//!   1.046 against 2.78 / 1.060; on cylinder the paper's optimizer ends
+//!   better (1.51 / 1.058 against 1.67 / 1.069).
 
 use halfmesh::geom::orient2d;
 
@@ -35,8 +38,8 @@ pub struct SmoothOptions {
 impl Default for SmoothOptions {
     fn default() -> Self {
         SmoothOptions {
-            max_iterations: 100,
-            tolerance: 1e-5,
+            max_iterations: 50,
+            tolerance: 1e-4,
             power: 2,
         }
     }
@@ -87,10 +90,25 @@ pub fn smooth_local(
     fixed: &[bool],
     opt: &SmoothOptions,
 ) -> SmoothReport {
+    smooth_local_from(x, tris, fixed, opt, None)
+}
+
+/// [`smooth_local`] starting from the vertices marked in `start` only (all
+/// free vertices when `None`); others join when a neighbour moves.
+pub fn smooth_local_from(
+    x: &mut [[f64; 2]],
+    tris: &[[u32; 3]],
+    fixed: &[bool],
+    opt: &SmoothOptions,
+    start: Option<&[bool]>,
+) -> SmoothReport {
     let n = x.len();
     let vt = vertex_triangles(n, tris);
     let nb = vertex_neighbors(n, tris, &vt);
-    let mut dirty: Vec<bool> = fixed.iter().map(|f| !f).collect();
+    let mut dirty: Vec<bool> = match start {
+        Some(s) if s.len() == n => (0..n).map(|v| s[v] && !fixed[v]).collect(),
+        _ => fixed.iter().map(|f| !f).collect(),
+    };
     let mut rep = SmoothReport::default();
     let mut order: Vec<(f64, u32)> = Vec::new();
     while rep.iterations < opt.max_iterations {
