@@ -70,6 +70,8 @@ pub struct Options {
     /// first round. Measured worse on the bench (bar maximum 2.34 vs 2.02),
     /// so off by default.
     pub quality_swaps: bool,
+    /// Keep the mesh after every step in [`Deformed::snapshots`] (for pictures).
+    pub keep_snapshots: bool,
 }
 
 impl Default for Options {
@@ -84,6 +86,7 @@ impl Default for Options {
             max_rounds: 6,
             max_power: 8,
             quality_swaps: false,
+            keep_snapshots: false,
         }
     }
 }
@@ -134,6 +137,19 @@ pub struct Deformed {
     pub triangles: Vec<[u32; 3]>,
     /// What happened, step by step.
     pub report: Report,
+    /// The mesh after each step run, when [`Options::keep_snapshots`] is set.
+    pub snapshots: Vec<StepSnapshot>,
+}
+
+/// The mesh after one step.
+#[derive(Clone, Debug)]
+pub struct StepSnapshot {
+    /// The step's name (`femwarp`, `untangle`, `swap`, `smooth`).
+    pub name: String,
+    /// Positions after the step.
+    pub positions: Vec<[f64; 2]>,
+    /// Triangles after the step.
+    pub triangles: Vec<[u32; 3]>,
 }
 
 /// Runs the selected steps. `targets` lists boundary vertices and where they
@@ -204,12 +220,29 @@ pub fn deform_with_progress(
     let mut x = positions.to_vec();
     let mut tris = triangles.to_vec();
     let mut message = String::new();
+    let mut snapshots = Vec::new();
+    let snap = |name: &str, x: &[[f64; 2]], t: &[[u32; 3]], out: &mut Vec<StepSnapshot>| {
+        if opt.keep_snapshots {
+            out.push(StepSnapshot {
+                name: name.into(),
+                positions: x.to_vec(),
+                triangles: t.to_vec(),
+            });
+        }
+    };
     if opt.steps[0] {
+        if opt.keep_snapshots {
+            // The single-step FEMWARP state the step-1 report describes
+            // (recomputed: only pictures need it).
+            let warped = Femwarp::new(positions, triangles, &fixed, coef)?.solve(&moved)?;
+            snap("femwarp", &warped, triangles, &mut snapshots);
+        }
         let (s1, s2, best) = warp_and_untangle(positions, triangles, &fixed, &moved, coef, opt)?;
         x = best;
         push(s1, &mut steps);
         if let Some(s2) = s2 {
             push(s2, &mut steps);
+            snap("untangle", &x, &tris, &mut snapshots);
         }
     } else {
         for &(v, p) in targets {
@@ -251,6 +284,7 @@ pub fn deform_with_progress(
                 flips += f_round;
                 if first_swap.is_none() {
                     first_swap = Some(QualityStats::of(&x, &tris));
+                    snap("swap", &x, &tris, &mut snapshots);
                 }
             }
             if swap_on && round > 0 && f_round == 0 {
@@ -312,6 +346,9 @@ pub fn deform_with_progress(
             );
         }
     }
+    if opt.steps[3] && steps.last().is_some_and(|s| s.step == 4) {
+        snap("smooth", &x, &tris, &mut snapshots);
+    }
     let inverted = count_inverted(&x, &tris);
     let success = inverted == 0;
     if success && message.is_empty() {
@@ -331,6 +368,7 @@ pub fn deform_with_progress(
         positions: x,
         triangles: tris,
         report,
+        snapshots,
     })
 }
 

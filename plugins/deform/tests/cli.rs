@@ -56,11 +56,24 @@ fn cylinder_case_succeeds_and_writes_everything() {
         "00_initial.vtk",
         "00_initial.png",
         "01_boundary_moved_zoom.png",
-        "02_final.vtk",
-        "02_final_zoom.png",
+        "02_femwarp.vtk",
+        "03_untangle_zoom.png",
+        "04_swap.png",
+        "05_smooth.vtk",
+        "05_smooth_zoom.png",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
+    // The step pictures' VTK files carry the states the report describes.
+    let warped = halfmesh::io::vtk::read_vtk(&out.join("02_femwarp.vtk"))
+        .unwrap()
+        .0;
+    let q = halfmesh::geom::QualityStats::of(&warped.positions_2d(), &warped.triangles);
+    assert_eq!(q.inverted, 19);
+    assert!(
+        !out.join("06_final.vtk").exists(),
+        "the last step is the final mesh"
+    );
     // The final mesh keeps its physical groups and reads back as a valid mesh.
     let m = halfmesh::io::read(&out.join("deformed.msh"), None).unwrap();
     assert_eq!(m.triangles.len(), 1991);

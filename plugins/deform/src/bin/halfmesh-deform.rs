@@ -332,11 +332,14 @@ fn execute(
             ));
         }
     };
+    let mut opt = opt.clone();
+    opt.keep_snapshots = true;
     let Deformed {
         positions: x,
         triangles: tris,
         report,
-    } = deform_with_progress(positions, &mesh.triangles, targets, opt, &mut on_step)
+        snapshots: steps,
+    } = deform_with_progress(positions, &mesh.triangles, targets, &opt, &mut on_step)
         .map_err(invalid)?;
     if let Some(b) = bar {
         b.finish_and_clear();
@@ -347,7 +350,9 @@ fn execute(
         moved[v as usize] = p;
     }
     let zoom = zoom_window(moving, positions, &moved, 0.2);
-    let snapshots = [
+    // Initial, boundary moved, then the mesh after every step run (the
+    // paper's figures); the final mesh closes the list.
+    let mut snapshots = vec![
         Snapshot {
             label: "initial",
             positions,
@@ -358,12 +363,24 @@ fn execute(
             positions: &moved,
             triangles: &mesh.triangles,
         },
-        Snapshot {
+    ];
+    for s in &steps {
+        snapshots.push(Snapshot {
+            label: &s.name,
+            positions: &s.positions,
+            triangles: &s.triangles,
+        });
+    }
+    if steps
+        .last()
+        .is_none_or(|s| s.positions != x || s.triangles != tris)
+    {
+        snapshots.push(Snapshot {
             label: "final",
             positions: &x,
             triangles: &tris,
-        },
-    ];
+        });
+    }
     let oo = OutputOptions {
         zoom,
         svg: common.svg,
