@@ -209,7 +209,17 @@ impl<P: Point> Mesh<P> {
             }
         }
 
-        let mut mesh = Mesh::new();
+        // Exact sizes up front: no regrowth while building, no slack left behind.
+        let ne = twin
+            .iter()
+            .enumerate()
+            .filter(|&(i, &t)| t == NONE || t as usize > i)
+            .count();
+        let mut mesh = Mesh {
+            vertices: slotmap::SlotMap::with_capacity_and_key(nv),
+            edges: slotmap::SlotMap::with_capacity_and_key(ne),
+            faces: slotmap::SlotMap::with_capacity_and_key(nf),
+        };
         let mut vids = Vec::with_capacity(nv);
         for &p in positions {
             vids.push(mesh.vertices.insert(Vertex {

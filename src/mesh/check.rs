@@ -155,9 +155,105 @@ impl<P: Point> Mesh<P> {
 
     /// The purely topological part of [`Mesh::check`].
     pub fn check_topology(&self) -> Result<(), InvariantError> {
-        let vcap = self.vertices.capacity() + 1;
-        let mut outdeg = vec![0u32; vcap];
-        let mut bdeg = vec![0u32; vcap];
+        // Few passes over the records (each is a sweep through memory): the
+        // edge pass also gathers degrees, components and boundary half-edges.
+        let mut s = Scratch::new(self);
+        self.edge_pass(&mut s)?;
+        for (f, x) in &self.faces {
+            match self.hget(x.he) {
+                Some(d) if d.face == Some(f) => {}
+                _ => return Err(InvariantError::FaceHalfedge { face: f }),
+            }
+            let a = x.he;
+            let b = self.h(a).next;
+            let c = self.h(b).next;
+            let len = if b == a {
+                1
+            } else if c == a {
+                2
+            } else if self.h(c).next == a {
+                3
+            } else {
+                4
+            };
+            if len != 3 {
+                return Err(InvariantError::FaceNotTriangle { face: f, len });
+            }
+            let (va, vb, vc) = (self.h(a).origin, self.h(b).origin, self.h(c).origin);
+            if va == vb || vb == vc || va == vc {
+                return Err(InvariantError::DegenerateFace { face: f });
+            }
+        }
+        // Boundary loops (closed by next/prev consistency); measure their lengths.
+        let mut seen = vec![false; 2 * (self.edges.capacity() + 1)];
+        let mut loop_starts: Vec<HalfedgeId> = Vec::new();
+        for &h in &s.boundary {
+            if seen[hslot(h)] {
+                continue;
+            }
+            let mut len = 0;
+            let mut g = h;
+            loop {
+                seen[hslot(g)] = true;
+                len += 1;
+                g = self.h(g).next;
+                if g == h {
+                    break;
+                }
+            }
+            if len < 3 {
+                return Err(InvariantError::BoundaryLoopTooShort { halfedge: h, len });
+            }
+            loop_starts.push(h);
+        }
+        drop(seen);
+        // Vertex fans: one cycle covering all outgoing half-edges, no repeated neighbour.
+        let mut stamp = vec![u32::MAX; s.outdeg.len()];
+        for (v, x) in &self.vertices {
+            if !x.pos.is_finite() {
+                return Err(InvariantError::NonFinitePosition { vertex: v });
+            }
+            let sv = slot(v);
+            let Some(out) = x.out else {
+                if s.outdeg[sv] != 0 {
+                    return Err(InvariantError::VertexHalfedge { vertex: v });
+                }
+                continue;
+            };
+            match self.hget(out) {
+                Some(d) if d.origin == v => {}
+                _ => return Err(InvariantError::VertexHalfedge { vertex: v }),
+            }
+            if s.bdeg[sv] > 1 {
+                return Err(InvariantError::NonManifoldVertex { vertex: v });
+            }
+            if s.bdeg[sv] == 1 && self.h(out).face.is_some() {
+                return Err(InvariantError::BoundaryVertexHalfedge { vertex: v });
+            }
+            let mut h = out;
+            let mut count = 0u32;
+            loop {
+                let tip = self.h(h.twin()).origin;
+                if stamp[slot(tip)] == sv as u32 {
+                    return Err(InvariantError::DuplicateEdge { a: v, b: tip });
+                }
+                stamp[slot(tip)] = sv as u32;
+                count += 1;
+                h = self.h(h).prev.twin();
+                if h == out || count > s.outdeg[sv] {
+                    break;
+                }
+            }
+            if count != s.outdeg[sv] {
+                return Err(InvariantError::NonManifoldVertex { vertex: v });
+            }
+        }
+        self.check_euler(&mut s, &loop_starts)
+    }
+
+    /// Per-half-edge link checks; fills degrees, components and the list of
+    /// boundary half-edges in `s`.
+    fn edge_pass(&self, s: &mut Scratch) -> Result<(), InvariantError> {
         for (e, x) in &self.edges {
             for side in 0..2u8 {
                 if !self.vertices.contains_key(x.he[side as usize].origin) {
@@ -195,156 +291,52 @@ impl<P: Point> Mesh<P> {
                 if nx.face != d.face {
                     return Err(InvariantError::FaceMismatch { halfedge: h });
                 }
-                outdeg[slot(d.origin)] += 1;
+                s.outdeg[slot(d.origin)] += 1;
                 if d.face.is_none() {
-                    bdeg[slot(d.origin)] += 1;
+                    s.bdeg[slot(d.origin)] += 1;
+                    s.boundary.push(h);
                 }
             }
+            s.union(slot(x.he[0].origin) as u32, slot(x.he[1].origin) as u32);
         }
-        for (f, x) in &self.faces {
-            match self.hget(x.he) {
-                Some(d) if d.face == Some(f) => {}
-                _ => return Err(InvariantError::FaceHalfedge { face: f }),
-            }
-            let a = x.he;
-            let b = self.h(a).next;
-            let c = self.h(b).next;
-            let len = if b == a {
-                1
-            } else if c == a {
-                2
-            } else if self.h(c).next == a {
-                3
-            } else {
-                4
-            };
-            if len != 3 {
-                return Err(InvariantError::FaceNotTriangle { face: f, len });
-            }
-            let (va, vb, vc) = (self.h(a).origin, self.h(b).origin, self.h(c).origin);
-            if va == vb || vb == vc || va == vc {
-                return Err(InvariantError::DegenerateFace { face: f });
-            }
-        }
-        // Boundary loops (closed by next/prev consistency); measure their lengths.
-        let mut seen = vec![false; 2 * (self.edges.capacity() + 1)];
-        let mut loop_starts: Vec<HalfedgeId> = Vec::new();
-        for (e, x) in &self.edges {
-            for side in 0..2u8 {
-                let h = HalfedgeId::new(e, side);
-                if x.he[side as usize].face.is_some() || seen[hslot(h)] {
-                    continue;
-                }
-                let mut len = 0;
-                let mut g = h;
-                loop {
-                    seen[hslot(g)] = true;
-                    len += 1;
-                    g = self.h(g).next;
-                    if g == h {
-                        break;
-                    }
-                }
-                if len < 3 {
-                    return Err(InvariantError::BoundaryLoopTooShort { halfedge: h, len });
-                }
-                loop_starts.push(h);
-            }
-        }
-        // Vertex fans: one cycle covering all outgoing half-edges, no repeated neighbour.
-        let mut stamp = vec![u32::MAX; vcap];
-        for (v, x) in &self.vertices {
-            if !x.pos.is_finite() {
-                return Err(InvariantError::NonFinitePosition { vertex: v });
-            }
-            let s = slot(v);
-            let Some(out) = x.out else {
-                if outdeg[s] != 0 {
-                    return Err(InvariantError::VertexHalfedge { vertex: v });
-                }
-                continue;
-            };
-            match self.hget(out) {
-                Some(d) if d.origin == v => {}
-                _ => return Err(InvariantError::VertexHalfedge { vertex: v }),
-            }
-            if bdeg[s] > 1 {
-                return Err(InvariantError::NonManifoldVertex { vertex: v });
-            }
-            if bdeg[s] == 1 && self.h(out).face.is_some() {
-                return Err(InvariantError::BoundaryVertexHalfedge { vertex: v });
-            }
-            let mut h = out;
-            let mut count = 0u32;
-            loop {
-                let tip = self.h(h.twin()).origin;
-                if stamp[slot(tip)] == s as u32 {
-                    return Err(InvariantError::DuplicateEdge { a: v, b: tip });
-                }
-                stamp[slot(tip)] = s as u32;
-                count += 1;
-                h = self.h(h).prev.twin();
-                if h == out || count > outdeg[s] {
-                    break;
-                }
-            }
-            if count != outdeg[s] {
-                return Err(InvariantError::NonManifoldVertex { vertex: v });
-            }
-        }
-        self.check_euler(&loop_starts)
+        Ok(())
     }
 
     /// Per connected component, `V − E + F = 2 − 2g − b` must hold for some genus `g ≥ 0`.
-    fn check_euler(&self, loop_starts: &[HalfedgeId]) -> Result<(), InvariantError> {
-        let vcap = self.vertices.capacity() + 1;
-        let mut parent: Vec<u32> = (0..vcap as u32).collect();
-        fn find(p: &mut [u32], mut i: u32) -> u32 {
-            while p[i as usize] != i {
-                let g = p[p[i as usize] as usize];
-                p[i as usize] = g;
-                i = g;
-            }
-            i
-        }
-        for x in self.edges.values() {
-            let a = find(&mut parent, slot(x.he[0].origin) as u32);
-            let b = find(&mut parent, slot(x.he[1].origin) as u32);
-            if a != b {
-                parent[a.max(b) as usize] = a.min(b);
-            }
-        }
-        // chi and boundary-loop count per component root.
-        let mut chi = vec![0i64; vcap];
-        let mut loops = vec![0usize; vcap];
+    ///
+    /// Counted per vertex from degrees: a vertex with `k` outgoing half-edges,
+    /// `b` of them boundary, owns `k/2` edges and `(k − b)/3` faces, so six
+    /// times a component's characteristic is the sum of `6 − k − 2b`.
+    fn check_euler(
+        &self,
+        s: &mut Scratch,
+        loop_starts: &[HalfedgeId],
+    ) -> Result<(), InvariantError> {
+        let n = s.outdeg.len();
+        let mut chi6 = vec![0i64; n];
+        let mut loops = vec![0usize; n];
         for (v, x) in &self.vertices {
             if x.out.is_some() {
-                let r = find(&mut parent, slot(v) as u32) as usize;
-                chi[r] += 1;
+                let sv = slot(v);
+                let r = s.find(sv as u32) as usize;
+                chi6[r] += 6 - s.outdeg[sv] as i64 - 2 * s.bdeg[sv] as i64;
             }
         }
-        for x in self.edges.values() {
-            let r = find(&mut parent, slot(x.he[0].origin) as u32) as usize;
-            chi[r] -= 1;
-        }
-        for x in self.faces.values() {
-            let r = find(&mut parent, slot(self.h(x.he).origin) as u32) as usize;
-            chi[r] += 1;
-        }
         for &h in loop_starts {
-            let r = find(&mut parent, slot(self.h(h).origin) as u32) as usize;
+            let r = s.find(slot(self.h(h).origin) as u32) as usize;
             loops[r] += 1;
         }
         for (v, x) in &self.vertices {
-            let s = slot(v);
-            if x.out.is_none() || parent[s] != s as u32 {
+            let sv = slot(v);
+            if x.out.is_none() || s.parent[sv] != sv as u32 {
                 continue;
             }
-            let two_g = 2 - loops[s] as i64 - chi[s];
-            if two_g < 0 || two_g % 2 != 0 {
+            let chi = chi6[sv].div_euclid(6);
+            let two_g = 2 - loops[sv] as i64 - chi;
+            if chi6[sv] % 6 != 0 || two_g < 0 || two_g % 2 != 0 {
                 return Err(InvariantError::EulerCharacteristic {
-                    chi: chi[s],
-                    boundary_loops: loops[s],
+                    chi,
+                    boundary_loops: loops[sv],
                 });
             }
         }
@@ -355,6 +347,43 @@ impl<P: Point> Mesh<P> {
     #[cfg(test)]
     pub(crate) fn raw_edge_mut(&mut self, e: EdgeId) -> &mut super::Edge {
         &mut self.edges[e]
+    }
+}
+
+/// Per-vertex-slot scratch arrays of the checker.
+struct Scratch {
+    outdeg: Vec<u32>,
+    bdeg: Vec<u32>,
+    /// Union-find forest over vertex slots (connected components).
+    parent: Vec<u32>,
+    boundary: Vec<HalfedgeId>,
+}
+
+impl Scratch {
+    fn new<P: Point>(m: &Mesh<P>) -> Self {
+        let n = m.vertices.capacity() + 1;
+        Scratch {
+            outdeg: vec![0; n],
+            bdeg: vec![0; n],
+            parent: (0..n as u32).collect(),
+            boundary: Vec::new(),
+        }
+    }
+
+    fn find(&mut self, mut i: u32) -> u32 {
+        while self.parent[i as usize] != i {
+            let g = self.parent[self.parent[i as usize] as usize];
+            self.parent[i as usize] = g;
+            i = g;
+        }
+        i
+    }
+
+    fn union(&mut self, a: u32, b: u32) {
+        let (a, b) = (self.find(a), self.find(b));
+        if a != b {
+            self.parent[a.max(b) as usize] = a.min(b);
+        }
     }
 }
 
@@ -581,7 +610,9 @@ mod tests {
         // constructible without violating local checks, which shows the local
         // checks already imply Euler consistency for single components; test the
         // Euler routine itself on a fabricated count.
-        let r = m.check_euler(&[]);
+        let mut s = Scratch::new(&m);
+        m.edge_pass(&mut s).unwrap();
+        let r = m.check_euler(&mut s, &[]);
         assert_eq!(
             r,
             Err(InvariantError::EulerCharacteristic {

@@ -117,7 +117,6 @@ pub(crate) struct Halfedge {
     pub(crate) face: Option<FaceId>,
 }
 
-
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub(crate) struct Edge {
     pub(crate) he: [Halfedge; 2],
@@ -207,6 +206,20 @@ impl<P: Point> Mesh<P> {
     #[inline]
     pub fn n_faces(&self) -> usize {
         self.faces.len()
+    }
+
+    /// Heap bytes held by the element stores: every slot of the three
+    /// slotmaps (live, free or reserved) times its size — the record plus
+    /// slotmap's 32-bit version, padded to the record's alignment.
+    pub fn memory_bytes(&self) -> usize {
+        fn slot_bytes<T>() -> usize {
+            let align = std::mem::align_of::<T>().max(4);
+            (std::mem::size_of::<T>().max(4) + 4).div_ceil(align) * align
+        }
+        // `capacity()` excludes slotmap's reserved sentinel slot.
+        (self.vertices.capacity() + 1) * slot_bytes::<Vertex<P>>()
+            + (self.edges.capacity() + 1) * slot_bytes::<Edge>()
+            + (self.faces.capacity() + 1) * slot_bytes::<Face>()
     }
 
     /// Euler characteristic `V − E + F`.

@@ -81,8 +81,24 @@ impl<P: Point> Mesh<P> {
             return Err(CollapseError::BothEndsOnBoundary);
         }
         // Link condition, vertex part: common neighbours are exactly c and d.
+        // The neighbours of u are gathered once (on the stack unless the
+        // degree is unusual), so the test is one pass around each end.
+        let mut near = [VertexId::default(); 32];
+        let mut n_near = 0;
+        let mut spill = Vec::new();
+        for y in self.neighbors(u) {
+            if y == v || Some(y) == c || Some(y) == d {
+                continue;
+            }
+            if n_near < near.len() {
+                near[n_near] = y;
+                n_near += 1;
+            } else {
+                spill.push(y);
+            }
+        }
         for w in self.neighbors(v) {
-            if w != u && Some(w) != c && Some(w) != d && self.neighbors(u).any(|y| y == w) {
+            if near[..n_near].contains(&w) || spill.contains(&w) {
                 return Err(CollapseError::LinkCondition);
             }
         }
@@ -96,15 +112,21 @@ impl<P: Point> Mesh<P> {
             }
         }
         if let Some(q) = p.as_planar() {
-            let (f0, f1) = (x.he[h.side() as usize].face, x.he[t.side() as usize].face);
-            for (w, moved) in [(u, u), (v, v)] {
-                for f in self.vertex_faces(w) {
-                    if Some(f) == f0 || Some(f) == f1 {
+            // Every face around u or v except the two beside the edge keeps
+            // its other corners and sees its u or v corner move to q.
+            for w in [u, v] {
+                for g in self.outgoing(w) {
+                    let r = self.h(g);
+                    if r.face.is_none() || g == h || g == t {
                         continue;
                     }
-                    let [a, b, cc] = self.face_vertices(f).unwrap_or([w, w, w]);
-                    let pos = |k: VertexId| if k == moved { q } else { self.planar(k) };
-                    if orient2d(pos(a), pos(b), pos(cc)) <= 0.0 {
+                    // Face (w, a, b): a is g's tip, b its prev's origin.
+                    let a = self.h(g.twin()).origin;
+                    let b = self.h(r.prev).origin;
+                    if a == u || a == v || b == u || b == v {
+                        continue; // one of the two faces that disappear
+                    }
+                    if orient2d(q, self.planar(a), self.planar(b)) <= 0.0 {
                         return Err(CollapseError::WouldInvert);
                     }
                 }
@@ -130,6 +152,13 @@ impl<P: Point> Mesh<P> {
         let t = h.twin();
         let f0 = self.h(h).face;
         let f1 = self.h(t).face;
+        // Only vertices on a boundary before can be on one after (a collapse
+        // opens no hole); the others need no search for a boundary half-edge.
+        let on_boundary =
+            |m: &Self, w: Option<VertexId>| w.is_some_and(|w| m.is_boundary_vertex(w));
+        let fix_v = on_boundary(self, Some(u)) || on_boundary(self, Some(v));
+        let fix_c = on_boundary(self, c);
+        let fix_d = on_boundary(self, d);
         // Everything that left u now leaves v (links are untouched, so circulate first).
         let s = self.vertices[u].out.unwrap_or(h);
         let mut g = s;
@@ -185,9 +214,13 @@ impl<P: Point> Mesh<P> {
         self.vertices.remove(u);
         self.vertices[v].pos = p;
         self.vertices[v].out = Some(start);
-        self.fix_outgoing(v);
-        for w in [c, d].into_iter().flatten() {
-            self.fix_outgoing(w);
+        if fix_v {
+            self.fix_outgoing(v);
+        }
+        for (w, fix) in [(c, fix_c), (d, fix_d)] {
+            if let (Some(w), true) = (w, fix) {
+                self.fix_outgoing(w);
+            }
         }
     }
 

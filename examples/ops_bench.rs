@@ -1,0 +1,400 @@
+//! Throughput of construction, traversal, checking and the local edits on an
+//! n×n grid, with the peers' figures (same protocol, same machine) beside ours.
+//!
+//! ```text
+//! cargo run --release --example ops_bench -- --grid 708 --ops 200000 --reps 3
+//! ```
+//!
+//! The grid has vertex (i, j) at (i, j) and per cell the faces (v00, v10, v11)
+//! and (v00, v11, v01), v00 = j·n + i. The operation list is drawn with
+//! SplitMix64 seeded 42: per op f = next % F, k = next % 3, and the vertex pair
+//! (a, b) = (corner k, corner k+1) of face f of the *initial* grid. Each timed
+//! op finds the half-edge a→b (not found if absent, which covers a removed a or
+//! b), then flips its edge, splits it at the midpoint, or collapses a into b.
+//! Every repetition starts from a fresh clone (not timed); medians are printed.
+//! Variants: the grid as a surface mesh (z = 0, topological rules only — the
+//! peers' setting) and as a planar mesh (exact-predicate validity on top).
+
+use halfmesh::{Mesh, Point, VertexId};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+struct Args {
+    grid: u32,
+    ops: usize,
+    reps: usize,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut a = Args {
+        grid: 708,
+        ops: 200_000,
+        reps: 3,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut value = |name: &str| {
+            it.next()
+                .ok_or_else(|| format!("{name} needs a value"))
+                .and_then(|v| v.parse::<usize>().map_err(|e| format!("{name} {v}: {e}")))
+        };
+        match flag.as_str() {
+            "--grid" => a.grid = value("--grid")? as u32,
+            "--ops" => a.ops = value("--ops")?,
+            "--reps" => a.reps = value("--reps")?.max(1),
+            "-h" | "--help" => {
+                return Err("usage: ops_bench [--grid N] [--ops K] [--reps R]".into());
+            }
+            other => return Err(format!("unknown argument {other} (try --help)")),
+        }
+    }
+    if a.grid < 2 {
+        return Err("--grid must be at least 2".into());
+    }
+    Ok(a)
+}
+
+/// SplitMix64, as specified by the benchmark protocol.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+}
+
+fn grid(n: u32) -> (Vec<[f64; 2]>, Vec<[u32; 3]>) {
+    let mut p = Vec::with_capacity((n * n) as usize);
+    for j in 0..n {
+        for i in 0..n {
+            p.push([i as f64, j as f64]);
+        }
+    }
+    let mut f = Vec::with_capacity(2 * ((n - 1) * (n - 1)) as usize);
+    for j in 0..n - 1 {
+        for i in 0..n - 1 {
+            let v00 = j * n + i;
+            let (v10, v01, v11) = (v00 + 1, v00 + n, v00 + n + 1);
+            f.push([v00, v10, v11]);
+            f.push([v00, v11, v01]);
+        }
+    }
+    (p, f)
+}
+
+fn draw_ops(faces: &[[u32; 3]], n: usize) -> Vec<(u32, u32)> {
+    let mut rng = SplitMix(42);
+    (0..n)
+        .map(|_| {
+            let f = (rng.next() % faces.len() as u64) as usize;
+            let k = (rng.next() % 3) as usize;
+            (faces[f][k], faces[f][(k + 1) % 3])
+        })
+        .collect()
+}
+
+fn median(mut t: Vec<Duration>) -> Duration {
+    t.sort();
+    t[t.len() / 2]
+}
+
+#[derive(Clone, Copy, Default, PartialEq, Eq, Debug)]
+struct Counts {
+    done: usize,
+    not_found: usize,
+    rejected: usize,
+}
+
+#[derive(Clone, Copy)]
+enum Op {
+    Flip,
+    Split,
+    Collapse,
+}
+
+/// One timed pass of `op` over the list on `m`.
+fn run_op<P: Point>(m: &mut Mesh<P>, vids: &[VertexId], ops: &[(u32, u32)], op: Op) -> Counts {
+    let mut c = Counts::default();
+    for &(a, b) in ops {
+        let (a, b) = (vids[a as usize], vids[b as usize]);
+        let Some(h) = m.find_halfedge(a, b) else {
+            c.not_found += 1;
+            continue;
+        };
+        let ok = match op {
+            Op::Flip => m.flip(h.edge()).is_ok(),
+            Op::Split => m.split(h.edge(), None).is_ok(),
+            Op::Collapse => m.collapse(h, None).is_ok(),
+        };
+        if ok {
+            c.done += 1;
+        } else {
+            c.rejected += 1;
+        }
+    }
+    c
+}
+
+/// One measured line: our rate and the peers' (pmp-library, OpenMesh, tri-mesh).
+struct Line {
+    name: &'static str,
+    unit: &'static str,
+    rate: f64,
+    peers: Option<[f64; 3]>,
+    note: String,
+}
+
+struct Variant {
+    title: &'static str,
+    lines: Vec<Line>,
+    counts: [Counts; 3],
+    mem_per_face: f64,
+    mem_after_collapse: f64,
+    mem_compacted: f64,
+}
+
+fn measure<P: Point>(
+    title: &'static str,
+    pos: &[P],
+    faces: &[[u32; 3]],
+    ops: &[(u32, u32)],
+    reps: usize,
+) -> Variant {
+    let nf = faces.len() as f64;
+    let mut lines = Vec::new();
+
+    let mut t = Vec::new();
+    let mut mesh = None;
+    for _ in 0..reps {
+        let s = Instant::now();
+        let m = Mesh::<P>::from_indexed(pos, faces).expect("the grid is valid");
+        t.push(s.elapsed());
+        mesh = Some(m);
+    }
+    let base = mesh.expect("reps >= 1");
+    lines.push(Line {
+        name: "construction",
+        unit: "faces/s",
+        rate: nf / median(t).as_secs_f64(),
+        peers: Some([8.9e6, 4.8e6, 2.6e6]),
+        note: String::new(),
+    });
+    let vids: Vec<VertexId> = base.vertices().collect();
+
+    let mut t = Vec::new();
+    let mut visits = 0usize;
+    for _ in 0..reps {
+        let s = Instant::now();
+        let mut n = 0usize;
+        let mut selfloops = 0usize;
+        for v in base.vertices() {
+            for w in base.neighbors(v) {
+                n += 1;
+                selfloops += usize::from(w == v);
+            }
+        }
+        t.push(s.elapsed());
+        assert_eq!(black_box(selfloops), 0);
+        visits = n;
+    }
+    lines.push(Line {
+        name: "one-ring traversal",
+        unit: "visits/s",
+        rate: visits as f64 / median(t).as_secs_f64(),
+        peers: Some([663e6, 471e6, 30e6]),
+        note: format!("{visits} half-edge visits (neighbour read)"),
+    });
+
+    let mut t = Vec::new();
+    for _ in 0..reps {
+        let s = Instant::now();
+        let r = base.check();
+        t.push(s.elapsed());
+        r.expect("the grid passes check()");
+    }
+    // tri-mesh's validity check: 7.7 s at 7,200 faces (and quadratic).
+    lines.push(Line {
+        name: "check()",
+        unit: "faces/s",
+        rate: nf / median(t).as_secs_f64(),
+        peers: Some([f64::NAN, f64::NAN, 7200.0 / 7.7]),
+        note: "target > 30M faces/s".into(),
+    });
+
+    let mut counts = [Counts::default(); 3];
+    let mut collapsed = None;
+    for (i, (op, name, peers)) in [
+        (Op::Flip, "flips", [3.8e6, 1.5e6, 0.77e6]),
+        (Op::Split, "splits", [1.6e6, 1.0e6, 0.68e6]),
+        (Op::Collapse, "collapses", [1.1e6, 0.38e6, 0.26e6]),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut t = Vec::new();
+        for _ in 0..reps {
+            let mut m = base.clone();
+            let s = Instant::now();
+            let c = run_op(&mut m, &vids, ops, op);
+            t.push(s.elapsed());
+            m.check().expect("edits keep the mesh valid");
+            counts[i] = c;
+            if let Op::Collapse = op {
+                collapsed = Some(m);
+            }
+        }
+        let c = counts[i];
+        lines.push(Line {
+            name,
+            unit: "done/s",
+            rate: c.done as f64 / median(t).as_secs_f64(),
+            peers: Some(peers),
+            note: format!(
+                "done {} / not found {} / rejected {}",
+                c.done, c.not_found, c.rejected
+            ),
+        });
+    }
+
+    let collapsed = collapsed.expect("reps >= 1");
+    let mut t = Vec::new();
+    let mut compact = None;
+    for _ in 0..reps {
+        let s = Instant::now();
+        let c = collapsed.compacted().expect("finite positions");
+        t.push(s.elapsed());
+        compact = Some(c);
+    }
+    let compact = compact.expect("reps >= 1");
+    compact.check().expect("compaction keeps the mesh valid");
+    let tc = median(t);
+    lines.push(Line {
+        name: "compaction",
+        unit: "faces/s",
+        rate: compact.n_faces() as f64 / tc.as_secs_f64(),
+        peers: None,
+        note: format!(
+            "{} faces in {:.1} ms after the collapses",
+            compact.n_faces(),
+            tc.as_secs_f64() * 1e3
+        ),
+    });
+
+    Variant {
+        title,
+        lines,
+        counts,
+        mem_per_face: base.memory_bytes() as f64 / base.n_faces() as f64,
+        mem_after_collapse: collapsed.memory_bytes() as f64 / collapsed.n_faces() as f64,
+        mem_compacted: compact.memory_bytes() as f64 / compact.n_faces() as f64,
+    }
+}
+
+fn si(x: f64) -> String {
+    if x.is_nan() {
+        "-".into()
+    } else if x >= 1e9 {
+        format!("{:.2}G", x / 1e9)
+    } else if x >= 1e6 {
+        format!("{:.2}M", x / 1e6)
+    } else if x >= 1e3 {
+        format!("{:.1}k", x / 1e3)
+    } else {
+        format!("{x:.0}")
+    }
+}
+
+fn ratio(ours: f64, peer: f64) -> String {
+    if peer.is_nan() {
+        "-".into()
+    } else {
+        format!("{:.2}x", ours / peer)
+    }
+}
+
+fn print_variant(v: &Variant) {
+    println!("\n## {}\n", v.title);
+    println!(
+        "| measurement | ours | unit | pmp | OpenMesh | tri-mesh | /pmp | /OpenMesh | /tri-mesh | notes |"
+    );
+    println!("|---|---:|---|---:|---:|---:|---:|---:|---:|---|");
+    for l in &v.lines {
+        let p = l.peers.unwrap_or([f64::NAN; 3]);
+        println!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            l.name,
+            si(l.rate),
+            l.unit,
+            si(p[0]),
+            si(p[1]),
+            si(p[2]),
+            ratio(l.rate, p[0]),
+            ratio(l.rate, p[1]),
+            ratio(l.rate, p[2]),
+            l.note
+        );
+    }
+    println!(
+        "| memory | {:.0} | bytes/face | | | | | | | fresh grid; {:.0} after the collapses, {:.0} compacted |",
+        v.mem_per_face, v.mem_after_collapse, v.mem_compacted
+    );
+}
+
+fn main() {
+    let args = match parse_args() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(2);
+        }
+    };
+    let (pos2, faces) = grid(args.grid);
+    let pos3: Vec<[f64; 3]> = pos2.iter().map(|p| [p[0], p[1], 0.0]).collect();
+    let ops = draw_ops(&faces, args.ops);
+    println!(
+        "# ops_bench: {}x{} grid, {} vertices, {} faces, {} ops, median of {} reps",
+        args.grid,
+        args.grid,
+        pos2.len(),
+        faces.len(),
+        args.ops,
+        args.reps
+    );
+    let topo = measure(
+        "topological (Mesh3, z = 0; the peers' setting)",
+        &pos3,
+        &faces,
+        &ops,
+        args.reps,
+    );
+    print_variant(&topo);
+    let planar = measure(
+        "planar, exact predicates (Mesh2)",
+        &pos2,
+        &faces,
+        &ops,
+        args.reps,
+    );
+    print_variant(&planar);
+
+    println!("\nPeers' counts (topological): flips 185920 / 12774 / 1306, splits 187190 done, collapses 142108 / 57803 / 89 (done / not found / rejected).");
+    for (v, name) in [(&topo, "topological"), (&planar, "planar")] {
+        let [f, s, c] = v.counts;
+        println!(
+            "Our counts ({name}): flips {} / {} / {}, splits {} / {} / {}, collapses {} / {} / {}.",
+            f.done,
+            f.not_found,
+            f.rejected,
+            s.done,
+            s.not_found,
+            s.rejected,
+            c.done,
+            c.not_found,
+            c.rejected
+        );
+    }
+}
