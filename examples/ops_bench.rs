@@ -11,7 +11,8 @@
 //! (a, b) = (corner k, corner k+1) of face f of the *initial* grid. Each timed
 //! op finds the half-edge a→b (not found if absent, which covers a removed a or
 //! b), then flips its edge, splits it at the midpoint, or collapses a into b.
-//! Every repetition starts from a fresh clone (not timed); medians are printed.
+//! Every repetition starts from a fresh clone (not timed); medians are printed,
+//! with the best repetition beside them (the peers report best of 5).
 //! Variants: the grid as a surface mesh (z = 0, topological rules only — the
 //! peers' setting) and as a planar mesh (exact-predicate validity on top).
 
@@ -97,9 +98,10 @@ fn draw_ops(faces: &[[u32; 3]], n: usize) -> Vec<(u32, u32)> {
         .collect()
 }
 
-fn median(mut t: Vec<Duration>) -> Duration {
+/// Median and best (shortest) of the repetitions' times.
+fn median(mut t: Vec<Duration>) -> (Duration, Duration) {
     t.sort();
-    t[t.len() / 2]
+    (t[t.len() / 2], t[0])
 }
 
 #[derive(Clone, Copy, Default, PartialEq, Eq, Debug)]
@@ -143,7 +145,10 @@ fn run_op<P: Point>(m: &mut Mesh<P>, vids: &[VertexId], ops: &[(u32, u32)], op: 
 struct Line {
     name: &'static str,
     unit: &'static str,
+    /// Items per second at the median time.
     rate: f64,
+    /// Items per second at the best time (the peers' figures are best of 5).
+    best: f64,
     peers: Option<[f64; 3]>,
     note: String,
 }
@@ -179,7 +184,8 @@ fn measure<P: Point>(
     lines.push(Line {
         name: "construction",
         unit: "faces/s",
-        rate: nf / median(t).as_secs_f64(),
+        rate: nf / median(t.clone()).0.as_secs_f64(),
+        best: nf / median(t).1.as_secs_f64(),
         peers: Some([8.9e6, 4.8e6, 2.6e6]),
         note: String::new(),
     });
@@ -204,7 +210,8 @@ fn measure<P: Point>(
     lines.push(Line {
         name: "one-ring traversal",
         unit: "visits/s",
-        rate: visits as f64 / median(t).as_secs_f64(),
+        rate: visits as f64 / median(t.clone()).0.as_secs_f64(),
+        best: visits as f64 / median(t).1.as_secs_f64(),
         peers: Some([663e6, 471e6, 30e6]),
         note: format!("{visits} half-edge visits (neighbour read)"),
     });
@@ -220,7 +227,8 @@ fn measure<P: Point>(
     lines.push(Line {
         name: "check()",
         unit: "faces/s",
-        rate: nf / median(t).as_secs_f64(),
+        rate: nf / median(t.clone()).0.as_secs_f64(),
+        best: nf / median(t).1.as_secs_f64(),
         peers: Some([f64::NAN, f64::NAN, 7200.0 / 7.7]),
         note: "target > 30M faces/s".into(),
     });
@@ -251,7 +259,8 @@ fn measure<P: Point>(
         lines.push(Line {
             name,
             unit: "done/s",
-            rate: c.done as f64 / median(t).as_secs_f64(),
+            rate: c.done as f64 / median(t.clone()).0.as_secs_f64(),
+            best: c.done as f64 / median(t).1.as_secs_f64(),
             peers: Some(peers),
             note: format!(
                 "done {} / not found {} / rejected {}",
@@ -271,11 +280,12 @@ fn measure<P: Point>(
     }
     let compact = compact.expect("reps >= 1");
     compact.check().expect("compaction keeps the mesh valid");
-    let tc = median(t);
+    let (tc, tb) = median(t);
     lines.push(Line {
         name: "compaction",
         unit: "faces/s",
         rate: compact.n_faces() as f64 / tc.as_secs_f64(),
+        best: compact.n_faces() as f64 / tb.as_secs_f64(),
         peers: None,
         note: format!(
             "{} faces in {:.1} ms after the collapses",
@@ -319,15 +329,16 @@ fn ratio(ours: f64, peer: f64) -> String {
 fn print_variant(v: &Variant) {
     println!("\n## {}\n", v.title);
     println!(
-        "| measurement | ours | unit | pmp | OpenMesh | tri-mesh | /pmp | /OpenMesh | /tri-mesh | notes |"
+        "| measurement | ours (median) | ours (best) | unit | pmp | OpenMesh | tri-mesh | median/pmp | median/OpenMesh | median/tri-mesh | notes |"
     );
-    println!("|---|---:|---|---:|---:|---:|---:|---:|---:|---|");
+    println!("|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---|");
     for l in &v.lines {
         let p = l.peers.unwrap_or([f64::NAN; 3]);
         println!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             l.name,
             si(l.rate),
+            si(l.best),
             l.unit,
             si(p[0]),
             si(p[1]),
@@ -339,7 +350,7 @@ fn print_variant(v: &Variant) {
         );
     }
     println!(
-        "| memory | {:.0} | bytes/face | | | | | | | fresh grid; {:.0} after the collapses, {:.0} compacted |",
+        "| memory | {:.0} | | bytes/face | | | | | | | fresh grid; {:.0} after the collapses, {:.0} compacted |",
         v.mem_per_face, v.mem_after_collapse, v.mem_compacted
     );
 }

@@ -152,23 +152,24 @@ impl<P: Point> Mesh<P> {
         }
         let mut fill = start.clone();
         let mut out = vec![0u32; 3 * nf];
+        // The tip of each entry of `out`, beside it: twin searches read no face rows.
+        let mut outd = vec![0u32; 3 * nf];
         for i in 0..3 * nf {
             let a = org(i) as usize;
             out[fill[a] as usize] = i as u32;
+            outd[fill[a] as usize] = dst(i);
             fill[a] += 1;
         }
         drop(fill);
         let outs = |v: u32| &out[start[v as usize] as usize..start[v as usize + 1] as usize];
+        let range = |v: u32| start[v as usize] as usize..start[v as usize + 1] as usize;
 
         let mut twin = vec![NONE; 3 * nf];
         for (i, tw) in twin.iter_mut().enumerate() {
             let (a, b) = (org(i), dst(i));
             // Another face running a -> b too?
-            if let Some(&j) = outs(a)
-                .iter()
-                .find(|&&j| j as usize != i && dst(j as usize) == b)
-            {
-                let j = j as usize;
+            if let Some(k) = range(a).find(|&k| out[k] as usize != i && outd[k] == b) {
+                let j = out[k] as usize;
                 let (first, later) = (i.min(j) / 3, i.max(j) / 3);
                 if third(i) == third(j) {
                     return Err(BuildError::DuplicateFace { face: later, first });
@@ -185,8 +186,8 @@ impl<P: Point> Mesh<P> {
                     b,
                 });
             }
-            if let Some(&j) = outs(b).iter().find(|&&j| dst(j as usize) == a) {
-                let j = j as usize;
+            if let Some(k) = range(b).find(|&k| outd[k] == a) {
+                let j = out[k] as usize;
                 if third(i) == third(j) {
                     return Err(BuildError::DuplicateFace {
                         face: i.max(j) / 3,
@@ -208,6 +209,40 @@ impl<P: Point> Mesh<P> {
                 bout[b] = i as u32;
             }
         }
+
+        // Fans, on the flat arrays: from the corner with no clockwise neighbour
+        // (or any corner of a closed fan), walking counter-clockwise — to the
+        // twin of the corner before it in its face — must reach every corner.
+        let prevc = |j: usize| 3 * (j / 3) + (j % 3 + 2) % 3;
+        for v in 0..nv {
+            let r = range(v as u32);
+            let deg = r.len();
+            if deg == 0 {
+                continue;
+            }
+            let mut first = out[r.start] as usize;
+            let mut ends = 0;
+            for k in r {
+                if twin[out[k] as usize] == NONE {
+                    ends += 1;
+                    first = out[k] as usize;
+                }
+            }
+            let mut count = 0;
+            let mut j = first;
+            while ends <= 1 && count <= deg {
+                count += 1;
+                match twin[prevc(j)] {
+                    NONE => break,
+                    t if t as usize == first => break,
+                    t => j = t as usize,
+                }
+            }
+            if ends > 1 || count != deg {
+                return Err(BuildError::NonManifoldVertex { vertex: v as u32 });
+            }
+        }
+        drop(outd);
 
         // Exact sizes up front: no regrowth while building, no slack left behind.
         let ne = twin
@@ -282,13 +317,6 @@ impl<P: Point> Mesh<P> {
                 None
             };
             mesh.vertices[vids[v]].out = o;
-        }
-        // Fans: one cycle around each vertex must visit every outgoing half-edge.
-        for v in 0..nv {
-            let deg = (start[v + 1] - start[v]) as usize + usize::from(bout[v] != NONE);
-            if deg > 0 && mesh.outgoing(vids[v]).take(deg + 1).count() != deg {
-                return Err(BuildError::NonManifoldVertex { vertex: v as u32 });
-            }
         }
         Ok(mesh)
     }

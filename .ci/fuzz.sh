@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Short fuzz runs of every target in fuzz/fuzz_targets: FUZZ_SECONDS each
+# (default 30). Fails on the first crash; the crashing input is left in
+# fuzz/artifacts/<target>/ for `cargo +nightly fuzz run <target> <file>`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+FUZZ_SECONDS="${FUZZ_SECONDS:-30}"
+
+if ! cargo fuzz --version >/dev/null 2>&1; then
+    cargo install --locked cargo-fuzz
+fi
+
+shopt -s nullglob
+targets=(fuzz/fuzz_targets/*.rs)
+if [ ${#targets[@]} -eq 0 ]; then
+    echo "no fuzz targets found in fuzz/fuzz_targets" >&2
+    exit 1
+fi
+
+cd fuzz
+for f in "${targets[@]}"; do
+    t="$(basename "$f" .rs)"
+    echo "== fuzzing $t for ${FUZZ_SECONDS}s"
+    cargo +nightly fuzz run "$t" -- -max_total_time="$FUZZ_SECONDS"
+done
+echo "== all fuzz targets ran ${FUZZ_SECONDS}s without a crash"
