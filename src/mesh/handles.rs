@@ -10,7 +10,8 @@
 //! half-edge is free (flip the bit), the edge of a half-edge is free, and an
 //! edge handle is a real handle with its own attributes.
 
-use slotmap::{new_key_type, Key};
+use slotmap::{new_key_type, Key, KeyData};
+use std::num::NonZeroU64;
 
 new_key_type! {
     /// Handle of a vertex.
@@ -25,47 +26,65 @@ new_key_type! {
 ///
 /// Side 0 and side 1 of an edge are twins. A half-edge handle is valid exactly
 /// as long as its edge is.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct HalfedgeId {
-    edge: EdgeId,
-    side: u8,
+///
+/// It packs into one 64-bit word (half-edge links are the bulk of the mesh's
+/// memory): the edge key's index in the low 32 bits and its version above,
+/// except that the version's lowest bit — always 1 for a slotmap key — holds
+/// the side. The word is never zero (slot 0 is slotmap's sentinel), so
+/// `Option<HalfedgeId>` is 8 bytes too.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct HalfedgeId(NonZeroU64);
+
+const SIDE_BIT: u64 = 1 << 32;
+
+impl Default for HalfedgeId {
+    /// The null half-edge: side 0 of the null edge.
+    fn default() -> Self {
+        HalfedgeId::new(EdgeId::null(), 0)
+    }
+}
+
+impl std::fmt::Debug for HalfedgeId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HalfedgeId")
+            .field("edge", &self.edge())
+            .field("side", &self.side())
+            .finish()
+    }
 }
 
 impl HalfedgeId {
     /// The half-edge on `side` (0 or 1; other values are taken modulo 2) of `edge`.
     #[inline]
     pub fn new(edge: EdgeId, side: u8) -> Self {
-        HalfedgeId {
-            edge,
-            side: side & 1,
-        }
+        let x = (edge.data().as_ffi() & !SIDE_BIT) | (u64::from(side & 1) << 32);
+        // The index half is at least 1 (slot 0 is reserved), so x != 0.
+        HalfedgeId(NonZeroU64::new(x).unwrap_or(NonZeroU64::MAX))
     }
 
     /// The edge this half-edge belongs to.
     #[inline]
     pub fn edge(self) -> EdgeId {
-        self.edge
+        // from_ffi sets the version's low bit again.
+        KeyData::from_ffi(self.0.get()).into()
     }
 
     /// Which side of its edge this half-edge is (0 or 1).
     #[inline]
     pub fn side(self) -> u8 {
-        self.side
+        ((self.0.get() >> 32) & 1) as u8
     }
 
     /// The opposite half-edge of the same edge.
     #[inline]
     pub fn twin(self) -> Self {
-        HalfedgeId {
-            edge: self.edge,
-            side: self.side ^ 1,
-        }
+        HalfedgeId(NonZeroU64::new(self.0.get() ^ SIDE_BIT).unwrap_or(self.0))
     }
 
     /// True for the null handle (`HalfedgeId::default()`), which names nothing.
     #[inline]
     pub fn is_null(self) -> bool {
-        self.edge.is_null()
+        self.edge().is_null()
     }
 }
 
@@ -106,5 +125,38 @@ mod tests {
         assert_ne!(a, b);
         assert!(HalfedgeId::default().is_null());
         assert!(!a.is_null());
+    }
+
+    #[test]
+    fn packing_round_trips() {
+        let mut m: SlotMap<EdgeId, ()> = SlotMap::with_key();
+        let mut keys = Vec::new();
+        // Reuse slots so versions above 1 appear too.
+        for round in 0..5 {
+            for _ in 0..50 {
+                keys.push(m.insert(()));
+            }
+            if round < 4 {
+                for k in keys.drain(..).step_by(2) {
+                    m.remove(k);
+                }
+            }
+        }
+        for &e in m.keys().collect::<Vec<_>>().iter() {
+            assert_eq!(e.data().as_ffi() & SIDE_BIT, SIDE_BIT, "versions are odd");
+            for side in 0..2u8 {
+                let h = HalfedgeId::new(e, side);
+                assert_eq!(h.edge(), e);
+                assert_eq!(h.side(), side);
+                assert_eq!(h.twin().edge(), e);
+                assert_eq!(h.twin().side(), 1 - side);
+                assert_eq!(h.twin().twin(), h);
+            }
+        }
+        assert!(
+            m.keys().any(|e| (e.data().as_ffi() >> 33) > 0),
+            "a reused slot"
+        );
+        assert_eq!(std::mem::size_of::<Option<HalfedgeId>>(), 8);
     }
 }
