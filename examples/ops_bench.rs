@@ -216,6 +216,27 @@ fn measure<P: Point>(
         note: format!("{visits} half-edge visits (neighbour read)"),
     });
 
+    // Same-moment machine baseline: the same traversal over plain u32 arrays
+    // (prev link and tip per half-edge, twins adjacent), as index-based
+    // libraries store it. Its rate shows how loaded the machine is, and the
+    // ratio to it how much the handle-keyed records cost.
+    let flat = FlatRing::of(&base);
+    let mut t = Vec::new();
+    for _ in 0..reps {
+        let s = Instant::now();
+        let n = flat.traverse();
+        t.push(s.elapsed());
+        assert_eq!(black_box(n), visits);
+    }
+    lines.push(Line {
+        name: "one-ring, flat u32 baseline",
+        unit: "visits/s",
+        rate: visits as f64 / median(t.clone()).0.as_secs_f64(),
+        best: visits as f64 / median(t).1.as_secs_f64(),
+        peers: Some([663e6, 471e6, 30e6]),
+        note: "not halfmesh: plain arrays, same run".into(),
+    });
+
     let mut t = Vec::new();
     for _ in 0..reps {
         let s = Instant::now();
@@ -301,6 +322,56 @@ fn measure<P: Point>(
         mem_per_face: base.memory_bytes() as f64 / base.n_faces() as f64,
         mem_after_collapse: collapsed.memory_bytes() as f64 / collapsed.n_faces() as f64,
         mem_compacted: compact.memory_bytes() as f64 / compact.n_faces() as f64,
+    }
+}
+
+/// Half-edge links as plain arrays: half-edge `2e + side` of the `e`-th edge.
+struct FlatRing {
+    out: Vec<u32>,
+    prev: Vec<u32>,
+    tip: Vec<u32>,
+}
+
+impl FlatRing {
+    fn of<P: Point>(m: &Mesh<P>) -> Self {
+        use std::collections::HashMap;
+        let erank: HashMap<_, u32> = m.edges().zip(0..).collect();
+        let vrank: HashMap<_, u32> = m.vertices().zip(0..).collect();
+        let dense = |h: halfmesh::HalfedgeId| 2 * erank[&h.edge()] + u32::from(h.side());
+        let mut prev = vec![0; 2 * m.n_edges()];
+        let mut tip = vec![0; 2 * m.n_edges()];
+        for h in m.halfedges() {
+            let i = dense(h) as usize;
+            prev[i] = dense(m.prev(h).expect("live"));
+            tip[i] = vrank[&m.tip(h).expect("live")];
+        }
+        let out = m
+            .vertices()
+            .map(|v| m.vertex_halfedge(v).map_or(u32::MAX, dense))
+            .collect();
+        FlatRing { out, prev, tip }
+    }
+
+    /// Visits every vertex's neighbours counter-clockwise; returns the visit count.
+    fn traverse(&self) -> usize {
+        let mut n = 0;
+        let mut selfloops = 0;
+        for (v, &s) in self.out.iter().enumerate() {
+            if s == u32::MAX {
+                continue;
+            }
+            let mut h = s;
+            loop {
+                n += 1;
+                selfloops += usize::from(self.tip[h as usize] as usize == v);
+                h = self.prev[h as usize] ^ 1;
+                if h == s {
+                    break;
+                }
+            }
+        }
+        assert_eq!(black_box(selfloops), 0);
+        n
     }
 }
 
