@@ -6,6 +6,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 FUZZ_SECONDS="${FUZZ_SECONDS:-30}"
+# Extra libFuzzer flags for every target, e.g. "-max_len=1024 -len_control=0"
+# to try long inputs (long edit sequences) from the first second.
+read -r -a FUZZ_ARGS <<< "${FUZZ_ARGS:-}"
 
 if ! cargo fuzz --version >/dev/null 2>&1; then
     cargo install --locked cargo-fuzz
@@ -22,6 +25,6 @@ cd fuzz
 for f in "${targets[@]}"; do
     t="$(basename "$f" .rs)"
     echo "== fuzzing $t for ${FUZZ_SECONDS}s"
-    cargo +nightly fuzz run "$t" -- -max_total_time="$FUZZ_SECONDS"
+    cargo +nightly fuzz run "$t" -- -max_total_time="$FUZZ_SECONDS" "${FUZZ_ARGS[@]}"
 done
 echo "== all fuzz targets ran ${FUZZ_SECONDS}s without a crash"

@@ -303,6 +303,14 @@ fn shapes_are_what_they_claim() {
             }
         }
     }
+    // Every annulus the tests and the fuzz target build is valid.
+    for k in 5..13 {
+        for rings in 2..5 {
+            let m = shapes::annulus(k, rings);
+            m.check().unwrap();
+            assert_eq!(m.boundary_loops().len(), 2);
+        }
+    }
     // Holes really appear.
     let m = shapes::holed_icosphere(1, 3, 7);
     assert!(!m.boundary_loops().is_empty());

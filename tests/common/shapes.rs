@@ -163,12 +163,14 @@ pub fn holed_icosphere(level: u32, holes: usize, seed: u64) -> Mesh3 {
     Mesh3::from_indexed(&p, &kept).expect("holes keep the surface manifold")
 }
 
-/// A planar annulus: `rings` rings of `k` vertices between radii 1 and 2,
-/// so it has two boundary loops.
+/// A planar annulus: `rings` rings of `k ≥ 5` vertices, so it has two
+/// boundary loops. Each ring is turned half a step and 1.5 times wider than
+/// the one inside: a face with two corners on the outer ring stays convex
+/// while the radius ratio is below cos(π/k) (0.81 for k = 5).
 pub fn annulus(k: u32, rings: u32) -> Mesh2 {
     let mut p = Vec::new();
     for r in 0..rings {
-        let rad = 1.0 + r as f64 / (rings - 1) as f64;
+        let rad = 1.5f64.powi(r as i32);
         for i in 0..k {
             let a = std::f64::consts::TAU * (i as f64 + 0.5 * r as f64) / k as f64;
             p.push([rad * a.cos(), rad * a.sin()]);
