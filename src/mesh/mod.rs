@@ -208,6 +208,20 @@ impl<P: Point> Mesh<P> {
         self.faces.len()
     }
 
+    /// Heap bytes held by the element stores: every slot of the three
+    /// slotmaps (live, free or reserved) times its size — the record plus
+    /// slotmap's 32-bit version, padded to the record's alignment.
+    pub fn memory_bytes(&self) -> usize {
+        fn slot_bytes<T>() -> usize {
+            let align = std::mem::align_of::<T>().max(4);
+            (std::mem::size_of::<T>().max(4) + 4).div_ceil(align) * align
+        }
+        // `capacity()` excludes slotmap's reserved sentinel slot.
+        (self.vertices.capacity() + 1) * slot_bytes::<Vertex<P>>()
+            + (self.edges.capacity() + 1) * slot_bytes::<Edge>()
+            + (self.faces.capacity() + 1) * slot_bytes::<Face>()
+    }
+
     /// Euler characteristic `V − E + F`.
     pub fn euler_characteristic(&self) -> i64 {
         self.n_vertices() as i64 - self.n_edges() as i64 + self.n_faces() as i64
