@@ -21,6 +21,31 @@ if [ ${#targets[@]} -eq 0 ]; then
     exit 1
 fi
 
+# Parser targets start from the project's small sample files (good and bad),
+# so the fuzzer begins inside the formats instead of at random bytes.
+seed_dir() {
+    local t="$1" exts=()
+    case "$t" in
+        parse_obj) exts=(obj) ;;
+        parse_msh) exts=(msh) ;;
+        parse_vtk) exts=(vtk) ;;
+        parse_gltf) exts=(gltf glb) ;;
+        *) return 0 ;;
+    esac
+    local d="fuzz/corpus/$t"
+    mkdir -p "$d"
+    for e in "${exts[@]}"; do
+        for f in tests/data/*."$e" tests/data/bad/*."$e" ../shared/realworld/*."$e"; do
+            [ -f "$f" ] && [ "$(wc -c < "$f")" -le 65536 ] && cp "$f" "$d/seed_$(basename "$f")"
+        done
+    done
+    return 0
+}
+
+for f in "${targets[@]}"; do
+    seed_dir "$(basename "$f" .rs)"
+done
+
 cd fuzz
 for f in "${targets[@]}"; do
     t="$(basename "$f" .rs)"
