@@ -1,5 +1,6 @@
 //! Building a mesh from indexed triangles, and exporting it back.
 
+use super::store::Store;
 use super::{Edge, Face, Halfedge, HalfedgeId, Mesh, Point, Vertex};
 use super::{FaceId, VertexId};
 use thiserror::Error;
@@ -251,9 +252,9 @@ impl<P: Point> Mesh<P> {
             .filter(|&(i, &t)| t == NONE || t as usize > i)
             .count();
         let mut mesh = Mesh {
-            vertices: slotmap::SlotMap::with_capacity_and_key(nv),
-            edges: slotmap::SlotMap::with_capacity_and_key(ne),
-            faces: slotmap::SlotMap::with_capacity_and_key(nf),
+            vertices: Store::with_capacity_and_key(nv),
+            edges: Store::with_capacity_and_key(ne),
+            faces: Store::with_capacity_and_key(nf),
         };
         let mut vids = Vec::with_capacity(nv);
         for &p in positions {
@@ -337,7 +338,7 @@ impl<P: Point> Mesh<P> {
         let mut faces = Vec::with_capacity(self.n_faces());
         let mut face_ids = Vec::with_capacity(self.n_faces());
         let mut face_tags = Vec::with_capacity(self.n_faces());
-        for (f, x) in &self.faces {
+        for (f, x) in self.faces.iter() {
             let a = self.h(x.he);
             let b = self.h(a.next);
             let c = self.h(b.next);
@@ -372,11 +373,12 @@ impl<P: Point> Mesh<P> {
         let ix = self.to_indexed();
         let mut m = Mesh::from_indexed(&ix.positions, &ix.faces)?;
         let keys: Vec<VertexId> = m.vertices.keys().collect();
-        for (v, &t) in m.vertices.values_mut().zip(&ix.vertex_tags) {
-            v.tag = t;
+        for (&v, &t) in keys.iter().zip(&ix.vertex_tags) {
+            m.vertices[v].tag = t;
         }
-        for (f, &t) in m.faces.values_mut().zip(&ix.face_tags) {
-            f.tag = t;
+        let fkeys: Vec<FaceId> = m.faces.keys().collect();
+        for (&f, &t) in fkeys.iter().zip(&ix.face_tags) {
+            m.faces[f].tag = t;
         }
         for &([a, b], t) in &ix.tagged_edges {
             if let Some(e) = m.find_edge(keys[a as usize], keys[b as usize]) {

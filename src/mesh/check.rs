@@ -140,7 +140,7 @@ impl<P: Point> Mesh<P> {
             .and_then(|v| v.pos.as_planar())
             .is_some()
         {
-            for (f, x) in &self.faces {
+            for (f, x) in self.faces.iter() {
                 let a = self.h(x.he);
                 let b = self.h(a.next);
                 let c = self.h(b.next);
@@ -159,7 +159,7 @@ impl<P: Point> Mesh<P> {
         // edge pass also gathers degrees, components and boundary half-edges.
         let mut s = Scratch::new(self);
         self.edge_pass(&mut s)?;
-        for (f, x) in &self.faces {
+        for (f, x) in self.faces.iter() {
             match self.hget(x.he) {
                 Some(d) if d.face == Some(f) => {}
                 _ => return Err(InvariantError::FaceHalfedge { face: f }),
@@ -209,7 +209,7 @@ impl<P: Point> Mesh<P> {
         drop(seen);
         // Vertex fans: one cycle covering all outgoing half-edges, no repeated neighbour.
         let mut stamp = vec![u32::MAX; s.outdeg.len()];
-        for (v, x) in &self.vertices {
+        for (v, x) in self.vertices.iter() {
             if !x.pos.is_finite() {
                 return Err(InvariantError::NonFinitePosition { vertex: v });
             }
@@ -254,7 +254,7 @@ impl<P: Point> Mesh<P> {
     /// Per-half-edge link checks; fills degrees, components and the list of
     /// boundary half-edges in `s`.
     fn edge_pass(&self, s: &mut Scratch) -> Result<(), InvariantError> {
-        for (e, x) in &self.edges {
+        for (e, x) in self.edges.iter() {
             for side in 0..2u8 {
                 if !self.vertices.contains_key(x.he[side as usize].origin) {
                     return Err(InvariantError::DanglingVertex {
@@ -315,7 +315,7 @@ impl<P: Point> Mesh<P> {
         let n = s.outdeg.len();
         let mut chi6 = vec![0i64; n];
         let mut loops = vec![0usize; n];
-        for (v, x) in &self.vertices {
+        for (v, x) in self.vertices.iter() {
             if x.out.is_some() {
                 let sv = slot(v);
                 let r = s.find(sv as u32) as usize;
@@ -326,7 +326,7 @@ impl<P: Point> Mesh<P> {
             let r = s.find(slot(self.h(h).origin) as u32) as usize;
             loops[r] += 1;
         }
-        for (v, x) in &self.vertices {
+        for (v, x) in self.vertices.iter() {
             let sv = slot(v);
             if x.out.is_none() || s.parent[sv] != sv as u32 {
                 continue;

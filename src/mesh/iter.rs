@@ -2,8 +2,8 @@
 //!
 //! All are concrete types that borrow the mesh and allocate nothing.
 
-use super::{Edge, Face, HalfedgeId, Mesh, Point, Vertex, VertexId};
 use super::{EdgeId, FaceId};
+use super::{HalfedgeId, Mesh, Point, VertexId};
 
 /// Iterator over the outgoing half-edges of a vertex, counter-clockwise.
 ///
@@ -61,14 +61,17 @@ impl<P: Point> Iterator for VertexFaces<'_, P> {
 pub type FaceVertices = std::array::IntoIter<VertexId, 3>;
 
 /// Iterator over the live vertices.
-pub struct Vertices<'a, P: Point>(slotmap::basic::Keys<'a, VertexId, Vertex<P>>);
+pub struct Vertices<'a, P: Point>(
+    slotmap::basic::Keys<'a, VertexId, ()>,
+    std::marker::PhantomData<&'a P>,
+);
 /// Iterator over the live edges.
-pub struct Edges<'a>(slotmap::basic::Keys<'a, EdgeId, Edge>);
+pub struct Edges<'a>(slotmap::basic::Keys<'a, EdgeId, ()>);
 /// Iterator over the live faces.
-pub struct Faces<'a>(slotmap::basic::Keys<'a, FaceId, Face>);
+pub struct Faces<'a>(slotmap::basic::Keys<'a, FaceId, ()>);
 /// Iterator over the live half-edges (both sides of every edge).
 pub struct Halfedges<'a> {
-    edges: slotmap::basic::Keys<'a, EdgeId, Edge>,
+    edges: slotmap::basic::Keys<'a, EdgeId, ()>,
     pending: Option<HalfedgeId>,
 }
 
@@ -146,7 +149,7 @@ impl<P: Point> Mesh<P> {
     /// The live vertices, in slot order.
     #[inline]
     pub fn vertices(&self) -> Vertices<'_, P> {
-        Vertices(self.vertices.keys())
+        Vertices(self.vertices.keys(), std::marker::PhantomData)
     }
 
     /// The live edges, in slot order.

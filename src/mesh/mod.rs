@@ -1,6 +1,8 @@
 //! The half-edge triangle mesh.
 //!
-//! [`Mesh<P>`] stores connectivity in three slotmaps (vertices, edges, faces);
+//! [`Mesh<P>`] stores its elements in three stores (vertices, edges, faces): a
+//! slotmap per kind hands out the generational keys and tracks liveness, and
+//! the records sit in a dense vector indexed by slot (see `store`);
 //! every edge owns its two half-edges (see [`handles`]). Boundaries are explicit:
 //! a half-edge without a face is a boundary half-edge, and boundary half-edges
 //! are linked by `next`/`prev` into walkable loops.
@@ -35,6 +37,7 @@ pub mod check;
 pub mod handles;
 pub mod iter;
 pub mod ops;
+mod store;
 
 pub use build::{BuildError, Indexed};
 pub use check::InvariantError;
@@ -42,8 +45,8 @@ pub use handles::{EdgeId, FaceId, HalfedgeId, VertexId};
 pub use iter::{FaceVertices, Outgoing, VertexFaces, VertexNeighbors};
 pub use ops::{CollapseError, FlipError, SplitError};
 
-use slotmap::SlotMap;
 use std::fmt::Debug;
+use store::Store;
 
 /// A position type: `[f64; 2]` (planar) or `[f64; 3]` (surface).
 pub trait Point: Copy + PartialEq + Debug + Send + Sync + 'static {
@@ -144,9 +147,9 @@ pub(crate) struct Face {
 /// error); verify it with [`Mesh::check`]; export it with [`Mesh::to_indexed`].
 #[derive(Clone, Debug)]
 pub struct Mesh<P: Point> {
-    pub(crate) vertices: SlotMap<VertexId, Vertex<P>>,
-    pub(crate) edges: SlotMap<EdgeId, Edge>,
-    pub(crate) faces: SlotMap<FaceId, Face>,
+    pub(crate) vertices: Store<VertexId, Vertex<P>>,
+    pub(crate) edges: Store<EdgeId, Edge>,
+    pub(crate) faces: Store<FaceId, Face>,
 }
 
 impl<P: Point> Default for Mesh<P> {
@@ -159,9 +162,9 @@ impl<P: Point> Mesh<P> {
     /// An empty mesh.
     pub fn new() -> Self {
         Mesh {
-            vertices: SlotMap::with_key(),
-            edges: SlotMap::with_key(),
-            faces: SlotMap::with_key(),
+            vertices: Store::with_key(),
+            edges: Store::with_key(),
+            faces: Store::with_key(),
         }
     }
 
@@ -209,17 +212,10 @@ impl<P: Point> Mesh<P> {
     }
 
     /// Heap bytes held by the element stores: every slot of the three
-    /// slotmaps (live, free or reserved) times its size — the record plus
-    /// slotmap's 32-bit version, padded to the record's alignment.
+    /// slotmaps (live, free or reserved; 8 bytes each: the empty value's
+    /// free-list link and the version) plus the record vectors' capacity.
     pub fn memory_bytes(&self) -> usize {
-        fn slot_bytes<T>() -> usize {
-            let align = std::mem::align_of::<T>().max(4);
-            (std::mem::size_of::<T>().max(4) + 4).div_ceil(align) * align
-        }
-        // `capacity()` excludes slotmap's reserved sentinel slot.
-        (self.vertices.capacity() + 1) * slot_bytes::<Vertex<P>>()
-            + (self.edges.capacity() + 1) * slot_bytes::<Edge>()
-            + (self.faces.capacity() + 1) * slot_bytes::<Face>()
+        self.vertices.memory_bytes() + self.edges.memory_bytes() + self.faces.memory_bytes()
     }
 
     /// Euler characteristic `V − E + F`.
@@ -383,7 +379,7 @@ impl<P: Point> Mesh<P> {
     pub fn boundary_loops(&self) -> Vec<Vec<HalfedgeId>> {
         let mut seen = vec![false; 2 * self.edges.capacity() + 2];
         let mut loops = Vec::new();
-        for (e, x) in &self.edges {
+        for (e, x) in self.edges.iter() {
             for side in 0..2u8 {
                 if x.he[side as usize].face.is_some() {
                     continue;
