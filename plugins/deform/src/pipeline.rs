@@ -19,7 +19,7 @@ use crate::report::{MeshSize, Report, StepReport};
 use crate::smooth::{smooth_local, smooth_local_from, smooth_paper, SmoothOptions};
 use crate::swap::{delaunay_swaps, quality_swaps, SwapError};
 use crate::topology::{boundary_edges, boundary_vertices, count_inverted};
-use crate::untangle::{untangle_local, untangle_paper, UntangleOptions};
+use crate::untangle::{untangle_local_attempt, untangle_paper, UntangleOptions};
 
 /// Which optimizers steps 2 and 4 use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -407,7 +407,12 @@ fn warp_and_untangle(
             }
             let t = Instant::now();
             let r = match opt.optimizer {
-                Optimizer::Default => untangle_local(init, &mut x, tris, fixed, &opt.untangle),
+                Optimizer::Default => {
+                    // Give up a hopeless attempt early when a finer
+                    // subdivision can still be tried.
+                    let retry = k * 2 <= opt.max_substeps;
+                    untangle_local_attempt(init, &mut x, tris, fixed, &opt.untangle, retry)
+                }
                 Optimizer::Paper => untangle_paper(init, &mut x, tris, fixed, &opt.untangle),
             };
             untangle_time += t.elapsed().as_secs_f64();

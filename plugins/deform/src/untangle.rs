@@ -245,7 +245,22 @@ pub fn untangle_local(
     fixed: &[bool],
     opt: &UntangleOptions,
 ) -> UntangleReport {
+    untangle_local_attempt(init, x, tris, fixed, opt, false)
+}
+
+/// [`untangle_local`]; with `give_up_on_growth`, stops after the first
+/// round if it left more inverted triangles than there were at the start
+/// (for callers with a fallback, such as the pipeline's sub-steps).
+pub(crate) fn untangle_local_attempt(
+    init: &[[f64; 2]],
+    x: &mut [[f64; 2]],
+    tris: &[[u32; 3]],
+    fixed: &[bool],
+    opt: &UntangleOptions,
+    give_up_on_growth: bool,
+) -> UntangleReport {
     let n = x.len();
+    let start_inverted = count_inverted(x, tris);
     let Some(m) = inverses(init, tris) else {
         return UntangleReport {
             iterations: 0,
@@ -273,6 +288,12 @@ pub fn untangle_local(
     while iterations < opt.max_iterations {
         let inverted = count_inverted(x, tris);
         if inverted == 0 {
+            break;
+        }
+        // A first round that leaves more inverted than it started with has
+        // never led to success on the bench (the motion is too large for
+        // one step): give the attempt up early when the caller can retry.
+        if give_up_on_growth && iterations > 0 && inverted > start_inverted {
             break;
         }
         // Widen the region when a round made no progress.
