@@ -50,6 +50,15 @@ cd fuzz
 for f in "${targets[@]}"; do
     t="$(basename "$f" .rs)"
     echo "== fuzzing $t for ${FUZZ_SECONDS}s"
-    cargo +nightly fuzz run "$t" -- -max_total_time="$FUZZ_SECONDS" "${FUZZ_ARGS[@]}"
+    # libFuzzer is chatty: keep its log, show it only when something is found.
+    log="$(mktemp)"
+    if ! cargo +nightly fuzz run "$t" -- -max_total_time="$FUZZ_SECONDS" "${FUZZ_ARGS[@]}" >"$log" 2>&1; then
+        tail -n 80 "$log"
+        rm -f "$log"
+        echo "== fuzz target $t failed" >&2
+        exit 1
+    fi
+    grep -E '^Done [0-9]+ runs' "$log" || tail -n 3 "$log"
+    rm -f "$log"
 done
 echo "== all fuzz targets ran ${FUZZ_SECONDS}s without a crash"
