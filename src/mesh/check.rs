@@ -580,19 +580,12 @@ mod tests {
 
     #[test]
     fn detects_euler_violation() {
-        // A disk whose boundary count is wrong: two disjoint triangles sharing
-        // no element are fine; corrupt by deleting a face record's existence.
+        // A tetrahedron with one face removed is a disk (chi = 1, one loop).
         let mut m = Mesh3::from_indexed(
             &[[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [0., 0., 1.]],
             &[[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]],
         )
         .unwrap();
-        // Add a detached face record pointing at an existing cycle's half-edge:
-        // the face check passes only if it names that half-edge's face, so
-        // instead add an extra isolated vertex and an extra fake face count via
-        // a second copy of a face of a different component: simplest is to
-        // remove one face and make its half-edges boundary (a disk: chi = 1, b = 1, fine),
-        // then add a spurious face to break chi.
         let f = m.faces().next().unwrap();
         let hs = m.face_halfedges(f).unwrap();
         m.faces.remove(f);
@@ -601,15 +594,14 @@ mod tests {
         }
         // The tetrahedron minus a face is a disk: valid.
         m.check().unwrap();
-        // Now a torus-like count: reattach the face record without the half-edges knowing.
+        // A face record its half-edges do not know is caught before the Euler test.
         let g = m.faces.insert(crate::mesh::Face { he: hs[0], tag: 0 });
         let r = m.check();
         assert_eq!(r, Err(InvariantError::FaceHalfedge { face: g }));
         m.faces.remove(g);
-        // Break chi directly: add an edge-less component with a face count is not
-        // constructible without violating local checks, which shows the local
-        // checks already imply Euler consistency for single components; test the
-        // Euler routine itself on a fabricated count.
+        // The local checks already imply a consistent count for a valid record
+        // set, so test the Euler routine on a fabricated one: the disk's loop
+        // withheld gives chi = 1 with no boundary, which no genus fits.
         let mut s = Scratch::new(&m);
         m.edge_pass(&mut s).unwrap();
         let r = m.check_euler(&mut s, &[]);
