@@ -8,6 +8,9 @@ use libfuzzer_sys::fuzz_target;
 use std::path::Path;
 
 fuzz_target!(|data: &[u8]| {
+    // Panics inside the third-party parsers are contained by the readers
+    // (typed errors); every other panic is still a crash.
+    halfmesh::io::silence_contained_parser_panics();
     let Ok(mesh) = halfmesh::io::msh::read_msh_bytes(data, "fuzz.msh") else {
         return;
     };

@@ -447,3 +447,28 @@ pub(crate) fn line_of(text: &[u8], pos: usize) -> usize {
         .filter(|&&b| b == b'\n')
         .count()
 }
+
+/// Installs (once) a panic hook that stays silent for panics raised inside the
+/// third-party parsers the readers call (`mshio`, `gltf`), and hands every
+/// other panic to the previous hook.
+///
+/// The readers already contain such panics (`catch_unwind`) and answer with a
+/// typed [`IoError`]; this only keeps the default hook from printing a panic
+/// message first. Programs call it at start-up; the fuzz targets call it so
+/// that a contained parser panic is not mistaken for a crash, while a panic
+/// anywhere in halfmesh still is.
+pub fn silence_contained_parser_panics() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            let contained = info.location().is_some_and(|l| {
+                let f = l.file();
+                f.contains("/mshio-") || f.contains("/gltf-")
+            });
+            if !contained {
+                previous(info);
+            }
+        }));
+    });
+}

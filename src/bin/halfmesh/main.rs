@@ -22,6 +22,7 @@ use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    halfmesh::io::silence_contained_parser_panics();
     // Clap prints its own usage errors and exits with status 2.
     let cli = args::Cli::parse();
     match commands::run(&cli) {

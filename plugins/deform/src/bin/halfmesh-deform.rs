@@ -114,6 +114,7 @@ fn invalid(message: impl std::fmt::Display) -> Failure {
 }
 
 fn main() -> ExitCode {
+    halfmesh::io::silence_contained_parser_panics();
     let cli = Cli::parse();
     let result = match (cli.command, cli.mesh, cli.motion, cli.output) {
         (Some(Command::Demo { output, common }), ..) => run_demo(&output, &common),
