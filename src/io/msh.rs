@@ -639,32 +639,31 @@ fn bbox(mesh: &MeshData, pts: impl Iterator<Item = u32>) -> [f64; 6] {
     b
 }
 
+/// One entity per distinct tag of `elements`, with its elements and bounding box.
+fn entities<const N: usize>(
+    mesh: &MeshData,
+    elements: &[[u32; N]],
+    tags: &[u32],
+) -> Vec<Entity<N>> {
+    distinct(tags)
+        .iter()
+        .map(|(&tag, &ent)| {
+            let els: Vec<[u32; N]> = elements
+                .iter()
+                .zip(tags)
+                .filter(|(_, &t)| t == tag)
+                .map(|(e, _)| *e)
+                .collect();
+            let b = bbox(mesh, els.iter().flatten().copied());
+            (tag, ent, b, els)
+        })
+        .collect()
+}
+
 fn layout(mesh: &MeshData) -> Layout<'_> {
     let named = mesh.groups.iter().filter(|g| g.tag != 0).collect();
-    let mut curves = Vec::new();
-    for (&tag, &ent) in &distinct(&mesh.line_tags) {
-        let els: Vec<[u32; 2]> = mesh
-            .lines
-            .iter()
-            .zip(&mesh.line_tags)
-            .filter(|(_, &t)| t == tag)
-            .map(|(l, _)| *l)
-            .collect();
-        let b = bbox(mesh, els.iter().flatten().copied());
-        curves.push((tag, ent, b, els));
-    }
-    let mut surfaces = Vec::new();
-    for (&tag, &ent) in &distinct(&mesh.triangle_tags) {
-        let els: Vec<[u32; 3]> = mesh
-            .triangles
-            .iter()
-            .zip(&mesh.triangle_tags)
-            .filter(|(_, &t)| t == tag)
-            .map(|(f, _)| *f)
-            .collect();
-        let b = bbox(mesh, els.iter().flatten().copied());
-        surfaces.push((tag, ent, b, els));
-    }
+    let curves = entities(mesh, &mesh.lines, &mesh.line_tags);
+    let mut surfaces = entities(mesh, &mesh.triangles, &mesh.triangle_tags);
     if surfaces.is_empty() {
         surfaces.push((0, 1, bbox(mesh, 0..mesh.positions.len() as u32), Vec::new()));
     }
