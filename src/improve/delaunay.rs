@@ -9,9 +9,8 @@
 //! Delaunay triangulation of the vertices (for points in general position).
 
 use crate::geom::{angle_at, incircle};
-use crate::mesh::{EdgeId, Mesh2};
+use crate::mesh::Mesh2;
 use serde::Serialize;
-use slotmap::SecondaryMap;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -46,7 +45,8 @@ pub struct DelaunayReport {
 #[derive(PartialEq)]
 struct Candidate {
     angle: f64,
-    edge: EdgeId,
+    /// Edge slot.
+    edge: u32,
 }
 
 impl Eq for Candidate {}
@@ -59,7 +59,8 @@ impl PartialOrd for Candidate {
 
 impl Ord for Candidate {
     fn cmp(&self, o: &Self) -> Ordering {
-        // Largest angle first; ties by handle so the order is deterministic.
+        // Largest angle first; ties by slot (the edge handles' order) so the
+        // order is deterministic.
         self.angle
             .total_cmp(&o.angle)
             .then_with(|| o.edge.cmp(&self.edge))
@@ -71,18 +72,17 @@ pub fn make_delaunay(mesh: &mut Mesh2) -> DelaunayReport {
     make_delaunay_with(mesh, &DelaunayOptions::default())
 }
 
-/// The larger angle opposite `e` when `e` is a flippable-in-principle
+/// The larger angle opposite edge slot `e` when `e` is an unconstrained
 /// interior edge that fails the in-circle test.
-fn violation(mesh: &Mesh2, e: EdgeId, opt: &DelaunayOptions) -> Option<f64> {
-    if mesh.is_boundary_edge(e) || (opt.keep_tagged_edges && mesh.edge_tag(e)? != 0) {
+fn violation(mesh: &Mesh2, e: u32, opt: &DelaunayOptions) -> Option<f64> {
+    if mesh.is_boundary_edge_ix(e) || (opt.keep_tagged_edges && mesh.edge_tag_ix(e) != 0) {
         return None;
     }
-    let h = e.halfedge(0);
-    let t = h.twin();
-    let a = mesh.position(mesh.origin(h)?)?;
-    let b = mesh.position(mesh.origin(t)?)?;
-    let c = mesh.position(mesh.origin(mesh.prev(h)?)?)?;
-    let d = mesh.position(mesh.origin(mesh.prev(t)?)?)?;
+    let (x, y) = (*mesh.he(2 * e), *mesh.he(2 * e + 1));
+    let p = |v: u32| mesh.pos[v as usize];
+    let (a, b) = (p(x.origin), p(y.origin));
+    let c = p(mesh.he(x.prev).origin);
+    let d = p(mesh.he(y.prev).origin);
     // (a, b, c) is counter-clockwise; d inside its circumcircle means not Delaunay.
     if incircle(a, b, c, d) > 0.0 {
         Some(angle_at(a, c, b).max(angle_at(b, d, a)))
@@ -94,12 +94,13 @@ fn violation(mesh: &Mesh2, e: EdgeId, opt: &DelaunayOptions) -> Option<f64> {
 /// Flips `mesh` to its constrained Delaunay triangulation.
 pub fn make_delaunay_with(mesh: &mut Mesh2, opt: &DelaunayOptions) -> DelaunayReport {
     let mut heap = BinaryHeap::new();
-    for e in mesh.edges() {
+    for e in mesh.edge_slots() {
         if let Some(angle) = violation(mesh, e, opt) {
             heap.push(Candidate { angle, edge: e });
         }
     }
-    let mut count: SecondaryMap<EdgeId, u32> = SecondaryMap::new();
+    // Flips create no edges, so the slot range is fixed.
+    let mut count = vec![0u32; mesh.edge_slot_count()];
     let mut report = DelaunayReport::default();
     while let Some(Candidate { angle, edge }) = heap.pop() {
         // Entries go stale when a neighbouring flip changed the edge: re-test.
@@ -107,16 +108,20 @@ pub fn make_delaunay_with(mesh: &mut Mesh2, opt: &DelaunayOptions) -> DelaunayRe
             Some(a) if a == angle => {}
             _ => continue,
         }
-        let n = count.get(edge).copied().unwrap_or(0);
-        if n >= opt.max_flips_per_edge || mesh.flip(edge).is_err() {
+        let n = &mut count[edge as usize];
+        if *n >= opt.max_flips_per_edge {
             continue;
         }
-        count.insert(edge, n + 1);
+        let Ok(h) = mesh.validate_flip(edge) else {
+            continue;
+        };
+        mesh.flip_unchecked(h);
+        *n += 1;
         report.flips += 1;
-        let h = edge.halfedge(0);
-        for g in [h, h.twin()] {
-            for k in [mesh.next(g), mesh.prev(g)].into_iter().flatten() {
-                let e = k.edge();
+        for g in [h, h ^ 1] {
+            let r = *mesh.he(g);
+            for k in [r.next, r.prev] {
+                let e = k >> 1;
                 if let Some(angle) = violation(mesh, e, opt) {
                     heap.push(Candidate { angle, edge: e });
                 }
@@ -124,7 +129,7 @@ pub fn make_delaunay_with(mesh: &mut Mesh2, opt: &DelaunayOptions) -> DelaunayRe
         }
     }
     report.remaining = mesh
-        .edges()
+        .edge_slots()
         .filter(|&e| violation(mesh, e, opt).is_some())
         .count();
     report
@@ -132,5 +137,5 @@ pub fn make_delaunay_with(mesh: &mut Mesh2, opt: &DelaunayOptions) -> DelaunayRe
 
 /// True when every unconstrained interior edge passes the in-circle test.
 pub fn is_delaunay(mesh: &Mesh2, opt: &DelaunayOptions) -> bool {
-    mesh.edges().all(|e| violation(mesh, e, opt).is_none())
+    mesh.edge_slots().all(|e| violation(mesh, e, opt).is_none())
 }

@@ -1,8 +1,7 @@
 //! Building a mesh from indexed triangles, and exporting it back.
 
-use super::store::Store;
-use super::{Edge, Face, Halfedge, HalfedgeId, Mesh, Point, Vertex};
 use super::{FaceId, VertexId};
+use super::{He, Mesh, Point, NIL};
 use thiserror::Error;
 
 /// Why an indexed triangle list is not a valid oriented manifold mesh.
@@ -106,7 +105,8 @@ impl<P: Point> Mesh<P> {
     pub fn from_indexed(positions: &[P], faces: &[[u32; 3]]) -> Result<Self, BuildError> {
         let nv = positions.len();
         let nf = faces.len();
-        if nv >= NONE as usize || 3 * nf >= NONE as usize {
+        // Slots start at 1 and half-edge slots are twice the edge slots.
+        if nv + 1 >= NONE as usize || 6 * nf + 2 >= NONE as usize {
             return Err(BuildError::TooLarge);
         }
         if let Some(v) = positions.iter().position(|p| !p.is_finite()) {
@@ -251,106 +251,102 @@ impl<P: Point> Mesh<P> {
             .enumerate()
             .filter(|&(i, &t)| t == NONE || t as usize > i)
             .count();
-        let mut mesh = Mesh {
-            vertices: Store::with_capacity_and_key(nv),
-            edges: Store::with_capacity_and_key(ne),
-            faces: Store::with_capacity_and_key(nf),
-        };
-        let mut vids = Vec::with_capacity(nv);
+        let mut mesh = Mesh::with_capacity(nv, ne, nf);
+        // A fresh store hands out slots 1, 2, … in order: input vertex i is
+        // slot i + 1, input face f is slot f + 1.
         for &p in positions {
-            vids.push(mesh.vertices.insert(Vertex {
-                out: None,
-                pos: p,
-                tag: 0,
-            }));
+            mesh.add_vertex(p, 0);
         }
-        let mut fids = Vec::with_capacity(nf);
         for _ in 0..nf {
-            fids.push(mesh.faces.insert(Face {
-                he: HalfedgeId::default(),
-                tag: 0,
-            }));
+            mesh.add_face(NONE, 0);
         }
-        // Half-edge handle of every corner, and of the boundary half-edge opposite a twinless corner.
-        let mut hid = vec![HalfedgeId::default(); 3 * nf];
+        debug_assert_eq!(mesh.vs.slots(), nv + 1);
+        debug_assert_eq!(mesh.fs.slots(), nf + 1);
+        // Half-edge slot of every corner; the opposite side of a twinless
+        // corner is its boundary half-edge.
+        let mut hid = vec![0u32; 3 * nf];
         for (i, &tw) in twin.iter().enumerate() {
             if tw != NONE && (tw as usize) < i {
                 continue;
             }
-            let e = mesh.edges.insert(Edge::default());
-            hid[i] = e.halfedge(0);
+            let e = mesh.add_edge(0);
+            hid[i] = 2 * e;
             if tw != NONE {
-                hid[tw as usize] = e.halfedge(1);
+                hid[tw as usize] = 2 * e + 1;
             }
         }
         for i in 0..3 * nf {
             let f = i / 3;
             let k = i % 3;
             let h = hid[i];
-            *mesh.h_mut(h) = Halfedge {
+            *mesh.he_mut(h) = He {
                 next: hid[3 * f + (k + 1) % 3],
                 prev: hid[3 * f + (k + 2) % 3],
-                origin: vids[org(i) as usize],
-                face: Some(fids[f]),
+                origin: org(i) + 1,
+                face: f as u32 + 1,
             };
             if twin[i] == NONE {
                 // Boundary half-edge dst(i) -> org(i); its next leaves org(i) along the boundary.
                 let a = org(i) as usize;
                 let nb = bout[a] as usize; // exists: a has an incoming twinless corner too
-                let next = hid[nb].twin();
-                let bh = h.twin();
-                let x = mesh.h_mut(bh);
-                x.origin = vids[dst(i) as usize];
-                x.face = None;
+                let next = hid[nb] ^ 1;
+                let bh = h ^ 1;
+                let x = mesh.he_mut(bh);
+                x.origin = dst(i) + 1;
+                x.face = NIL;
                 x.next = next;
-                mesh.h_mut(next).prev = bh;
+                mesh.he_mut(next).prev = bh;
             }
         }
-        for (f, &fid) in fids.iter().enumerate() {
-            mesh.faces[fid].he = hid[3 * f];
+        for f in 0..nf {
+            mesh.fs.rec[f + 1].he = hid[3 * f];
         }
         for v in 0..nv {
             let o = if bout[v] != NONE {
-                Some(hid[bout[v] as usize].twin())
+                hid[bout[v] as usize] ^ 1
             } else if start[v] < start[v + 1] {
-                Some(hid[out[start[v] as usize] as usize])
+                hid[out[start[v] as usize] as usize]
             } else {
-                None
+                NIL
             };
-            mesh.vertices[vids[v]].out = o;
+            mesh.set_out(v as u32 + 1, o);
         }
         Ok(mesh)
     }
 
     /// Exports to dense arrays, rows in slot order, with the handle of each row.
     pub fn to_indexed(&self) -> Indexed<P> {
-        let mut row = vec![NONE; self.vertices.capacity() + 1];
-        let mut positions = Vec::with_capacity(self.n_vertices());
-        let mut vertex_ids = Vec::with_capacity(self.n_vertices());
-        let mut vertex_tags = Vec::with_capacity(self.n_vertices());
-        for (i, (v, x)) in self.vertices.iter().enumerate() {
-            grow_set(&mut row, super::handles::slot(v), i as u32);
-            positions.push(x.pos);
-            vertex_ids.push(v);
-            vertex_tags.push(x.tag);
+        let mut row = vec![NONE; self.vs.slots()];
+        let n = self.n_vertices();
+        let mut positions = Vec::with_capacity(n);
+        let mut vertex_ids = Vec::with_capacity(n);
+        let mut vertex_tags = Vec::with_capacity(n);
+        for (i, v) in self.vs.live().enumerate() {
+            row[v as usize] = i as u32;
+            positions.push(self.pos[v as usize]);
+            vertex_ids.push(self.vk(v));
+            vertex_tags.push(self.vtag[v as usize]);
         }
-        let r = |v: VertexId| row[super::handles::slot(v)];
+        let r = |v: u32| row[v as usize];
         let mut faces = Vec::with_capacity(self.n_faces());
         let mut face_ids = Vec::with_capacity(self.n_faces());
         let mut face_tags = Vec::with_capacity(self.n_faces());
-        for (f, x) in self.faces.iter() {
-            let a = self.h(x.he);
-            let b = self.h(a.next);
-            let c = self.h(b.next);
-            faces.push([r(a.origin), r(b.origin), r(c.origin)]);
-            face_ids.push(f);
-            face_tags.push(x.tag);
+        for f in self.fs.live() {
+            faces.push(self.face_corners(f).map(r));
+            face_ids.push(self.fk(f));
+            face_tags.push(self.ftag[f as usize]);
         }
         let tagged_edges = self
-            .edges
-            .values()
-            .filter(|e| e.tag != 0)
-            .map(|e| ([r(e.he[0].origin), r(e.he[1].origin)], e.tag))
+            .es
+            .live()
+            .filter(|&e| self.es.rec[e as usize].tag != 0)
+            .map(|e| {
+                let h = 2 * e;
+                (
+                    [r(self.he(h).origin), r(self.tip_ix(h))],
+                    self.es.rec[e as usize].tag,
+                )
+            })
             .collect();
         Indexed {
             positions,
@@ -372,26 +368,14 @@ impl<P: Point> Mesh<P> {
     pub fn compacted(&self) -> Result<Mesh<P>, BuildError> {
         let ix = self.to_indexed();
         let mut m = Mesh::from_indexed(&ix.positions, &ix.faces)?;
-        let keys: Vec<VertexId> = m.vertices.keys().collect();
-        for (&v, &t) in keys.iter().zip(&ix.vertex_tags) {
-            m.vertices[v].tag = t;
-        }
-        let fkeys: Vec<FaceId> = m.faces.keys().collect();
-        for (&f, &t) in fkeys.iter().zip(&ix.face_tags) {
-            m.faces[f].tag = t;
-        }
+        // Row i is slot i + 1 of the fresh mesh.
+        m.vtag[1..].copy_from_slice(&ix.vertex_tags);
+        m.ftag[1..].copy_from_slice(&ix.face_tags);
         for &([a, b], t) in &ix.tagged_edges {
-            if let Some(e) = m.find_edge(keys[a as usize], keys[b as usize]) {
-                m.edges[e].tag = t;
+            if let Some(h) = m.find_ix(a + 1, b + 1) {
+                m.es.rec[(h >> 1) as usize].tag = t;
             }
         }
         Ok(m)
     }
-}
-
-fn grow_set(v: &mut Vec<u32>, i: usize, x: u32) {
-    if i >= v.len() {
-        v.resize(i + 1, NONE);
-    }
-    v[i] = x;
 }

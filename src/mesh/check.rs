@@ -4,10 +4,7 @@
 //! follows a pointer it has not validated, so it also terminates (and reports)
 //! on a corrupted mesh.
 
-use super::handles::slot;
-#[cfg(test)]
-use super::EdgeId;
-use super::{hslot, FaceId, HalfedgeId, Mesh, Point, VertexId};
+use super::{FaceId, HalfedgeId, Mesh, Point, VertexId, NIL};
 use thiserror::Error;
 
 /// A violated half-edge invariant, naming the offending element.
@@ -119,6 +116,13 @@ pub enum InvariantError {
         /// Its number of boundary loops.
         boundary_loops: usize,
     },
+    /// The element records and the slotmap that allocated them disagree on
+    /// how many elements are live.
+    #[error("{kind} records disagree with their slotmap on the live count")]
+    StoreMismatch {
+        /// `"vertex"`, `"edge"` or `"face"`.
+        kind: &'static str,
+    },
     /// A face of a planar mesh is not strictly counter-clockwise (exact).
     #[error("face {face:?} is inverted or flat")]
     InvertedFace {
@@ -133,20 +137,11 @@ impl<P: Point> Mesh<P> {
     /// counter-clockwise orientation of every face, in linear time.
     pub fn check(&self) -> Result<(), InvariantError> {
         self.check_topology()?;
-        if self
-            .vertices
-            .values()
-            .next()
-            .and_then(|v| v.pos.as_planar())
-            .is_some()
-        {
-            for (f, x) in self.faces.iter() {
-                let a = self.h(x.he);
-                let b = self.h(a.next);
-                let c = self.h(b.next);
-                let p = |v: VertexId| self.vertices[v].pos.as_planar().unwrap_or_default();
-                if crate::geom::orient2d(p(a.origin), p(b.origin), p(c.origin)) <= 0.0 {
-                    return Err(InvariantError::InvertedFace { face: f });
+        if P::default().as_planar().is_some() {
+            for f in self.fs.live() {
+                let [a, b, c] = self.face_corners(f).map(|v| self.planar(v));
+                if crate::geom::orient2d(a, b, c) <= 0.0 {
+                    return Err(InvariantError::InvertedFace { face: self.fk(f) });
                 }
             }
         }
@@ -155,149 +150,205 @@ impl<P: Point> Mesh<P> {
 
     /// The purely topological part of [`Mesh::check`].
     pub fn check_topology(&self) -> Result<(), InvariantError> {
-        // Few passes over the records (each is a sweep through memory): the
-        // edge pass also gathers degrees, components and boundary half-edges.
+        // Few passes, each a sweep through one record array: the edge pass
+        // also gathers degrees, components and boundary half-edges. Every
+        // link is validated before it is followed.
         let mut s = Scratch::new(self);
         self.edge_pass(&mut s)?;
-        for (f, x) in self.faces.iter() {
-            match self.hget(x.he) {
-                Some(d) if d.face == Some(f) => {}
-                _ => return Err(InvariantError::FaceHalfedge { face: f }),
-            }
-            let a = x.he;
-            let b = self.h(a).next;
-            let c = self.h(b).next;
-            let len = if b == a {
-                1
-            } else if c == a {
-                2
-            } else if self.h(c).next == a {
-                3
-            } else {
-                4
-            };
-            if len != 3 {
-                return Err(InvariantError::FaceNotTriangle { face: f, len });
-            }
-            let (va, vb, vc) = (self.h(a).origin, self.h(b).origin, self.h(c).origin);
-            if va == vb || vb == vc || va == vc {
-                return Err(InvariantError::DegenerateFace { face: f });
-            }
-        }
-        // Boundary loops (closed by next/prev consistency); measure their lengths.
-        let mut seen = vec![false; 2 * (self.edges.capacity() + 1)];
-        let mut loop_starts: Vec<HalfedgeId> = Vec::new();
-        for &h in &s.boundary {
-            if seen[hslot(h)] {
-                continue;
-            }
-            let mut len = 0;
-            let mut g = h;
-            loop {
-                seen[hslot(g)] = true;
-                len += 1;
-                g = self.h(g).next;
-                if g == h {
-                    break;
-                }
-            }
-            if len < 3 {
-                return Err(InvariantError::BoundaryLoopTooShort { halfedge: h, len });
-            }
-            loop_starts.push(h);
-        }
-        drop(seen);
-        // Vertex fans: one cycle covering all outgoing half-edges, no repeated neighbour.
-        let mut stamp = vec![u32::MAX; s.outdeg.len()];
-        for (v, x) in self.vertices.iter() {
-            if !x.pos.is_finite() {
-                return Err(InvariantError::NonFinitePosition { vertex: v });
-            }
-            let sv = slot(v);
-            let Some(out) = x.out else {
-                if s.outdeg[sv] != 0 {
-                    return Err(InvariantError::VertexHalfedge { vertex: v });
-                }
-                continue;
-            };
-            match self.hget(out) {
-                Some(d) if d.origin == v => {}
-                _ => return Err(InvariantError::VertexHalfedge { vertex: v }),
-            }
-            if s.bdeg[sv] > 1 {
-                return Err(InvariantError::NonManifoldVertex { vertex: v });
-            }
-            if s.bdeg[sv] == 1 && self.h(out).face.is_some() {
-                return Err(InvariantError::BoundaryVertexHalfedge { vertex: v });
-            }
-            let mut h = out;
-            let mut count = 0u32;
-            loop {
-                let tip = self.h(h.twin()).origin;
-                if stamp[slot(tip)] == sv as u32 {
-                    return Err(InvariantError::DuplicateEdge { a: v, b: tip });
-                }
-                stamp[slot(tip)] = sv as u32;
-                count += 1;
-                h = self.h(h).prev.twin();
-                if h == out || count > s.outdeg[sv] {
-                    break;
-                }
-            }
-            if count != s.outdeg[sv] {
-                return Err(InvariantError::NonManifoldVertex { vertex: v });
-            }
-        }
+        self.face_pass()?;
+        let loop_starts = self.loop_pass(&s)?;
+        self.vertex_pass(&s)?;
         self.check_euler(&mut s, &loop_starts)
+    }
+
+    /// True when half-edge slot `h` is in range and its edge is live.
+    #[inline]
+    fn live_he(&self, h: u32) -> bool {
+        (h as usize) < self.he.len() && self.es.is_live(h >> 1)
     }
 
     /// Per-half-edge link checks; fills degrees, components and the list of
     /// boundary half-edges in `s`.
     fn edge_pass(&self, s: &mut Scratch) -> Result<(), InvariantError> {
-        for (e, x) in self.edges.iter() {
-            for side in 0..2u8 {
-                if !self.vertices.contains_key(x.he[side as usize].origin) {
+        let mut live = 0;
+        for e in self.es.live() {
+            live += 1;
+            let (h0, h1) = (2 * e, 2 * e + 1);
+            let (r0, r1) = (*self.he(h0), *self.he(h1));
+            for (h, r) in [(h0, r0), (h1, r1)] {
+                if !self.vs.is_live(r.origin) {
                     return Err(InvariantError::DanglingVertex {
-                        halfedge: HalfedgeId::new(e, side),
+                        halfedge: self.hk(h),
                     });
                 }
             }
-            for side in 0..2u8 {
-                let h = HalfedgeId::new(e, side);
-                let d = &x.he[side as usize];
-                let Some(nx) = self.hget(d.next) else {
+            for (h, r, tip) in [(h0, r0, r1.origin), (h1, r1, r0.origin)] {
+                if !self.live_he(r.next) {
                     return Err(InvariantError::DanglingHalfedge {
-                        halfedge: h,
+                        halfedge: self.hk(h),
                         field: "next",
                     });
-                };
-                let Some(pv) = self.hget(d.prev) else {
+                }
+                if !self.live_he(r.prev) {
                     return Err(InvariantError::DanglingHalfedge {
-                        halfedge: h,
+                        halfedge: self.hk(h),
                         field: "prev",
                     });
-                };
-                if let Some(f) = d.face {
-                    if !self.faces.contains_key(f) {
-                        return Err(InvariantError::DanglingFace { halfedge: h });
-                    }
                 }
-                if nx.prev != h || pv.next != h {
-                    return Err(InvariantError::NextPrevMismatch { halfedge: h });
+                if r.face != NIL && !self.fs.is_live(r.face) {
+                    return Err(InvariantError::DanglingFace {
+                        halfedge: self.hk(h),
+                    });
                 }
-                if nx.origin != x.he[1 - side as usize].origin {
-                    return Err(InvariantError::TipMismatch { halfedge: h });
+                let nx = self.he(r.next);
+                if nx.prev != h || self.he(r.prev).next != h {
+                    return Err(InvariantError::NextPrevMismatch {
+                        halfedge: self.hk(h),
+                    });
                 }
-                if nx.face != d.face {
-                    return Err(InvariantError::FaceMismatch { halfedge: h });
+                if nx.origin != tip {
+                    return Err(InvariantError::TipMismatch {
+                        halfedge: self.hk(h),
+                    });
                 }
-                s.outdeg[slot(d.origin)] += 1;
-                if d.face.is_none() {
-                    s.bdeg[slot(d.origin)] += 1;
+                if nx.face != r.face {
+                    return Err(InvariantError::FaceMismatch {
+                        halfedge: self.hk(h),
+                    });
+                }
+                let d = &mut s.deg[r.origin as usize];
+                d[0] += 1;
+                if r.face == NIL {
+                    d[1] += 1;
                     s.boundary.push(h);
                 }
             }
-            s.union(slot(x.he[0].origin) as u32, slot(x.he[1].origin) as u32);
+            s.union(r0.origin, r1.origin);
+        }
+        if live != self.es.len() {
+            return Err(InvariantError::StoreMismatch { kind: "edge" });
+        }
+        Ok(())
+    }
+
+    /// Every face is a 3-cycle of half-edges naming it, with three corners.
+    fn face_pass(&self) -> Result<(), InvariantError> {
+        let mut live = 0;
+        for f in self.fs.live() {
+            live += 1;
+            let a = self.fs.rec[f as usize].he;
+            if !self.live_he(a) || self.he(a).face != f {
+                return Err(InvariantError::FaceHalfedge { face: self.fk(f) });
+            }
+            // Links are validated by the edge pass, so the walk is safe.
+            let b = self.he(a).next;
+            let c = self.he(b).next;
+            let len = if b == a {
+                1
+            } else if c == a {
+                2
+            } else if self.he(c).next == a {
+                3
+            } else {
+                4
+            };
+            if len != 3 {
+                return Err(InvariantError::FaceNotTriangle {
+                    face: self.fk(f),
+                    len,
+                });
+            }
+            let (va, vb, vc) = (self.he(a).origin, self.he(b).origin, self.he(c).origin);
+            if va == vb || vb == vc || va == vc {
+                return Err(InvariantError::DegenerateFace { face: self.fk(f) });
+            }
+        }
+        if live != self.fs.len() {
+            return Err(InvariantError::StoreMismatch { kind: "face" });
+        }
+        Ok(())
+    }
+
+    /// Boundary loops are closed by next/prev consistency; each must have at
+    /// least three half-edges. Returns one half-edge per loop.
+    fn loop_pass(&self, s: &Scratch) -> Result<Vec<u32>, InvariantError> {
+        let mut seen = vec![false; self.he.len()];
+        let mut starts = Vec::new();
+        for &h in &s.boundary {
+            if seen[h as usize] {
+                continue;
+            }
+            let mut len = 0;
+            let mut g = h;
+            loop {
+                seen[g as usize] = true;
+                len += 1;
+                g = self.he(g).next;
+                if g == h {
+                    break;
+                }
+            }
+            if len < 3 {
+                return Err(InvariantError::BoundaryLoopTooShort {
+                    halfedge: self.hk(h),
+                    len,
+                });
+            }
+            starts.push(h);
+        }
+        Ok(starts)
+    }
+
+    /// Vertex records and fans: one cycle covering all outgoing half-edges,
+    /// no repeated neighbour, the boundary half-edge stored for boundary vertices.
+    fn vertex_pass(&self, s: &Scratch) -> Result<(), InvariantError> {
+        let mut stamp = vec![NIL; self.vs.slots()];
+        let mut live = 0;
+        for v in self.vs.live() {
+            live += 1;
+            if !self.pos[v as usize].is_finite() {
+                return Err(InvariantError::NonFinitePosition { vertex: self.vk(v) });
+            }
+            let [deg, bdeg] = s.deg[v as usize];
+            let out = self.out_ix(v);
+            if out == NIL {
+                if deg != 0 {
+                    return Err(InvariantError::VertexHalfedge { vertex: self.vk(v) });
+                }
+                continue;
+            }
+            if !self.live_he(out) || self.he(out).origin != v {
+                return Err(InvariantError::VertexHalfedge { vertex: self.vk(v) });
+            }
+            if bdeg > 1 {
+                return Err(InvariantError::NonManifoldVertex { vertex: self.vk(v) });
+            }
+            if bdeg == 1 && self.he(out).face != NIL {
+                return Err(InvariantError::BoundaryVertexHalfedge { vertex: self.vk(v) });
+            }
+            let mut h = out;
+            let mut count = 0u32;
+            loop {
+                let tip = self.tip_ix(h);
+                if stamp[tip as usize] == v {
+                    return Err(InvariantError::DuplicateEdge {
+                        a: self.vk(v),
+                        b: self.vk(tip),
+                    });
+                }
+                stamp[tip as usize] = v;
+                count += 1;
+                h = self.he(h).prev ^ 1;
+                if h == out || count > deg {
+                    break;
+                }
+            }
+            if count != deg {
+                return Err(InvariantError::NonManifoldVertex { vertex: self.vk(v) });
+            }
+        }
+        if live != self.vs.len() {
+            return Err(InvariantError::StoreMismatch { kind: "vertex" });
         }
         Ok(())
     }
@@ -307,28 +358,24 @@ impl<P: Point> Mesh<P> {
     /// Counted per vertex from degrees: a vertex with `k` outgoing half-edges,
     /// `b` of them boundary, owns `k/2` edges and `(k − b)/3` faces, so six
     /// times a component's characteristic is the sum of `6 − k − 2b`.
-    fn check_euler(
-        &self,
-        s: &mut Scratch,
-        loop_starts: &[HalfedgeId],
-    ) -> Result<(), InvariantError> {
-        let n = s.outdeg.len();
+    fn check_euler(&self, s: &mut Scratch, loop_starts: &[u32]) -> Result<(), InvariantError> {
+        let n = s.deg.len();
         let mut chi6 = vec![0i64; n];
         let mut loops = vec![0usize; n];
-        for (v, x) in self.vertices.iter() {
-            if x.out.is_some() {
-                let sv = slot(v);
-                let r = s.find(sv as u32) as usize;
-                chi6[r] += 6 - s.outdeg[sv] as i64 - 2 * s.bdeg[sv] as i64;
+        for v in self.vs.live() {
+            if self.out_ix(v) != NIL {
+                let r = s.find(v) as usize;
+                let [k, b] = s.deg[v as usize];
+                chi6[r] += 6 - i64::from(k) - 2 * i64::from(b);
             }
         }
         for &h in loop_starts {
-            let r = s.find(slot(self.h(h).origin) as u32) as usize;
+            let r = s.find(self.he(h).origin) as usize;
             loops[r] += 1;
         }
-        for (v, x) in self.vertices.iter() {
-            let sv = slot(v);
-            if x.out.is_none() || s.parent[sv] != sv as u32 {
+        for v in self.vs.live() {
+            let sv = v as usize;
+            if self.out_ix(v) == NIL || s.parent[sv] != v {
                 continue;
             }
             let chi = chi6[sv].div_euclid(6);
@@ -342,34 +389,28 @@ impl<P: Point> Mesh<P> {
         }
         Ok(())
     }
-
-    /// Test-only access to the raw records, to corrupt a mesh on purpose.
-    #[cfg(test)]
-    pub(crate) fn raw_edge_mut(&mut self, e: EdgeId) -> &mut super::Edge {
-        &mut self.edges[e]
-    }
 }
 
 /// Per-vertex-slot scratch arrays of the checker.
 struct Scratch {
-    outdeg: Vec<u32>,
-    bdeg: Vec<u32>,
+    /// Outgoing and outgoing-boundary half-edge counts.
+    deg: Vec<[u32; 2]>,
     /// Union-find forest over vertex slots (connected components).
     parent: Vec<u32>,
-    boundary: Vec<HalfedgeId>,
+    boundary: Vec<u32>,
 }
 
 impl Scratch {
     fn new<P: Point>(m: &Mesh<P>) -> Self {
-        let n = m.vertices.capacity() + 1;
+        let n = m.vs.slots();
         Scratch {
-            outdeg: vec![0; n],
-            bdeg: vec![0; n],
+            deg: vec![[0; 2]; n],
             parent: (0..n as u32).collect(),
             boundary: Vec::new(),
         }
     }
 
+    #[inline]
     fn find(&mut self, mut i: u32) -> u32 {
         while self.parent[i as usize] != i {
             let g = self.parent[self.parent[i as usize] as usize];
@@ -379,6 +420,7 @@ impl Scratch {
         i
     }
 
+    #[inline]
     fn union(&mut self, a: u32, b: u32) {
         let (a, b) = (self.find(a), self.find(b));
         if a != b {
@@ -390,7 +432,7 @@ impl Scratch {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::{Mesh2, Mesh3};
+    use crate::mesh::{EdgeId, Mesh2, Mesh3};
 
     fn square() -> Mesh2 {
         // 3x3 grid of vertices, 8 triangles.
@@ -432,7 +474,8 @@ mod tests {
         let mut m = square();
         let e = interior_edge(&m);
         let other = m.edges().find(|&x| x != e).unwrap();
-        m.raw_edge_mut(e).he[0].next = other.halfedge(0);
+        let (ei, oi) = (m.ei(e).unwrap(), m.ei(other).unwrap());
+        m.he[2 * ei as usize].next = 2 * oi;
         assert!(matches!(
             m.check(),
             Err(InvariantError::NextPrevMismatch { .. })
@@ -443,12 +486,10 @@ mod tests {
     fn detects_dangling_next() {
         let mut m = square();
         let e = interior_edge(&m);
-        let dead = {
-            let k = m.edges.insert(Default::default());
-            m.edges.remove(k);
-            k
-        };
-        m.raw_edge_mut(e).he[0].next = dead.halfedge(0);
+        let dead = m.add_edge(0);
+        m.es.remove(dead);
+        let ei = m.ei(e).unwrap();
+        m.he[2 * ei as usize].next = 2 * dead;
         assert_eq!(
             m.check(),
             Err(InvariantError::DanglingHalfedge {
@@ -462,24 +503,18 @@ mod tests {
     fn detects_dangling_vertex_and_face() {
         let mut m = square();
         let e = interior_edge(&m);
-        let v = m.vertices.insert(crate::mesh::Vertex {
-            out: None,
-            pos: [0.0, 0.0],
-            tag: 0,
-        });
-        m.vertices.remove(v);
+        let v = m.add_vertex([0.0, 0.0], 0);
+        m.vs.remove(v);
         let mut m2 = m.clone();
-        m.raw_edge_mut(e).he[1].origin = v;
+        let ei = m.ei(e).unwrap() as usize;
+        m.he[2 * ei + 1].origin = v;
         assert!(matches!(
             m.check(),
             Err(InvariantError::DanglingVertex { .. })
         ));
-        let f = m2.faces.insert(crate::mesh::Face {
-            he: HalfedgeId::default(),
-            tag: 0,
-        });
-        m2.faces.remove(f);
-        m2.raw_edge_mut(e).he[1].face = Some(f);
+        let f = m2.add_face(NIL, 0);
+        m2.fs.remove(f);
+        m2.he[2 * ei + 1].face = f;
         assert!(matches!(
             m2.check(),
             Err(InvariantError::DanglingFace { .. })
@@ -492,15 +527,15 @@ mod tests {
         let e = interior_edge(&m);
         let [a, b] = m.edge_vertices(e).unwrap();
         // Swap the origins of both sides: links stay consistent but tips do not.
-        let x = m.raw_edge_mut(e);
-        x.he[0].origin = b;
-        x.he[1].origin = a;
+        let ei = m.ei(e).unwrap() as usize;
+        m.he[2 * ei].origin = m.vi(b).unwrap();
+        m.he[2 * ei + 1].origin = m.vi(a).unwrap();
         assert!(matches!(m.check(), Err(InvariantError::TipMismatch { .. })));
 
         let mut m = square();
         let e = interior_edge(&m);
-        let f1 = m.raw_edge_mut(e).he[1].face;
-        m.raw_edge_mut(e).he[0].face = f1;
+        let ei = m.ei(e).unwrap() as usize;
+        m.he[2 * ei].face = m.he[2 * ei + 1].face;
         assert!(matches!(
             m.check(),
             Err(InvariantError::FaceMismatch { .. })
@@ -512,21 +547,22 @@ mod tests {
         let mut m = square();
         let f = m.faces().next().unwrap();
         let g = m.faces().nth(1).unwrap();
-        let hg = m.faces[g].he;
-        m.faces[f].he = hg;
+        let (fi, gi) = (m.fi(f).unwrap() as usize, m.fi(g).unwrap() as usize);
+        m.fs.rec[fi].he = m.fs.rec[gi].he;
         assert_eq!(m.check(), Err(InvariantError::FaceHalfedge { face: f }));
 
         let mut m = square();
         let v = m.vertices().nth(4).unwrap(); // centre
         let w = m.vertices().next().unwrap();
-        let hw = m.vertices[w].out;
-        m.vertices[v].out = hw;
+        let (vi, wi) = (m.vi(v).unwrap(), m.vi(w).unwrap());
+        m.set_out(vi, m.out_ix(wi));
         assert_eq!(m.check(), Err(InvariantError::VertexHalfedge { vertex: v }));
 
         let mut m = square();
         let v = m.vertices().nth(1).unwrap(); // boundary, degree 4
         let inner = m.outgoing(v).find(|&h| m.face(h).is_some()).unwrap();
-        m.vertices[v].out = Some(inner);
+        let (vi, hi) = (m.vi(v).unwrap(), m.hi(inner).unwrap());
+        m.set_out(vi, hi);
         assert_eq!(
             m.check(),
             Err(InvariantError::BoundaryVertexHalfedge { vertex: v })
@@ -534,7 +570,8 @@ mod tests {
 
         let mut m = square();
         let v = m.vertices().nth(4).unwrap();
-        m.vertices[v].pos = [f64::NAN, 0.0];
+        let vi = m.vi(v).unwrap() as usize;
+        m.pos[vi] = [f64::NAN, 0.0];
         assert_eq!(
             m.check(),
             Err(InvariantError::NonFinitePosition { vertex: v })
@@ -562,11 +599,10 @@ mod tests {
         // Make a 2-loop h0 <-> h1 (links consistent within the pair).
         let last = *lp.last().unwrap();
         let h2 = lp[2];
-        m.h_mut(h1).next = h0;
-        m.h_mut(h0).prev = h1;
+        let [h0, h1, h2, last] = [h0, h1, h2, last].map(|h| m.hi(h).unwrap());
+        m.set_link(h1, h0);
         // Stitch the rest into its own loop so next/prev stay inverse.
-        m.h_mut(last).next = h2;
-        m.h_mut(h2).prev = last;
+        m.set_link(last, h2);
         let r = m.check_topology();
         assert!(
             matches!(
@@ -587,18 +623,19 @@ mod tests {
         )
         .unwrap();
         let f = m.faces().next().unwrap();
-        let hs = m.face_halfedges(f).unwrap();
-        m.faces.remove(f);
+        let fi = m.fi(f).unwrap();
+        let hs = m.face_ring(fi);
+        m.fs.remove(fi);
         for h in hs {
-            m.h_mut(h).face = None;
+            m.he_mut(h).face = NIL;
         }
         // The tetrahedron minus a face is a disk: valid.
         m.check().unwrap();
         // A face record its half-edges do not know is caught before the Euler test.
-        let g = m.faces.insert(crate::mesh::Face { he: hs[0], tag: 0 });
+        let g = m.add_face(hs[0], 0);
         let r = m.check();
-        assert_eq!(r, Err(InvariantError::FaceHalfedge { face: g }));
-        m.faces.remove(g);
+        assert_eq!(r, Err(InvariantError::FaceHalfedge { face: m.fk(g) }));
+        m.fs.remove(g);
         // The local checks already imply a consistent count for a valid record
         // set, so test the Euler routine on a fabricated one: the disk's loop
         // withheld gives chi = 1 with no boundary, which no genus fits.
@@ -626,15 +663,32 @@ mod tests {
         let h = m.find_halfedge(c, n[0]).unwrap();
         let target = n[2];
         // Rewire: the tip of h becomes `target` at every place it is stored.
-        m.raw_edge_mut(h.edge()).he[h.twin().side() as usize].origin = target;
+        let (hi, ti) = (m.hi(h).unwrap(), m.vi(target).unwrap());
+        m.he_mut(hi ^ 1).origin = ti;
         let r = m.check_topology();
         assert!(r.is_err(), "corruption must be found");
 
         let mut m = square();
         let f = m.faces().next().unwrap();
         let [a, b, _] = m.face_halfedges(f).unwrap();
-        let va = m.origin(a).unwrap();
-        m.h_mut(b).origin = va;
+        let va = m.vi(m.origin(a).unwrap()).unwrap();
+        let bi = m.hi(b).unwrap();
+        m.he_mut(bi).origin = va;
         assert!(m.check_topology().is_err());
+    }
+
+    #[test]
+    fn detects_records_out_of_step_with_the_slotmap() {
+        use crate::mesh::store::Versioned;
+        let mut m = square();
+        let v = m.add_vertex([5.0, 5.0], 0);
+        m.check().unwrap();
+        // Kill the record behind the slotmap's back.
+        let r = &mut m.vs.rec[v as usize];
+        r.set_ver(r.ver() + 1);
+        assert_eq!(
+            m.check(),
+            Err(InvariantError::StoreMismatch { kind: "vertex" })
+        );
     }
 }

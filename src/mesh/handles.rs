@@ -102,11 +102,20 @@ impl EdgeId {
     }
 }
 
-/// The slot index of a key: dense per map, used for flat scratch arrays.
-#[inline]
-pub(crate) fn slot<K: Key>(k: K) -> usize {
-    // KeyData::as_ffi packs the version in the high and the index in the low 32 bits.
-    (k.data().as_ffi() & 0xffff_ffff) as usize
+impl HalfedgeId {
+    /// The half-edge on `side` of the edge in `slot` at version `ver` (odd).
+    #[inline]
+    pub(crate) fn from_parts(slot: u32, ver: u32, side: u32) -> Self {
+        let x = (u64::from(ver) << 32 | u64::from(slot)) & !SIDE_BIT | u64::from(side & 1) << 32;
+        HalfedgeId(NonZeroU64::new(x).unwrap_or(NonZeroU64::MAX))
+    }
+
+    /// The edge's slot, the edge's version (odd) and the side.
+    #[inline]
+    pub(crate) fn parts(self) -> (u32, u32, u32) {
+        let x = self.0.get();
+        (x as u32, (x >> 32) as u32 | 1, ((x >> 32) & 1) as u32)
+    }
 }
 
 #[cfg(test)]

@@ -2,8 +2,31 @@
 //!
 //! All are concrete types that borrow the mesh and allocate nothing.
 
-use super::{EdgeId, FaceId};
+use super::store::{Keys, NIL};
+use super::{ERec, EdgeId, FRec, FaceId, He, VRec};
 use super::{HalfedgeId, Mesh, Point, VertexId};
+
+/// Internal circulator: the outgoing half-edge slots of a vertex.
+#[derive(Clone)]
+pub(crate) struct Ring<'a> {
+    he: &'a [He],
+    start: u32,
+    cur: u32,
+}
+
+impl Iterator for Ring<'_> {
+    type Item = u32;
+    #[inline]
+    fn next(&mut self) -> Option<u32> {
+        let h = self.cur;
+        if h == NIL {
+            return None;
+        }
+        let n = self.he[h as usize].prev ^ 1;
+        self.cur = if n == self.start { NIL } else { n };
+        Some(h)
+    }
+}
 
 /// Iterator over the outgoing half-edges of a vertex, counter-clockwise.
 ///
@@ -12,46 +35,48 @@ use super::{HalfedgeId, Mesh, Point, VertexId};
 #[derive(Clone)]
 pub struct Outgoing<'a, P: Point> {
     mesh: &'a Mesh<P>,
-    start: Option<HalfedgeId>,
-    cur: Option<HalfedgeId>,
+    ring: Ring<'a>,
 }
 
 impl<P: Point> Iterator for Outgoing<'_, P> {
     type Item = HalfedgeId;
     #[inline]
     fn next(&mut self) -> Option<HalfedgeId> {
-        let h = self.cur?;
-        let n = self.mesh.h(h).prev.twin();
-        self.cur = if Some(n) == self.start { None } else { Some(n) };
-        Some(h)
+        self.ring.next().map(|h| self.mesh.hk(h))
     }
 }
 
 /// Iterator over the neighbouring vertices of a vertex, counter-clockwise.
 #[derive(Clone)]
-pub struct VertexNeighbors<'a, P: Point>(Outgoing<'a, P>);
+pub struct VertexNeighbors<'a, P: Point> {
+    mesh: &'a Mesh<P>,
+    ring: Ring<'a>,
+}
 
 impl<P: Point> Iterator for VertexNeighbors<'_, P> {
     type Item = VertexId;
     #[inline]
     fn next(&mut self) -> Option<VertexId> {
-        let h = self.0.next()?;
-        Some(self.0.mesh.h(h.twin()).origin)
+        let h = self.ring.next()?;
+        Some(self.mesh.vk(self.mesh.tip_ix(h)))
     }
 }
 
 /// Iterator over the faces around a vertex, counter-clockwise.
 #[derive(Clone)]
-pub struct VertexFaces<'a, P: Point>(Outgoing<'a, P>);
+pub struct VertexFaces<'a, P: Point> {
+    mesh: &'a Mesh<P>,
+    ring: Ring<'a>,
+}
 
 impl<P: Point> Iterator for VertexFaces<'_, P> {
     type Item = FaceId;
     #[inline]
     fn next(&mut self) -> Option<FaceId> {
         loop {
-            let h = self.0.next()?;
-            if let Some(f) = self.0.mesh.h(h).face {
-                return Some(f);
+            let f = self.mesh.he(self.ring.next()?).face;
+            if f != NIL {
+                return Some(self.mesh.fk(f));
             }
         }
     }
@@ -61,52 +86,36 @@ impl<P: Point> Iterator for VertexFaces<'_, P> {
 pub type FaceVertices = std::array::IntoIter<VertexId, 3>;
 
 /// Iterator over the live vertices.
-pub struct Vertices<'a, P: Point>(
-    slotmap::basic::Keys<'a, VertexId, ()>,
-    std::marker::PhantomData<&'a P>,
-);
+pub struct Vertices<'a>(Keys<'a, VertexId, VRec>);
 /// Iterator over the live edges.
-pub struct Edges<'a>(slotmap::basic::Keys<'a, EdgeId, ()>);
+pub struct Edges<'a>(Keys<'a, EdgeId, ERec>);
 /// Iterator over the live faces.
-pub struct Faces<'a>(slotmap::basic::Keys<'a, FaceId, ()>);
+pub struct Faces<'a>(Keys<'a, FaceId, FRec>);
 /// Iterator over the live half-edges (both sides of every edge).
 pub struct Halfedges<'a> {
-    edges: slotmap::basic::Keys<'a, EdgeId, ()>,
+    edges: Keys<'a, EdgeId, ERec>,
     pending: Option<HalfedgeId>,
 }
 
-impl<P: Point> Iterator for Vertices<'_, P> {
-    type Item = VertexId;
-    #[inline]
-    fn next(&mut self) -> Option<VertexId> {
-        self.0.next()
-    }
-    fn size_hint(&self) -> (usize, Option<usize>) {
-        self.0.size_hint()
-    }
+macro_rules! key_iter {
+    ($t:ident, $item:ty) => {
+        impl Iterator for $t<'_> {
+            type Item = $item;
+            #[inline]
+            fn next(&mut self) -> Option<$item> {
+                self.0.next()
+            }
+            #[inline]
+            fn size_hint(&self) -> (usize, Option<usize>) {
+                self.0.size_hint()
+            }
+        }
+        impl ExactSizeIterator for $t<'_> {}
+    };
 }
-
-impl Iterator for Edges<'_> {
-    type Item = EdgeId;
-    #[inline]
-    fn next(&mut self) -> Option<EdgeId> {
-        self.0.next()
-    }
-    fn size_hint(&self) -> (usize, Option<usize>) {
-        self.0.size_hint()
-    }
-}
-
-impl Iterator for Faces<'_> {
-    type Item = FaceId;
-    #[inline]
-    fn next(&mut self) -> Option<FaceId> {
-        self.0.next()
-    }
-    fn size_hint(&self) -> (usize, Option<usize>) {
-        self.0.size_hint()
-    }
-}
+key_iter!(Vertices, VertexId);
+key_iter!(Edges, EdgeId);
+key_iter!(Faces, FaceId);
 
 impl Iterator for Halfedges<'_> {
     type Item = HalfedgeId;
@@ -122,53 +131,86 @@ impl Iterator for Halfedges<'_> {
 }
 
 impl<P: Point> Mesh<P> {
+    /// Internal circulator over the outgoing half-edge slots of vertex slot `v`.
+    #[inline]
+    pub(crate) fn ring(&self, v: u32) -> Ring<'_> {
+        let start = self.out_ix(v);
+        Ring {
+            he: &self.he,
+            start,
+            cur: start,
+        }
+    }
+
+    /// A circulator that yields nothing (for stale vertices).
+    #[inline]
+    fn no_ring(&self) -> Ring<'_> {
+        Ring {
+            he: &self.he,
+            start: NIL,
+            cur: NIL,
+        }
+    }
+
+    #[inline]
+    fn ring_of(&self, v: VertexId) -> Ring<'_> {
+        match self.vi(v) {
+            Some(v) => self.ring(v),
+            None => self.no_ring(),
+        }
+    }
+
     /// The outgoing half-edges of `v`, counter-clockwise (empty when `v` is
     /// isolated or stale).
     #[inline]
     pub fn outgoing(&self, v: VertexId) -> Outgoing<'_, P> {
-        let start = self.vertex_halfedge(v);
         Outgoing {
             mesh: self,
-            start,
-            cur: start,
+            ring: self.ring_of(v),
         }
     }
 
     /// The neighbours of `v`, counter-clockwise.
     #[inline]
     pub fn neighbors(&self, v: VertexId) -> VertexNeighbors<'_, P> {
-        VertexNeighbors(self.outgoing(v))
+        VertexNeighbors {
+            mesh: self,
+            ring: self.ring_of(v),
+        }
     }
 
     /// The faces around `v`, counter-clockwise.
     #[inline]
     pub fn vertex_faces(&self, v: VertexId) -> VertexFaces<'_, P> {
-        VertexFaces(self.outgoing(v))
+        VertexFaces {
+            mesh: self,
+            ring: self.ring_of(v),
+        }
     }
 
     /// The live vertices, in slot order.
     #[inline]
-    pub fn vertices(&self) -> Vertices<'_, P> {
-        Vertices(self.vertices.keys(), std::marker::PhantomData)
+    pub fn vertices(&self) -> Vertices<'_> {
+        Vertices(self.vs.keys())
     }
 
     /// The live edges, in slot order.
     #[inline]
     pub fn edges(&self) -> Edges<'_> {
-        Edges(self.edges.keys())
+        Edges(self.es.keys())
     }
 
     /// The live faces, in slot order.
     #[inline]
     pub fn faces(&self) -> Faces<'_> {
-        Faces(self.faces.keys())
+        Faces(self.fs.keys())
     }
 
     /// The live half-edges: both sides of each edge, in slot order.
     #[inline]
     pub fn halfedges(&self) -> Halfedges<'_> {
         Halfedges {
-            edges: self.edges.keys(),
+            edges: self.es.keys(),
             pending: None,
         }
     }

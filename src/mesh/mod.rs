@@ -1,9 +1,12 @@
 //! The half-edge triangle mesh.
 //!
 //! [`Mesh<P>`] stores its elements in three stores (vertices, edges, faces): a
-//! slotmap per kind hands out the generational keys and tracks liveness, and
-//! the records sit in a dense vector indexed by slot (see `store`);
-//! every edge owns its two half-edges (see [`handles`]). Boundaries are explicit:
+//! slotmap per kind hands out the generational keys and recycles slots, and
+//! the records sit in dense vectors indexed by slot, linked by `u32` slot
+//! indices (16 bytes per half-edge; see `store`). Every edge owns its two
+//! half-edges (see [`handles`]): half-edge `2e + s` is side `s` of edge slot
+//! `e`. Handles are validated once, where the public API takes them; inside,
+//! topology code follows plain indices. Boundaries are explicit:
 //! a half-edge without a face is a boundary half-edge, and boundary half-edges
 //! are linked by `next`/`prev` into walkable loops.
 //!
@@ -11,8 +14,7 @@
 //!
 //! The mesh is generic over its position type `P: `[`Point`] — `[f64; 2]` for
 //! planar meshes ([`Mesh2`]) and `[f64; 3]` for surfaces ([`Mesh3`]). Positions
-//! are stored inline in the vertex record (one cache line with the vertex's
-//! outgoing half-edge), but no topological code reads them: navigation, the
+//! are stored in their own vector by vertex slot, and no topological code reads them: navigation, the
 //! invariant checker's topological part and the topological half of every
 //! operation are the same for both. Geometry enters in exactly one place: an
 //! operation's *validity* on a planar mesh (a flip that is not strictly convex,
@@ -46,10 +48,11 @@ pub use iter::{FaceVertices, Outgoing, VertexFaces, VertexNeighbors};
 pub use ops::{CollapseError, FlipError, SplitError};
 
 use std::fmt::Debug;
-use store::Store;
+pub(crate) use store::NIL;
+use store::{Store, Versioned};
 
 /// A position type: `[f64; 2]` (planar) or `[f64; 3]` (surface).
-pub trait Point: Copy + PartialEq + Debug + Send + Sync + 'static {
+pub trait Point: Copy + Default + PartialEq + Debug + Send + Sync + 'static {
     /// Number of coordinates.
     const DIM: usize;
     /// True when every coordinate is finite.
@@ -112,44 +115,92 @@ pub type Mesh2 = Mesh<[f64; 2]>;
 /// A surface triangle mesh in 3D.
 pub type Mesh3 = Mesh<[f64; 3]>;
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct Halfedge {
-    pub(crate) next: HalfedgeId,
-    pub(crate) prev: HalfedgeId,
-    pub(crate) origin: VertexId,
-    pub(crate) face: Option<FaceId>,
+/// A half-edge record: four `u32` slot links, 16 bytes.
+///
+/// Half-edge `2e + s` is side `s` of the edge in slot `e`, so the twin of `h`
+/// is `h ^ 1` and twins share a cache line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(C, align(16))]
+pub(crate) struct He {
+    pub(crate) next: u32,
+    pub(crate) prev: u32,
+    pub(crate) origin: u32,
+    /// [`NIL`] for a boundary half-edge.
+    pub(crate) face: u32,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub(crate) struct Edge {
-    pub(crate) he: [Halfedge; 2],
+const HE_NIL: He = He {
+    next: NIL,
+    prev: NIL,
+    origin: NIL,
+    face: NIL,
+};
+
+/// A vertex record: its outgoing half-edge (the boundary one for a boundary
+/// vertex; [`NIL`] when isolated) and its slot's version.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct VRec {
+    pub(crate) out: u32,
+    ver: u32,
+}
+
+/// An edge record: its slot's version and its tag (the half-edges are in `he`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct ERec {
+    ver: u32,
     pub(crate) tag: u32,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Vertex<P> {
-    /// An outgoing half-edge; the boundary one for boundary vertices; `None` when isolated.
-    pub(crate) out: Option<HalfedgeId>,
-    pub(crate) pos: P,
-    pub(crate) tag: u32,
+/// A face record: one of its half-edges and its slot's version.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct FRec {
+    pub(crate) he: u32,
+    ver: u32,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Face {
-    pub(crate) he: HalfedgeId,
-    pub(crate) tag: u32,
+macro_rules! versioned {
+    ($t:ty, $vacant:expr) => {
+        impl Versioned for $t {
+            #[inline]
+            fn ver(&self) -> u32 {
+                self.ver
+            }
+            #[inline]
+            fn set_ver(&mut self, v: u32) {
+                self.ver = v;
+            }
+            #[inline]
+            fn vacant() -> Self {
+                $vacant
+            }
+        }
+    };
 }
+versioned!(VRec, VRec { out: NIL, ver: 0 });
+versioned!(ERec, ERec { ver: 0, tag: 0 });
+versioned!(FRec, FRec { he: NIL, ver: 0 });
 
 /// A half-edge triangle mesh with positions of type `P`.
 ///
 /// Build one with [`Mesh::from_indexed`]; edit it with [`Mesh::flip`],
 /// [`Mesh::split`] and [`Mesh::collapse`] (each checked first, and a no-op on
 /// error); verify it with [`Mesh::check`]; export it with [`Mesh::to_indexed`].
+///
+/// Internally every link is a `u32` slot index (half-edge records are 16
+/// bytes); handles are validated once, where the public API takes them.
 #[derive(Clone, Debug)]
 pub struct Mesh<P: Point> {
-    pub(crate) vertices: Store<VertexId, Vertex<P>>,
-    pub(crate) edges: Store<EdgeId, Edge>,
-    pub(crate) faces: Store<FaceId, Face>,
+    pub(crate) vs: Store<VertexId, VRec>,
+    /// Positions by vertex slot.
+    pub(crate) pos: Vec<P>,
+    /// Vertex tags by vertex slot.
+    pub(crate) vtag: Vec<u32>,
+    pub(crate) es: Store<EdgeId, ERec>,
+    /// Half-edges by `2 · edge slot + side`.
+    pub(crate) he: Vec<He>,
+    pub(crate) fs: Store<FaceId, FRec>,
+    /// Face tags by face slot.
+    pub(crate) ftag: Vec<u32>,
 }
 
 impl<P: Point> Default for Mesh<P> {
@@ -158,31 +209,170 @@ impl<P: Point> Default for Mesh<P> {
     }
 }
 
+/// Sets `v[i] = x`, growing `v` by one when `i` is a fresh slot.
+#[inline]
+fn put<T>(v: &mut Vec<T>, i: u32, x: T) {
+    match v.get_mut(i as usize) {
+        Some(y) => *y = x,
+        None => {
+            debug_assert_eq!(v.len(), i as usize);
+            v.push(x);
+        }
+    }
+}
+
 impl<P: Point> Mesh<P> {
     /// An empty mesh.
     pub fn new() -> Self {
+        Self::with_capacity(0, 0, 0)
+    }
+
+    /// An empty mesh with room for the given numbers of elements.
+    pub(crate) fn with_capacity(nv: usize, ne: usize, nf: usize) -> Self {
+        let mut pos = Vec::with_capacity(nv + 1);
+        pos.push(P::default());
+        let mut vtag = Vec::with_capacity(nv + 1);
+        vtag.push(0);
+        let mut he = Vec::with_capacity(2 * ne + 2);
+        he.extend([HE_NIL; 2]);
+        let mut ftag = Vec::with_capacity(nf + 1);
+        ftag.push(0);
         Mesh {
-            vertices: Store::with_key(),
-            edges: Store::with_key(),
-            faces: Store::with_key(),
+            vs: Store::with_capacity(nv),
+            pos,
+            vtag,
+            es: Store::with_capacity(ne),
+            he,
+            fs: Store::with_capacity(nf),
+            ftag,
         }
     }
 
-    // ----- internal unchecked access (keys known valid) -----
+    // ----- internal: slots, keys and records -----
 
+    /// The half-edge record `h`.
     #[inline]
-    pub(crate) fn h(&self, h: HalfedgeId) -> &Halfedge {
-        &self.edges[h.edge()].he[h.side() as usize]
+    pub(crate) fn he(&self, h: u32) -> &He {
+        &self.he[h as usize]
     }
 
     #[inline]
-    pub(crate) fn h_mut(&mut self, h: HalfedgeId) -> &mut Halfedge {
-        &mut self.edges[h.edge()].he[h.side() as usize]
+    pub(crate) fn he_mut(&mut self, h: u32) -> &mut He {
+        &mut self.he[h as usize]
+    }
+
+    /// The vertex half-edge `h` points to.
+    #[inline]
+    pub(crate) fn tip_ix(&self, h: u32) -> u32 {
+        self.he[(h ^ 1) as usize].origin
+    }
+
+    /// The stored outgoing half-edge of vertex slot `v`.
+    #[inline]
+    pub(crate) fn out_ix(&self, v: u32) -> u32 {
+        self.vs.rec[v as usize].out
     }
 
     #[inline]
-    pub(crate) fn hget(&self, h: HalfedgeId) -> Option<&Halfedge> {
-        self.edges.get(h.edge()).map(|e| &e.he[h.side() as usize])
+    pub(crate) fn set_out(&mut self, v: u32, h: u32) {
+        self.vs.rec[v as usize].out = h;
+    }
+
+    /// The three half-edges of face slot `f`, starting at its stored one.
+    #[inline]
+    pub(crate) fn face_ring(&self, f: u32) -> [u32; 3] {
+        let a = self.fs.rec[f as usize].he;
+        let b = self.he(a).next;
+        [a, b, self.he(b).next]
+    }
+
+    /// The three corner vertex slots of face slot `f`.
+    #[inline]
+    pub(crate) fn face_corners(&self, f: u32) -> [u32; 3] {
+        self.face_ring(f).map(|h| self.he(h).origin)
+    }
+
+    #[inline]
+    pub(crate) fn vk(&self, v: u32) -> VertexId {
+        self.vs.key(v)
+    }
+
+    #[inline]
+    pub(crate) fn fk(&self, f: u32) -> FaceId {
+        self.fs.key(f)
+    }
+
+    #[inline]
+    pub(crate) fn hk(&self, h: u32) -> HalfedgeId {
+        HalfedgeId::from_parts(h >> 1, self.es.rec[(h >> 1) as usize].ver, h & 1)
+    }
+
+    #[inline]
+    pub(crate) fn vi(&self, v: VertexId) -> Option<u32> {
+        self.vs.index(v)
+    }
+
+    #[inline]
+    pub(crate) fn ei(&self, e: EdgeId) -> Option<u32> {
+        self.es.index(e)
+    }
+
+    #[inline]
+    pub(crate) fn fi(&self, f: FaceId) -> Option<u32> {
+        self.fs.index(f)
+    }
+
+    #[inline]
+    pub(crate) fn hi(&self, h: HalfedgeId) -> Option<u32> {
+        let (s, v, side) = h.parts();
+        match self.es.rec.get(s as usize) {
+            Some(r) if r.ver == v => Some(2 * s + side),
+            _ => None,
+        }
+    }
+
+    /// Adds an isolated vertex; returns its slot.
+    pub(crate) fn add_vertex(&mut self, p: P, tag: u32) -> u32 {
+        let s = self.vs.insert(VRec { out: NIL, ver: 0 });
+        put(&mut self.pos, s, p);
+        put(&mut self.vtag, s, tag);
+        s
+    }
+
+    /// Adds an edge with unlinked half-edges; returns its slot.
+    pub(crate) fn add_edge(&mut self, tag: u32) -> u32 {
+        let s = self.es.insert(ERec { ver: 0, tag });
+        let need = 2 * s as usize + 2;
+        if self.he.len() < need {
+            self.he.resize(need, HE_NIL);
+        }
+        s
+    }
+
+    /// Adds a face record; returns its slot.
+    pub(crate) fn add_face(&mut self, he: u32, tag: u32) -> u32 {
+        let s = self.fs.insert(FRec { he, ver: 0 });
+        put(&mut self.ftag, s, tag);
+        s
+    }
+
+    /// The half-edge from vertex slot `a` to `b`, by one turn around `a`.
+    #[inline]
+    pub(crate) fn find_ix(&self, a: u32, b: u32) -> Option<u32> {
+        self.ring(a).find(|&h| self.tip_ix(h) == b)
+    }
+
+    /// True when vertex slot `v` has an outgoing boundary half-edge.
+    #[inline]
+    pub(crate) fn on_boundary(&self, v: u32) -> bool {
+        let o = self.out_ix(v);
+        o != NIL && self.he(o).face == NIL
+    }
+
+    /// The position of vertex slot `v` in the plane (origin for surfaces).
+    #[inline]
+    pub(crate) fn planar(&self, v: u32) -> [f64; 2] {
+        self.pos[v as usize].as_planar().unwrap_or_default()
     }
 
     // ----- counts -----
@@ -190,32 +380,41 @@ impl<P: Point> Mesh<P> {
     /// Number of vertices (isolated ones included).
     #[inline]
     pub fn n_vertices(&self) -> usize {
-        self.vertices.len()
+        self.vs.len()
     }
 
     /// Number of edges.
     #[inline]
     pub fn n_edges(&self) -> usize {
-        self.edges.len()
+        self.es.len()
     }
 
     /// Number of half-edges (twice the edges; boundary half-edges included).
     #[inline]
     pub fn n_halfedges(&self) -> usize {
-        2 * self.edges.len()
+        2 * self.es.len()
     }
 
     /// Number of faces.
     #[inline]
     pub fn n_faces(&self) -> usize {
-        self.faces.len()
+        self.fs.len()
     }
 
-    /// Heap bytes held by the element stores: every slot of the three
-    /// slotmaps (live, free or reserved; 8 bytes each: the empty value's
-    /// free-list link and the version) plus the record vectors' capacity.
+    /// Heap bytes held by the mesh: every slot of the three slotmaps (live,
+    /// free or reserved; 8 bytes each) and the capacity of the record and
+    /// attribute vectors.
     pub fn memory_bytes(&self) -> usize {
-        self.vertices.memory_bytes() + self.edges.memory_bytes() + self.faces.memory_bytes()
+        fn cap<T>(v: &Vec<T>) -> usize {
+            v.capacity() * std::mem::size_of::<T>()
+        }
+        self.vs.memory_bytes()
+            + self.es.memory_bytes()
+            + self.fs.memory_bytes()
+            + cap(&self.pos)
+            + cap(&self.vtag)
+            + cap(&self.he)
+            + cap(&self.ftag)
     }
 
     /// Euler characteristic `V − E + F`.
@@ -228,25 +427,25 @@ impl<P: Point> Mesh<P> {
     /// True when `v` names a live vertex.
     #[inline]
     pub fn contains_vertex(&self, v: VertexId) -> bool {
-        self.vertices.contains_key(v)
+        self.vi(v).is_some()
     }
 
     /// True when `e` names a live edge.
     #[inline]
     pub fn contains_edge(&self, e: EdgeId) -> bool {
-        self.edges.contains_key(e)
+        self.ei(e).is_some()
     }
 
     /// True when `h` names a live half-edge.
     #[inline]
     pub fn contains_halfedge(&self, h: HalfedgeId) -> bool {
-        self.edges.contains_key(h.edge())
+        self.hi(h).is_some()
     }
 
     /// True when `f` names a live face.
     #[inline]
     pub fn contains_face(&self, f: FaceId) -> bool {
-        self.faces.contains_key(f)
+        self.fi(f).is_some()
     }
 
     // ----- navigation (None for stale handles) -----
@@ -254,13 +453,13 @@ impl<P: Point> Mesh<P> {
     /// The next half-edge around the face (or boundary loop) of `h`.
     #[inline]
     pub fn next(&self, h: HalfedgeId) -> Option<HalfedgeId> {
-        self.hget(h).map(|x| x.next)
+        self.hi(h).map(|i| self.hk(self.he(i).next))
     }
 
     /// The previous half-edge around the face (or boundary loop) of `h`.
     #[inline]
     pub fn prev(&self, h: HalfedgeId) -> Option<HalfedgeId> {
-        self.hget(h).map(|x| x.prev)
+        self.hi(h).map(|i| self.hk(self.he(i).prev))
     }
 
     /// The opposite half-edge, when `h` is live.
@@ -272,66 +471,66 @@ impl<P: Point> Mesh<P> {
     /// The vertex `h` leaves.
     #[inline]
     pub fn origin(&self, h: HalfedgeId) -> Option<VertexId> {
-        self.hget(h).map(|x| x.origin)
+        self.hi(h).map(|i| self.vk(self.he(i).origin))
     }
 
     /// The vertex `h` points to.
     #[inline]
     pub fn tip(&self, h: HalfedgeId) -> Option<VertexId> {
-        self.hget(h.twin()).map(|x| x.origin)
+        self.hi(h).map(|i| self.vk(self.tip_ix(i)))
     }
 
     /// The face on the left of `h`; `None` for a boundary or stale half-edge.
     #[inline]
     pub fn face(&self, h: HalfedgeId) -> Option<FaceId> {
-        self.hget(h).and_then(|x| x.face)
+        let f = self.he(self.hi(h)?).face;
+        (f != NIL).then(|| self.fk(f))
     }
 
     /// True when `h` is a live boundary half-edge (no face on its left).
     #[inline]
     pub fn is_boundary_halfedge(&self, h: HalfedgeId) -> bool {
-        self.hget(h).is_some_and(|x| x.face.is_none())
+        self.hi(h).is_some_and(|i| self.he(i).face == NIL)
     }
 
     /// An outgoing half-edge of `v` (the boundary one for a boundary vertex);
     /// `None` for an isolated or stale vertex.
     #[inline]
     pub fn vertex_halfedge(&self, v: VertexId) -> Option<HalfedgeId> {
-        self.vertices.get(v).and_then(|x| x.out)
+        let o = self.out_ix(self.vi(v)?);
+        (o != NIL).then(|| self.hk(o))
     }
 
     /// One half-edge of face `f`.
     #[inline]
     pub fn face_halfedge(&self, f: FaceId) -> Option<HalfedgeId> {
-        self.faces.get(f).map(|x| x.he)
+        self.fi(f).map(|i| self.hk(self.fs.rec[i as usize].he))
     }
 
     /// The three half-edges of `f`, in order, starting at its stored half-edge.
     #[inline]
     pub fn face_halfedges(&self, f: FaceId) -> Option<[HalfedgeId; 3]> {
-        let a = self.faces.get(f)?.he;
-        let b = self.h(a).next;
-        let c = self.h(b).next;
-        Some([a, b, c])
+        Some(self.face_ring(self.fi(f)?).map(|h| self.hk(h)))
     }
 
     /// The three corners of `f`, counter-clockwise.
     #[inline]
     pub fn face_vertices(&self, f: FaceId) -> Option<[VertexId; 3]> {
-        let [a, b, c] = self.face_halfedges(f)?;
-        Some([self.h(a).origin, self.h(b).origin, self.h(c).origin])
+        Some(self.face_corners(self.fi(f)?).map(|v| self.vk(v)))
     }
 
     /// The two endpoints of `e`: origin and tip of its side-0 half-edge.
     #[inline]
     pub fn edge_vertices(&self, e: EdgeId) -> Option<[VertexId; 2]> {
-        let x = self.edges.get(e)?;
-        Some([x.he[0].origin, x.he[1].origin])
+        let h = 2 * self.ei(e)?;
+        Some([self.vk(self.he(h).origin), self.vk(self.tip_ix(h))])
     }
 
     /// The half-edge from `a` to `b`, if there is one. O(degree of `a`).
+    #[inline]
     pub fn find_halfedge(&self, a: VertexId, b: VertexId) -> Option<HalfedgeId> {
-        self.outgoing(a).find(|&h| self.h(h.twin()).origin == b)
+        let (a, b) = (self.vi(a)?, self.vi(b)?);
+        self.find_ix(a, b).map(|h| self.hk(h))
     }
 
     /// The edge joining `a` and `b`, if there is one.
@@ -341,7 +540,7 @@ impl<P: Point> Mesh<P> {
 
     /// Number of edges at `v` (0 for an isolated or stale vertex).
     pub fn degree(&self, v: VertexId) -> usize {
-        self.outgoing(v).count()
+        self.vi(v).map_or(0, |v| self.ring(v).count())
     }
 
     // ----- boundary tests -----
@@ -349,53 +548,72 @@ impl<P: Point> Mesh<P> {
     /// True when `v` is on a boundary (it has an outgoing boundary half-edge).
     #[inline]
     pub fn is_boundary_vertex(&self, v: VertexId) -> bool {
-        self.vertex_halfedge(v)
-            .is_some_and(|h| self.h(h).face.is_none())
+        self.vi(v).is_some_and(|v| self.on_boundary(v))
     }
 
     /// True when `v` is live and has no edge.
     #[inline]
     pub fn is_isolated_vertex(&self, v: VertexId) -> bool {
-        self.vertices.get(v).is_some_and(|x| x.out.is_none())
+        self.vi(v).is_some_and(|v| self.out_ix(v) == NIL)
     }
 
     /// True when `e` has a face on one side only.
     #[inline]
     pub fn is_boundary_edge(&self, e: EdgeId) -> bool {
-        self.edges
-            .get(e)
-            .is_some_and(|x| x.he[0].face.is_none() || x.he[1].face.is_none())
+        self.ei(e).is_some_and(|e| self.is_boundary_edge_ix(e))
+    }
+
+    #[inline]
+    pub(crate) fn is_boundary_edge_ix(&self, e: u32) -> bool {
+        self.he(2 * e).face == NIL || self.he(2 * e + 1).face == NIL
+    }
+
+    /// The tag of edge slot `e`.
+    #[inline]
+    pub(crate) fn edge_tag_ix(&self, e: u32) -> u32 {
+        self.es.rec[e as usize].tag
+    }
+
+    /// The live edge slots, in order.
+    #[inline]
+    pub(crate) fn edge_slots(&self) -> store::Live<'_, ERec> {
+        self.es.live()
+    }
+
+    /// One past the largest edge slot.
+    #[inline]
+    pub(crate) fn edge_slot_count(&self) -> usize {
+        self.es.slots()
     }
 
     /// True when `f` has an edge on the boundary.
     pub fn is_boundary_face(&self, f: FaceId) -> bool {
-        self.face_halfedges(f)
-            .is_some_and(|hs| hs.iter().any(|&h| self.h(h.twin()).face.is_none()))
+        self.fi(f).is_some_and(|f| {
+            self.face_ring(f)
+                .iter()
+                .any(|&h| self.he(h ^ 1).face == NIL)
+        })
     }
 
     /// The boundary loops, each as its half-edges in walking order (the
     /// interior on the right of a boundary half-edge). Loops start at their
     /// smallest half-edge handle, and are sorted, so the result is deterministic.
     pub fn boundary_loops(&self) -> Vec<Vec<HalfedgeId>> {
-        let mut seen = vec![false; 2 * self.edges.capacity() + 2];
+        let mut seen = vec![false; self.he.len()];
         let mut loops = Vec::new();
-        for (e, x) in self.edges.iter() {
-            for side in 0..2u8 {
-                if x.he[side as usize].face.is_some() {
-                    continue;
-                }
-                let start = HalfedgeId::new(e, side);
-                if seen[hslot(start)] {
+        for e in self.es.live() {
+            for start in [2 * e, 2 * e + 1] {
+                if self.he(start).face != NIL || seen[start as usize] {
                     continue;
                 }
                 let mut lp = Vec::new();
                 let mut h = start;
                 // Bounded walk: a corrupted loop cannot make this spin forever.
-                for _ in 0..=self.n_halfedges() {
-                    seen[hslot(h)] = true;
-                    lp.push(h);
-                    h = self.h(h).next;
-                    if h == start {
+                for _ in 0..=self.he.len() {
+                    seen[h as usize] = true;
+                    lp.push(self.hk(h));
+                    h = self.he(h).next;
+                    if h == start || h as usize >= self.he.len() {
                         break;
                     }
                 }
@@ -417,7 +635,7 @@ impl<P: Point> Mesh<P> {
     /// The position of `v`.
     #[inline]
     pub fn position(&self, v: VertexId) -> Option<P> {
-        self.vertices.get(v).map(|x| x.pos)
+        self.vi(v).map(|v| self.pos[v as usize])
     }
 
     /// Moves `v` to `p`; false (and nothing changes) for a stale vertex.
@@ -426,9 +644,9 @@ impl<P: Point> Mesh<P> {
     /// planar mesh, which [`Mesh::check`] then reports.
     #[inline]
     pub fn set_position(&mut self, v: VertexId, p: P) -> bool {
-        match self.vertices.get_mut(v) {
-            Some(x) => {
-                x.pos = p;
+        match self.vi(v) {
+            Some(v) => {
+                self.pos[v as usize] = p;
                 true
             }
             None => false,
@@ -438,61 +656,52 @@ impl<P: Point> Mesh<P> {
     /// The user tag of `v` (0 when untagged).
     #[inline]
     pub fn vertex_tag(&self, v: VertexId) -> Option<u32> {
-        self.vertices.get(v).map(|x| x.tag)
+        self.vi(v).map(|v| self.vtag[v as usize])
     }
 
     /// Sets the user tag of `v`; false for a stale vertex.
     pub fn set_vertex_tag(&mut self, v: VertexId, tag: u32) -> bool {
-        self.vertices.get_mut(v).map(|x| x.tag = tag).is_some()
+        self.vi(v).map(|v| self.vtag[v as usize] = tag).is_some()
     }
 
     /// The user tag of `e` (0 when untagged).
     #[inline]
     pub fn edge_tag(&self, e: EdgeId) -> Option<u32> {
-        self.edges.get(e).map(|x| x.tag)
+        self.ei(e).map(|e| self.es.rec[e as usize].tag)
     }
 
     /// Sets the user tag of `e`; false for a stale edge.
     pub fn set_edge_tag(&mut self, e: EdgeId, tag: u32) -> bool {
-        self.edges.get_mut(e).map(|x| x.tag = tag).is_some()
+        self.ei(e)
+            .map(|e| self.es.rec[e as usize].tag = tag)
+            .is_some()
     }
 
     /// The user tag of `f` (0 when untagged).
     #[inline]
     pub fn face_tag(&self, f: FaceId) -> Option<u32> {
-        self.faces.get(f).map(|x| x.tag)
+        self.fi(f).map(|f| self.ftag[f as usize])
     }
 
     /// Sets the user tag of `f`; false for a stale face.
     pub fn set_face_tag(&mut self, f: FaceId, tag: u32) -> bool {
-        self.faces.get_mut(f).map(|x| x.tag = tag).is_some()
+        self.fi(f).map(|f| self.ftag[f as usize] = tag).is_some()
     }
 
     /// Positions of the three corners of `f`.
     #[inline]
     pub fn face_positions(&self, f: FaceId) -> Option<[P; 3]> {
-        let [a, b, c] = self.face_vertices(f)?;
-        Some([
-            self.vertices[a].pos,
-            self.vertices[b].pos,
-            self.vertices[c].pos,
-        ])
+        Some(self.face_corners(self.fi(f)?).map(|v| self.pos[v as usize]))
     }
 }
 
 impl Mesh2 {
     /// Number of faces that are not strictly counter-clockwise (exact).
     pub fn inverted_count(&self) -> usize {
-        self.faces
-            .keys()
-            .filter_map(|f| self.face_positions(f))
+        self.fs
+            .live()
+            .map(|f| self.face_corners(f).map(|v| self.pos[v as usize]))
             .filter(|&[a, b, c]| crate::geom::orient2d(a, b, c) <= 0.0)
             .count()
     }
-}
-
-/// Dense index of a half-edge's slot for scratch arrays.
-#[inline]
-pub(crate) fn hslot(h: HalfedgeId) -> usize {
-    2 * handles::slot(h.edge()) + h.side() as usize
 }

@@ -1,38 +1,58 @@
-//! Element storage: a slotmap as allocator and liveness oracle, the records in
-//! a dense `Vec` indexed by slot.
+//! Element storage: slotmap keys outside, dense `u32` slot indices inside.
 //!
-//! The slotmap hands out generational keys (so stale handles are detected) and
-//! tracks which slots are live; its values are empty. The records live beside
-//! it in a plain vector, so internal code that already knows a key is live
-//! reaches its record with one bounds-checked index — no version compare, no
-//! occupancy test — and linear passes sweep tightly packed records.
+//! A [`SlotMap`] allocates the generational keys and recycles freed slots;
+//! the records live beside it in a plain vector indexed by slot. Every record
+//! carries a copy of its slot's version (odd while live, as in slotmap, and
+//! made even on removal), so a handle is validated by the same cache line that
+//! holds the element, and an internal slot index turns back into a handle
+//! without a search. Topology code works on the `u32` slots only; versions are
+//! compared where the public API takes a handle.
 
-use super::handles::slot;
-use slotmap::{Key, SlotMap};
+use slotmap::{Key, KeyData, SlotMap};
 
-/// Records of type `T` keyed by `K`.
+/// "No element" in a `u32` link (a boundary half-edge's face, an isolated
+/// vertex's outgoing half-edge).
+pub(crate) const NIL: u32 = u32::MAX;
+
+/// A record that knows its slot's version.
+pub(crate) trait Versioned: Copy {
+    /// The version of the slot (odd while live).
+    fn ver(&self) -> u32;
+    /// Sets the version.
+    fn set_ver(&mut self, v: u32);
+    /// The record of a slot that was never used (version 0: not live).
+    fn vacant() -> Self;
+}
+
+/// Records of type `T`, keyed by `K`.
 #[derive(Clone, Debug)]
 pub(crate) struct Store<K: Key, T> {
     map: SlotMap<K, ()>,
-    /// Indexed by slot; entries of free slots hold stale records.
-    data: Vec<T>,
+    /// Indexed by slot; slot 0 is slotmap's sentinel and never live.
+    pub(crate) rec: Vec<T>,
 }
 
-impl<K: Key, T: Copy> Store<K, T> {
-    /// An empty store.
-    pub(crate) fn with_key() -> Self {
-        Store {
-            map: SlotMap::with_key(),
-            data: Vec::new(),
-        }
-    }
+/// The slot and version packed in a key.
+#[inline]
+pub(crate) fn split_key<K: Key>(k: K) -> (u32, u32) {
+    let x = k.data().as_ffi();
+    (x as u32, (x >> 32) as u32)
+}
 
+/// The key of `slot` at version `ver`.
+#[inline]
+pub(crate) fn make_key<K: Key>(slot: u32, ver: u32) -> K {
+    KeyData::from_ffi((u64::from(ver) << 32) | u64::from(slot)).into()
+}
+
+impl<K: Key, T: Versioned> Store<K, T> {
     /// An empty store with room for `n` elements.
-    pub(crate) fn with_capacity_and_key(n: usize) -> Self {
+    pub(crate) fn with_capacity(n: usize) -> Self {
+        let mut rec = Vec::with_capacity(n + 1);
+        rec.push(T::vacant());
         Store {
             map: SlotMap::with_capacity_and_key(n),
-            // Slot 0 is slotmap's sentinel, so slots run up to n.
-            data: Vec::with_capacity(n + 1),
+            rec,
         }
     }
 
@@ -42,94 +62,134 @@ impl<K: Key, T: Copy> Store<K, T> {
         self.map.len()
     }
 
-    /// Slots allocated by the slotmap (excluding its sentinel).
+    /// One past the largest slot ever used: the length of per-slot arrays.
     #[inline]
-    pub(crate) fn capacity(&self) -> usize {
-        self.map.capacity()
+    pub(crate) fn slots(&self) -> usize {
+        self.rec.len()
     }
 
-    /// Heap bytes: slotmap slots (an empty value still takes its 4-byte
+    /// Heap bytes: slotmap's slots (an empty value still takes its 4-byte
     /// free-list link, plus the 4-byte version) and the record vector.
     pub(crate) fn memory_bytes(&self) -> usize {
-        (self.map.capacity() + 1) * 8 + self.data.capacity() * std::mem::size_of::<T>()
+        (self.map.capacity() + 1) * 8 + self.rec.capacity() * std::mem::size_of::<T>()
     }
 
-    /// True when `k` is live.
+    /// The slot of `k` when `k` is live.
     #[inline]
-    pub(crate) fn contains_key(&self, k: K) -> bool {
-        self.map.contains_key(k)
-    }
-
-    /// The record of `k` when live.
-    #[inline]
-    pub(crate) fn get(&self, k: K) -> Option<&T> {
-        if self.map.contains_key(k) {
-            self.data.get(slot(k))
-        } else {
-            None
+    pub(crate) fn index(&self, k: K) -> Option<u32> {
+        let (s, v) = split_key(k);
+        match self.rec.get(s as usize) {
+            Some(r) if r.ver() == v => Some(s),
+            _ => None,
         }
     }
 
-    /// The record of `k` when live, mutably.
+    /// True when `slot` holds a live element.
     #[inline]
-    pub(crate) fn get_mut(&mut self, k: K) -> Option<&mut T> {
-        if self.map.contains_key(k) {
-            self.data.get_mut(slot(k))
+    pub(crate) fn is_live(&self, slot: u32) -> bool {
+        self.rec
+            .get(slot as usize)
+            .is_some_and(|r| r.ver() & 1 == 1)
+    }
+
+    /// The handle of the live element in `slot`.
+    #[inline]
+    pub(crate) fn key(&self, slot: u32) -> K {
+        make_key(slot, self.rec[slot as usize].ver())
+    }
+
+    /// Adds a record; returns its slot. Per-slot side arrays must be grown
+    /// by the caller to [`Store::slots`].
+    pub(crate) fn insert(&mut self, mut r: T) -> u32 {
+        let (s, v) = split_key(self.map.insert(()));
+        r.set_ver(v);
+        if (s as usize) < self.rec.len() {
+            self.rec[s as usize] = r;
         } else {
-            None
+            debug_assert_eq!(s as usize, self.rec.len(), "fresh slots come in order");
+            self.rec.push(r);
         }
+        s
     }
 
-    /// Adds a record and returns its key.
-    pub(crate) fn insert(&mut self, value: T) -> K {
-        let k = self.map.insert(());
-        let s = slot(k);
-        if s < self.data.len() {
-            self.data[s] = value;
-        } else {
-            // Fresh slots come in order; fill any gap (the sentinel) with copies.
-            self.data.resize(s + 1, value);
+    /// Removes the live element in `slot`.
+    pub(crate) fn remove(&mut self, slot: u32) {
+        let k = self.key(slot);
+        let removed = self.map.remove(k);
+        debug_assert!(removed.is_some(), "removing a dead slot");
+        let r = &mut self.rec[slot as usize];
+        // Even: no key matches a dead slot; slotmap bumps its copy the same way.
+        r.set_ver(r.ver().wrapping_add(1));
+    }
+
+    /// The live slots, in order.
+    #[inline]
+    pub(crate) fn live(&self) -> Live<'_, T> {
+        Live {
+            rec: &self.rec,
+            i: 1,
+            left: self.map.len(),
         }
-        k
-    }
-
-    /// Removes `k`; its record is returned when it was live.
-    pub(crate) fn remove(&mut self, k: K) -> Option<T> {
-        self.map.remove(k)?;
-        self.data.get(slot(k)).copied()
-    }
-
-    /// The live keys, in slot order.
-    #[inline]
-    pub(crate) fn keys(&self) -> slotmap::basic::Keys<'_, K, ()> {
-        self.map.keys()
-    }
-
-    /// The live records, in slot order.
-    #[inline]
-    pub(crate) fn values(&self) -> impl Iterator<Item = &T> + '_ {
-        self.map.keys().map(move |k| &self.data[slot(k)])
-    }
-
-    /// The live keys with their records, in slot order.
-    #[inline]
-    pub(crate) fn iter(&self) -> impl Iterator<Item = (K, &T)> + '_ {
-        self.map.keys().map(move |k| (k, &self.data[slot(k)]))
     }
 }
 
-impl<K: Key, T> std::ops::Index<K> for Store<K, T> {
-    type Output = T;
-    /// The record of a key the caller knows to be live.
+/// Iterator over the live slots of a store.
+#[derive(Clone)]
+pub(crate) struct Live<'a, T> {
+    rec: &'a [T],
+    i: usize,
+    left: usize,
+}
+
+impl<T: Versioned> Iterator for Live<'_, T> {
+    type Item = u32;
     #[inline]
-    fn index(&self, k: K) -> &T {
-        &self.data[slot(k)]
+    fn next(&mut self) -> Option<u32> {
+        while self.left > 0 {
+            let i = self.i;
+            let r = self.rec.get(i)?;
+            self.i += 1;
+            if r.ver() & 1 == 1 {
+                self.left -= 1;
+                return Some(i as u32);
+            }
+        }
+        None
+    }
+    #[inline]
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (self.left, Some(self.left))
     }
 }
 
-impl<K: Key, T> std::ops::IndexMut<K> for Store<K, T> {
+impl<T: Versioned> ExactSizeIterator for Live<'_, T> {}
+
+/// Iterator over the keys of the live elements of a store.
+pub(crate) struct Keys<'a, K, T> {
+    live: Live<'a, T>,
+    _k: std::marker::PhantomData<K>,
+}
+
+impl<K: Key, T: Versioned> Iterator for Keys<'_, K, T> {
+    type Item = K;
     #[inline]
-    fn index_mut(&mut self, k: K) -> &mut T {
-        &mut self.data[slot(k)]
+    fn next(&mut self) -> Option<K> {
+        let s = self.live.next()?;
+        Some(make_key(s, self.live.rec[s as usize].ver()))
+    }
+    #[inline]
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        self.live.size_hint()
+    }
+}
+
+impl<K: Key, T: Versioned> Store<K, T> {
+    /// The keys of the live elements, in slot order.
+    #[inline]
+    pub(crate) fn keys(&self) -> Keys<'_, K, T> {
+        Keys {
+            live: self.live(),
+            _k: std::marker::PhantomData,
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! Half-edge collapse.
 
 use crate::geom::orient2d;
-use crate::mesh::{FaceId, HalfedgeId, Mesh, Point, VertexId};
+use crate::mesh::{HalfedgeId, Mesh, Point, VertexId, NIL};
 use thiserror::Error;
 
 /// Why a half-edge cannot be collapsed.
@@ -33,61 +33,67 @@ pub enum CollapseError {
     WouldInvert,
 }
 
+/// A validated collapse, in slots.
 struct Plan<P> {
-    h: HalfedgeId,
-    u: VertexId,
-    v: VertexId,
-    c: Option<VertexId>,
-    d: Option<VertexId>,
+    h: u32,
+    u: u32,
+    v: u32,
+    c: u32,
+    d: u32,
     p: P,
 }
 
 impl<P: Point> Mesh<P> {
-    /// The corner opposite `h` in its face.
+    /// The corner opposite half-edge slot `h` in its face; [`NIL`] on the boundary.
     #[inline]
-    fn opposite(&self, h: HalfedgeId) -> Option<VertexId> {
-        self.h(h).face.map(|_| self.h(self.h(h).prev).origin)
+    fn opposite(&self, h: u32) -> u32 {
+        let r = self.he(h);
+        if r.face == NIL {
+            NIL
+        } else {
+            self.he(r.prev).origin
+        }
     }
 
     /// Checks whether the half-edge `h` (from `u` to `v`) can be collapsed,
     /// moving `v` to `at` (its own position when `None`).
     pub fn can_collapse(&self, h: HalfedgeId, at: Option<P>) -> Result<(), CollapseError> {
+        let h = self.hi(h).ok_or(CollapseError::Stale)?;
         self.validate_collapse(h, at).map(|_| ())
     }
 
-    fn validate_collapse(&self, h: HalfedgeId, at: Option<P>) -> Result<Plan<P>, CollapseError> {
-        let x = self.edges.get(h.edge()).ok_or(CollapseError::Stale)?;
-        let t = h.twin();
-        let u = x.he[h.side() as usize].origin;
-        let v = x.he[t.side() as usize].origin;
-        let p = at.unwrap_or(self.vertices[v].pos);
+    fn validate_collapse(&self, h: u32, at: Option<P>) -> Result<Plan<P>, CollapseError> {
+        let t = h ^ 1;
+        let u = self.he(h).origin;
+        let v = self.he(t).origin;
+        let p = at.unwrap_or(self.pos[v as usize]);
         if !p.is_finite() {
             return Err(CollapseError::NonFinitePoint);
         }
         let c = self.opposite(h);
         let d = self.opposite(t);
-        let removed = usize::from(c.is_some()) + usize::from(d.is_some());
+        let removed = usize::from(c != NIL) + usize::from(d != NIL);
         if self.n_faces() <= removed {
             return Err(CollapseError::TooSmall);
         }
-        let boundary_edge = c.is_none() || d.is_none();
-        if boundary_edge {
-            let b = if c.is_none() { h } else { t };
-            let n = self.h(b).next;
-            if self.h(self.h(n).next).next == b {
+        if c == NIL || d == NIL {
+            let b = if c == NIL { h } else { t };
+            let n = self.he(b).next;
+            if self.he(self.he(n).next).next == b {
                 return Err(CollapseError::BoundaryLoopTooShort);
             }
-        } else if self.is_boundary_vertex(u) && self.is_boundary_vertex(v) {
+        } else if self.on_boundary(u) && self.on_boundary(v) {
             return Err(CollapseError::BothEndsOnBoundary);
         }
         // Link condition, vertex part: common neighbours are exactly c and d.
         // The neighbours of u are gathered once (on the stack unless the
         // degree is unusual), so the test is one pass around each end.
-        let mut near = [VertexId::default(); 32];
+        let mut near = [NIL; 32];
         let mut n_near = 0;
         let mut spill = Vec::new();
-        for y in self.neighbors(u) {
-            if y == v || Some(y) == c || Some(y) == d {
+        for g in self.ring(u) {
+            let y = self.tip_ix(g);
+            if y == v || y == c || y == d {
                 continue;
             }
             if n_near < near.len() {
@@ -97,16 +103,17 @@ impl<P: Point> Mesh<P> {
                 spill.push(y);
             }
         }
-        for w in self.neighbors(v) {
+        for g in self.ring(v) {
+            let w = self.tip_ix(g);
             if near[..n_near].contains(&w) || spill.contains(&w) {
                 return Err(CollapseError::LinkCondition);
             }
         }
         // Edge part: triangles (u, c, d) and (v, c, d) may not both exist.
-        if let (Some(c), Some(d)) = (c, d) {
-            if let Some(g) = self.find_halfedge(c, d) {
-                let o = [self.opposite(g), self.opposite(g.twin())];
-                if o.contains(&Some(u)) && o.contains(&Some(v)) {
+        if c != NIL && d != NIL {
+            if let Some(g) = self.find_ix(c, d) {
+                let o = [self.opposite(g), self.opposite(g ^ 1)];
+                if o.contains(&u) && o.contains(&v) {
                     return Err(CollapseError::LinkCondition);
                 }
             }
@@ -115,14 +122,14 @@ impl<P: Point> Mesh<P> {
             // Every face around u or v except the two beside the edge keeps
             // its other corners and sees its u or v corner move to q.
             for w in [u, v] {
-                for g in self.outgoing(w) {
-                    let r = self.h(g);
-                    if r.face.is_none() || g == h || g == t {
+                for g in self.ring(w) {
+                    let r = self.he(g);
+                    if r.face == NIL || g == h || g == t {
                         continue;
                     }
                     // Face (w, a, b): a is g's tip, b its prev's origin.
-                    let a = self.h(g.twin()).origin;
-                    let b = self.h(r.prev).origin;
+                    let a = self.tip_ix(g);
+                    let b = self.he(r.prev).origin;
                     if a == u || a == v || b == u || b == v {
                         continue; // one of the two faces that disappear
                     }
@@ -141,117 +148,118 @@ impl<P: Point> Mesh<P> {
     /// and each of their other two edges merge into one, which keeps the
     /// handle of the edge at `v` and its tag (or the other's when it had none).
     pub fn collapse(&mut self, h: HalfedgeId, at: Option<P>) -> Result<VertexId, CollapseError> {
+        let h = self.hi(h).ok_or(CollapseError::Stale)?;
         let plan = self.validate_collapse(h, at)?;
         let v = plan.v;
         self.collapse_unchecked(plan);
-        Ok(v)
+        Ok(self.vk(v))
     }
 
     fn collapse_unchecked(&mut self, plan: Plan<P>) {
         let Plan { h, u, v, c, d, p } = plan;
-        let t = h.twin();
-        let f0 = self.h(h).face;
-        let f1 = self.h(t).face;
+        let t = h ^ 1;
+        let (f0, f1) = (self.he(h).face, self.he(t).face);
         // Only vertices on a boundary before can be on one after (a collapse
         // opens no hole); the others need no search for a boundary half-edge.
-        let on_boundary =
-            |m: &Self, w: Option<VertexId>| w.is_some_and(|w| m.is_boundary_vertex(w));
-        let fix_v = on_boundary(self, Some(u)) || on_boundary(self, Some(v));
-        let fix_c = on_boundary(self, c);
-        let fix_d = on_boundary(self, d);
+        let fix_v = self.on_boundary(u) || self.on_boundary(v);
+        let fix_c = c != NIL && self.on_boundary(c);
+        let fix_d = d != NIL && self.on_boundary(d);
         // Everything that left u now leaves v (links are untouched, so circulate first).
-        let s = self.vertices[u].out.unwrap_or(h);
+        let s = match self.out_ix(u) {
+            NIL => h,
+            o => o,
+        };
         let mut g = s;
         loop {
-            self.h_mut(g).origin = v;
-            g = self.h(g).prev.twin();
+            self.he_mut(g).origin = v;
+            g = self.he(g).prev ^ 1;
             if g == s {
                 break;
             }
         }
-        if f0.is_none() {
-            let (pv, nx) = (self.h(h).prev, self.h(h).next);
-            self.set_link(pv, nx);
+        if f0 == NIL {
+            let r = *self.he(h);
+            self.set_link(r.prev, r.next);
         }
-        if f1.is_none() {
-            let (pv, nx) = (self.h(t).prev, self.h(t).next);
-            self.set_link(pv, nx);
+        if f1 == NIL {
+            let r = *self.he(t);
+            self.set_link(r.prev, r.next);
         }
-        let mut dead_edges = [h.edge(); 3];
-        let mut dead_faces: [Option<FaceId>; 2] = [f0, f1];
-        if let Some(f) = f0 {
-            let hn = self.h(h).next; // v -> c, survives
-            let hp = self.h(h).prev; // c -> u, dies
-            let o1 = hn.twin(); // c -> v
-            self.merge_into(hn, hp.twin());
-            self.inherit_tag(hn.edge(), hp.edge());
-            let c = c.unwrap_or(v);
-            if self.vertices[c].out == Some(hp) {
-                self.vertices[c].out = Some(o1);
+        let mut dead_edges = [h >> 1; 3];
+        let mut n_dead = 1;
+        if f0 != NIL {
+            let r = *self.he(h);
+            let (hn, hp) = (r.next, r.prev); // v -> c survives, c -> u dies
+            self.merge_into(hn, hp ^ 1);
+            self.inherit_tag(hn >> 1, hp >> 1);
+            if self.out_ix(c) == hp {
+                self.set_out(c, hn ^ 1);
             }
-            dead_edges[1] = hp.edge();
-            dead_faces[0] = Some(f);
+            dead_edges[n_dead] = hp >> 1;
+            n_dead += 1;
         }
-        if let Some(f) = f1 {
-            let tn = self.h(t).next; // u -> d, dies
-            let tp = self.h(t).prev; // d -> v, survives
-            self.merge_into(tp, tn.twin());
-            self.inherit_tag(tp.edge(), tn.edge());
-            dead_edges[2] = tn.edge();
-            dead_faces[1] = Some(f);
+        if f1 != NIL {
+            let r = *self.he(t);
+            let (tn, tp) = (r.next, r.prev); // u -> d dies, d -> v survives
+            self.merge_into(tp, tn ^ 1);
+            self.inherit_tag(tp >> 1, tn >> 1);
+            dead_edges[n_dead] = tn >> 1;
+            n_dead += 1;
         }
         // Any live outgoing half-edge of v, before deleting.
-        let start = match f0 {
-            Some(_) => self.h(h).next,
-            None => self.h(t).prev.twin(),
+        let start = if f0 != NIL {
+            self.he(h).next
+        } else {
+            self.he(t).prev ^ 1
         };
-        for e in dead_edges {
-            self.edges.remove(e);
+        for &e in &dead_edges[..n_dead] {
+            self.es.remove(e);
         }
-        for f in dead_faces.into_iter().flatten() {
-            self.faces.remove(f);
+        for f in [f0, f1] {
+            if f != NIL {
+                self.fs.remove(f);
+            }
         }
-        self.vertices.remove(u);
-        self.vertices[v].pos = p;
-        self.vertices[v].out = Some(start);
+        self.vs.remove(u);
+        self.pos[v as usize] = p;
+        self.set_out(v, start);
         if fix_v {
             self.fix_outgoing(v);
         }
-        for (w, fix) in [(c, fix_c), (d, fix_d)] {
-            if let (Some(w), true) = (w, fix) {
-                self.fix_outgoing(w);
-            }
+        if fix_c {
+            self.fix_outgoing(c);
+        }
+        if fix_d {
+            self.fix_outgoing(d);
         }
     }
 
-    /// Moves the record of `gone` into the slot of `keep`, redirecting every
-    /// reference to `gone`.
-    fn merge_into(&mut self, keep: HalfedgeId, gone: HalfedgeId) {
-        let data = *self.h(gone);
-        *self.h_mut(keep) = data;
-        self.h_mut(data.next).prev = keep;
-        self.h_mut(data.prev).next = keep;
-        if let Some(f) = data.face {
-            if self.faces[f].he == gone {
-                self.faces[f].he = keep;
-            }
+    /// Moves the record of half-edge slot `gone` into `keep`, redirecting
+    /// every reference to `gone`.
+    fn merge_into(&mut self, keep: u32, gone: u32) {
+        let r = *self.he(gone);
+        *self.he_mut(keep) = r;
+        self.he_mut(r.next).prev = keep;
+        self.he_mut(r.prev).next = keep;
+        if r.face != NIL && self.fs.rec[r.face as usize].he == gone {
+            self.fs.rec[r.face as usize].he = keep;
         }
-        if self.vertices[data.origin].out == Some(gone) {
-            self.vertices[data.origin].out = Some(keep);
+        if self.out_ix(r.origin) == gone {
+            self.set_out(r.origin, keep);
         }
     }
 
-    fn inherit_tag(&mut self, keep: crate::mesh::EdgeId, gone: crate::mesh::EdgeId) {
-        if self.edges[keep].tag == 0 {
-            self.edges[keep].tag = self.edges[gone].tag;
+    fn inherit_tag(&mut self, keep: u32, gone: u32) {
+        if self.es.rec[keep as usize].tag == 0 {
+            self.es.rec[keep as usize].tag = self.es.rec[gone as usize].tag;
         }
     }
 
-    /// Restores "a boundary vertex stores its boundary half-edge" for `v`,
-    /// whose stored half-edge is live.
-    pub(crate) fn fix_outgoing(&mut self, v: VertexId) {
-        if let Some(b) = self.outgoing(v).find(|&g| self.h(g).face.is_none()) {
-            self.vertices[v].out = Some(b);
+    /// Restores "a boundary vertex stores its boundary half-edge" for vertex
+    /// slot `v`, whose stored half-edge is live.
+    pub(crate) fn fix_outgoing(&mut self, v: u32) {
+        if let Some(b) = self.ring(v).find(|&g| self.he(g).face == NIL) {
+            self.set_out(v, b);
         }
     }
 }

@@ -1,7 +1,7 @@
 //! Edge flip.
 
 use crate::geom::orient2d;
-use crate::mesh::{EdgeId, HalfedgeId, Mesh, Point, VertexId};
+use crate::mesh::{EdgeId, Mesh, Point, NIL};
 use thiserror::Error;
 
 /// Why an edge cannot be flipped.
@@ -21,42 +21,46 @@ pub enum FlipError {
     NotConvex,
 }
 
-/// The four corners around an interior edge.
+/// The corners around an interior edge, as slots.
 struct Quad {
-    h: HalfedgeId,
-    a: VertexId,
-    b: VertexId,
-    c: VertexId,
-    d: VertexId,
+    h: u32,
+    a: u32,
+    b: u32,
+    c: u32,
+    d: u32,
 }
 
 impl<P: Point> Mesh<P> {
-    fn flip_quad(&self, e: EdgeId) -> Result<Quad, FlipError> {
-        let x = self.edges.get(e).ok_or(FlipError::Stale)?;
-        if x.he[0].face.is_none() || x.he[1].face.is_none() {
+    fn flip_quad(&self, e: u32) -> Result<Quad, FlipError> {
+        let h = 2 * e;
+        let t = h + 1;
+        let (x, y) = (*self.he(h), *self.he(t));
+        if x.face == NIL || y.face == NIL {
             return Err(FlipError::Boundary);
         }
-        let h = e.halfedge(0);
-        let t = h.twin();
         // Face (a, b, c) on h's left, (b, a, d) on t's left.
-        let a = x.he[0].origin;
-        let b = x.he[1].origin;
-        let c = self.h(self.h(h).prev).origin;
-        let d = self.h(self.h(t).prev).origin;
-        Ok(Quad { h, a, b, c, d })
+        Ok(Quad {
+            h,
+            a: x.origin,
+            b: y.origin,
+            c: self.he(x.prev).origin,
+            d: self.he(y.prev).origin,
+        })
     }
 
     /// Checks whether `e` can be flipped, without changing anything.
     pub fn can_flip(&self, e: EdgeId) -> Result<(), FlipError> {
+        let e = self.ei(e).ok_or(FlipError::Stale)?;
         self.validate_flip(e).map(|_| ())
     }
 
-    fn validate_flip(&self, e: EdgeId) -> Result<HalfedgeId, FlipError> {
+    /// The flip's checks on edge slot `e`; its side-0 half-edge when it may be flipped.
+    pub(crate) fn validate_flip(&self, e: u32) -> Result<u32, FlipError> {
         let q = self.flip_quad(e)?;
-        if q.c == q.d || self.find_halfedge(q.c, q.d).is_some() {
+        if q.c == q.d || self.find_ix(q.c, q.d).is_some() {
             return Err(FlipError::WouldDuplicateEdge);
         }
-        let pos = |v: VertexId| self.vertices[v].pos.as_planar();
+        let pos = |v: u32| self.pos[v as usize].as_planar();
         if let (Some(a), Some(b), Some(c), Some(d)) = (pos(q.a), pos(q.b), pos(q.c), pos(q.d)) {
             // The new faces (c, a, d) and (d, b, c) must both be strictly counter-clockwise.
             if orient2d(c, a, d) <= 0.0 || orient2d(d, b, c) <= 0.0 {
@@ -70,51 +74,44 @@ impl<P: Point> Mesh<P> {
     ///
     /// The edge keeps its handle and tag; both faces keep their handles.
     pub fn flip(&mut self, e: EdgeId) -> Result<(), FlipError> {
+        let e = self.ei(e).ok_or(FlipError::Stale)?;
         let h = self.validate_flip(e)?;
         self.flip_unchecked(h);
         Ok(())
     }
 
-    /// The flip itself, for an edge known to be flippable.
-    pub(crate) fn flip_unchecked(&mut self, h: HalfedgeId) {
-        let t = h.twin();
-        let (hn, hp) = (self.h(h).next, self.h(h).prev);
-        let (tn, tp) = (self.h(t).next, self.h(t).prev);
-        let f0 = self.h(h).face.expect("interior");
-        let f1 = self.h(t).face.expect("interior");
-        let a = self.h(h).origin;
-        let b = self.h(t).origin;
-        let c = self.h(hp).origin;
-        let d = self.h(tp).origin;
+    /// The flip itself, for the half-edge slot of an edge known to be flippable.
+    pub(crate) fn flip_unchecked(&mut self, h: u32) {
+        let t = h ^ 1;
+        let (x, y) = (*self.he(h), *self.he(t));
+        let (hn, hp, tn, tp) = (x.next, x.prev, y.next, y.prev);
+        let (f0, f1) = (x.face, y.face);
+        let (a, b) = (x.origin, y.origin);
+        let c = self.he(hp).origin;
+        let d = self.he(tp).origin;
         // New faces: f0 = (c, a, d) = hp, tn, h;  f1 = (d, b, c) = tp, hn, t.
         self.link3(hp, tn, h, f0);
         self.link3(tp, hn, t, f1);
-        self.h_mut(h).origin = d;
-        self.h_mut(t).origin = c;
-        self.faces[f0].he = h;
-        self.faces[f1].he = t;
-        if self.vertices[a].out == Some(h) {
-            self.vertices[a].out = Some(tn);
+        self.he_mut(h).origin = d;
+        self.he_mut(t).origin = c;
+        self.fs.rec[f0 as usize].he = h;
+        self.fs.rec[f1 as usize].he = t;
+        if self.out_ix(a) == h {
+            self.set_out(a, tn);
         }
-        if self.vertices[b].out == Some(t) {
-            self.vertices[b].out = Some(hn);
+        if self.out_ix(b) == t {
+            self.set_out(b, hn);
         }
     }
 
-    /// Links `x -> y -> z -> x` as one face.
+    /// Links `x -> y -> z -> x` as one face `f`.
     #[inline]
-    pub(crate) fn link3(
-        &mut self,
-        x: HalfedgeId,
-        y: HalfedgeId,
-        z: HalfedgeId,
-        f: crate::mesh::FaceId,
-    ) {
+    pub(crate) fn link3(&mut self, x: u32, y: u32, z: u32, f: u32) {
         for (p, q, r) in [(x, y, z), (y, z, x), (z, x, y)] {
-            let k = self.h_mut(q);
+            let k = self.he_mut(q);
             k.prev = p;
             k.next = r;
-            k.face = Some(f);
+            k.face = f;
         }
     }
 }

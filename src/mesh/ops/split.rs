@@ -1,7 +1,7 @@
 //! Edge split.
 
 use crate::geom::orient2d;
-use crate::mesh::{EdgeId, Face, HalfedgeId, Mesh, Point, Vertex, VertexId};
+use crate::mesh::{EdgeId, Mesh, Point, VertexId, NIL};
 use thiserror::Error;
 
 /// Why an edge cannot be split at the given point.
@@ -21,37 +21,34 @@ pub enum SplitError {
 impl<P: Point> Mesh<P> {
     /// Checks whether `e` can be split at `at` (its midpoint when `None`).
     pub fn can_split(&self, e: EdgeId, at: Option<P>) -> Result<(), SplitError> {
+        let e = self.ei(e).ok_or(SplitError::Stale)?;
         self.validate_split(e, at).map(|_| ())
     }
 
-    fn validate_split(&self, e: EdgeId, at: Option<P>) -> Result<P, SplitError> {
-        let x = self.edges.get(e).ok_or(SplitError::Stale)?;
-        let (a, b) = (x.he[0].origin, x.he[1].origin);
-        let p = at.unwrap_or_else(|| P::midpoint(self.vertices[a].pos, self.vertices[b].pos));
+    /// The split's checks on edge slot `e`; the split point when valid.
+    pub(crate) fn validate_split(&self, e: u32, at: Option<P>) -> Result<P, SplitError> {
+        let h = 2 * e;
+        let (a, b) = (self.he(h).origin, self.tip_ix(h));
+        let p = at.unwrap_or_else(|| P::midpoint(self.pos[a as usize], self.pos[b as usize]));
         if !p.is_finite() {
             return Err(SplitError::NonFinitePoint);
         }
         if let Some(m) = p.as_planar() {
-            for side in 0..2u8 {
-                let h = e.halfedge(side);
-                if self.h(h).face.is_none() {
+            for g in [h, h ^ 1] {
+                let r = *self.he(g);
+                if r.face == NIL {
                     continue;
                 }
-                // Face (u, w, c) on h's left becomes (u, m, c) and (m, w, c).
-                let u = self.planar(self.h(h).origin);
-                let w = self.planar(self.h(h.twin()).origin);
-                let c = self.planar(self.h(self.h(h).prev).origin);
+                // Face (u, w, c) on g's left becomes (u, m, c) and (m, w, c).
+                let u = self.planar(r.origin);
+                let w = self.planar(self.tip_ix(g));
+                let c = self.planar(self.he(r.prev).origin);
                 if orient2d(u, m, c) <= 0.0 || orient2d(m, w, c) <= 0.0 {
                     return Err(SplitError::WouldInvert);
                 }
             }
         }
         Ok(p)
-    }
-
-    #[inline]
-    pub(crate) fn planar(&self, v: VertexId) -> [f64; 2] {
-        self.vertices[v].pos.as_planar().unwrap_or_default()
     }
 
     /// Splits `e` at `at` (its midpoint when `None`) and returns the new vertex.
@@ -62,100 +59,79 @@ impl<P: Point> Mesh<P> {
     /// vertex takes the edge's tag (so a split boundary-group edge stays in its
     /// group); new faces copy the tag of the face they were cut from.
     pub fn split(&mut self, e: EdgeId, at: Option<P>) -> Result<VertexId, SplitError> {
+        let e = self.ei(e).ok_or(SplitError::Stale)?;
         let p = self.validate_split(e, at)?;
-        Ok(self.split_unchecked(e, p))
+        let m = self.split_unchecked(e, p);
+        Ok(self.vk(m))
     }
 
-    pub(crate) fn split_unchecked(&mut self, e: EdgeId, p: P) -> VertexId {
-        let h = e.halfedge(0); // a -> b, becomes a -> m
-        let t = h.twin(); // b -> a, becomes m -> a
-        let b = self.h(t).origin;
-        let tag = self.edges[e].tag;
-        let m = self.vertices.insert(Vertex {
-            out: None,
-            pos: p,
-            tag,
-        });
+    /// The split of edge slot `e` at `p`; returns the new vertex slot.
+    pub(crate) fn split_unchecked(&mut self, e: u32, p: P) -> u32 {
+        let h = 2 * e; // a -> b, becomes a -> m
+        let t = h + 1; // b -> a, becomes m -> a
+        let b = self.he(t).origin;
+        let tag = self.es.rec[e as usize].tag;
+        let m = self.add_vertex(p, tag);
         // The other half: h2 = m -> b, t2 = b -> m.
-        let e2 = self.edges.insert(Default::default());
-        self.edges[e2].tag = tag;
-        let h2 = e2.halfedge(0);
-        let t2 = e2.halfedge(1);
-        self.h_mut(h2).origin = m;
-        self.h_mut(t2).origin = b;
-        self.h_mut(t).origin = m;
-        if self.vertices[b].out == Some(t) {
-            self.vertices[b].out = Some(t2);
+        let e2 = self.add_edge(tag);
+        let (h2, t2) = (2 * e2, 2 * e2 + 1);
+        self.he_mut(h2).origin = m;
+        self.he_mut(t2).origin = b;
+        self.he_mut(t).origin = m;
+        if self.out_ix(b) == t {
+            self.set_out(b, t2);
         }
 
         // Side of h: face (a, b, c) = h, hn, hp.
-        match self.h(h).face {
-            Some(f) => {
-                let hn = self.h(h).next;
-                let hp = self.h(h).prev;
-                let c = self.h(hp).origin;
-                let e3 = self.edges.insert(Default::default());
-                let (x, y) = (e3.halfedge(0), e3.halfedge(1)); // m -> c, c -> m
-                self.h_mut(x).origin = m;
-                self.h_mut(y).origin = c;
-                let g = self.faces.insert(Face {
-                    he: h2,
-                    tag: self.faces[f].tag,
-                });
-                self.link3(h, x, hp, f); // (a, m, c)
-                self.link3(h2, hn, y, g); // (m, b, c)
-                self.faces[f].he = h;
-            }
-            None => {
-                // Boundary: ... -> h -> h2 -> old next -> ...
-                let n = self.h(h).next;
-                self.set_link(h, h2);
-                self.set_link(h2, n);
-                self.h_mut(h2).face = None;
-            }
+        let x = *self.he(h);
+        if x.face != NIL {
+            let f = x.face;
+            let (hn, hp) = (x.next, x.prev);
+            let c = self.he(hp).origin;
+            let e3 = self.add_edge(0);
+            let (y, z) = (2 * e3, 2 * e3 + 1); // m -> c, c -> m
+            self.he_mut(y).origin = m;
+            self.he_mut(z).origin = c;
+            let g = self.add_face(h2, self.ftag[f as usize]);
+            self.link3(h, y, hp, f); // (a, m, c)
+            self.link3(h2, hn, z, g); // (m, b, c)
+            self.fs.rec[f as usize].he = h;
+        } else {
+            // Boundary: ... -> h -> h2 -> old next -> ...
+            self.set_link(h2, x.next);
+            self.set_link(h, h2);
+            self.he_mut(h2).face = NIL;
         }
         // Side of t: face (b, a, d) = t, tn, tp; t now runs m -> a.
-        match self.h(t).face {
-            Some(f) => {
-                let tn = self.h(t).next;
-                let tp = self.h(t).prev;
-                let d = self.h(tp).origin;
-                let e4 = self.edges.insert(Default::default());
-                let (w, z) = (e4.halfedge(0), e4.halfedge(1)); // m -> d, d -> m
-                self.h_mut(w).origin = m;
-                self.h_mut(z).origin = d;
-                let g = self.faces.insert(Face {
-                    he: t2,
-                    tag: self.faces[f].tag,
-                });
-                self.link3(t, tn, z, f); // (m, a, d)
-                self.link3(t2, w, tp, g); // (b, m, d)
-                self.faces[f].he = t;
-            }
-            None => {
-                // Boundary: old prev -> t2 -> t -> ...
-                let pv = self.h(t).prev;
-                self.set_link(pv, t2);
-                self.set_link(t2, t);
-                self.h_mut(t2).face = None;
-            }
+        let x = *self.he(t);
+        if x.face != NIL {
+            let f = x.face;
+            let (tn, tp) = (x.next, x.prev);
+            let d = self.he(tp).origin;
+            let e4 = self.add_edge(0);
+            let (w, z) = (2 * e4, 2 * e4 + 1); // m -> d, d -> m
+            self.he_mut(w).origin = m;
+            self.he_mut(z).origin = d;
+            let g = self.add_face(t2, self.ftag[f as usize]);
+            self.link3(t, tn, z, f); // (m, a, d)
+            self.link3(t2, w, tp, g); // (b, m, d)
+            self.fs.rec[f as usize].he = t;
+        } else {
+            // Boundary: old prev -> t2 -> t -> ...
+            self.set_link(x.prev, t2);
+            self.set_link(t2, t);
+            self.he_mut(t2).face = NIL;
         }
         // The new vertex's outgoing half-edge: the boundary one if on the boundary.
-        let out = if self.h(h2).face.is_none() {
-            h2
-        } else if self.h(t).face.is_none() {
-            t
-        } else {
-            h2
-        };
-        self.vertices[m].out = Some(out);
+        let out = if self.he(t).face == NIL { t } else { h2 };
+        self.set_out(m, out);
         m
     }
 
     /// Sets `x.next = y` and `y.prev = x`.
     #[inline]
-    pub(crate) fn set_link(&mut self, x: HalfedgeId, y: HalfedgeId) {
-        self.h_mut(x).next = y;
-        self.h_mut(y).prev = x;
+    pub(crate) fn set_link(&mut self, x: u32, y: u32) {
+        self.he_mut(x).next = y;
+        self.he_mut(y).prev = x;
     }
 }
