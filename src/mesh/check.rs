@@ -5,6 +5,10 @@
 //! on a corrupted mesh.
 
 use super::{FaceId, HalfedgeId, Mesh, Point, VertexId, NIL};
+use rayon::prelude::*;
+
+/// Meshes with more faces than this are checked on several threads.
+const PARALLEL_FROM: usize = 100_000;
 use thiserror::Error;
 
 /// A violated half-edge invariant, naming the offending element.
@@ -137,28 +141,67 @@ impl<P: Point> Mesh<P> {
     /// counter-clockwise orientation of every face, in linear time.
     pub fn check(&self) -> Result<(), InvariantError> {
         self.check_topology()?;
-        if P::default().as_planar().is_some() {
-            for f in self.fs.live() {
-                let [a, b, c] = self.face_corners(f).map(|v| self.planar(v));
-                if crate::geom::orient2d(a, b, c) <= 0.0 {
-                    return Err(InvariantError::InvertedFace { face: self.fk(f) });
-                }
-            }
+        if P::default().as_planar().is_none() {
+            return Ok(());
         }
-        Ok(())
+        // Links are valid now. Large meshes are split in fixed slot ranges
+        // over threads; the lowest failing slot is reported either way.
+        let n = self.fs.slots() as u32;
+        let first_inverted = |lo: u32, hi: u32| {
+            (lo.max(1)..hi).find(|&f| {
+                self.fs.is_live(f) && {
+                    let [a, b, c] = self.face_corners(f).map(|v| self.planar(v));
+                    crate::geom::orient2d(a, b, c) <= 0.0
+                }
+            })
+        };
+        let bad = if n as usize > PARALLEL_FROM {
+            let chunk = (n / 8).max(1);
+            (0..n.div_ceil(chunk))
+                .into_par_iter()
+                .filter_map(|i| first_inverted(i * chunk, ((i + 1) * chunk).min(n)))
+                .min()
+        } else {
+            first_inverted(0, n)
+        };
+        match bad {
+            Some(f) => Err(InvariantError::InvertedFace { face: self.fk(f) }),
+            None => Ok(()),
+        }
     }
 
     /// The purely topological part of [`Mesh::check`].
     pub fn check_topology(&self) -> Result<(), InvariantError> {
         // Few passes, each a sweep through one record array: the edge pass
         // also gathers degrees, components and boundary half-edges. Every
-        // link is validated before it is followed.
+        // link is validated before the passes that follow links use it; the
+        // face pass reads links defensively, so on large meshes it runs
+        // beside the edge pass, and the vertex pass beside the loop and
+        // Euler passes. Errors are reported in pass order either way.
         let mut s = Scratch::new(self);
-        self.edge_pass(&mut s)?;
-        self.face_pass()?;
-        let loop_starts = self.loop_pass(&s)?;
-        self.vertex_pass(&s)?;
-        self.check_euler(&mut s, &loop_starts)
+        let parallel = self.fs.len() > PARALLEL_FROM;
+        let (edges, faces) = if parallel {
+            rayon::join(|| self.edge_pass(&mut s), || self.face_pass())
+        } else {
+            let e = self.edge_pass(&mut s);
+            let f = if e.is_ok() { self.face_pass() } else { Ok(()) };
+            (e, f)
+        };
+        edges?;
+        faces?;
+        let deg = std::mem::take(&mut s.deg);
+        let rest = |s: &mut Scratch| {
+            let loop_starts = self.loop_pass(s)?;
+            self.check_euler(&deg, s, &loop_starts)
+        };
+        if parallel {
+            let (vertices, rest) = rayon::join(|| self.vertex_pass(&deg), || rest(&mut s));
+            vertices?;
+            rest
+        } else {
+            self.vertex_pass(&deg)?;
+            rest(&mut s)
+        }
     }
 
     /// True when half-edge slot `h` is in range and its edge is live.
@@ -240,14 +283,20 @@ impl<P: Point> Mesh<P> {
             if !self.live_he(a) || self.he(a).face != f {
                 return Err(InvariantError::FaceHalfedge { face: self.fk(f) });
             }
-            // Links are validated by the edge pass, so the walk is safe.
-            let b = self.he(a).next;
-            let c = self.he(b).next;
+            // Read defensively: this pass may run before the edge pass has
+            // validated the links (a bad link is then reported by that pass).
+            let next = |h: u32| {
+                self.he
+                    .get(h as usize)
+                    .map_or(NIL, |r| if r.face == f { r.next } else { NIL })
+            };
+            let b = next(a);
+            let c = next(b);
             let len = if b == a {
                 1
             } else if c == a {
                 2
-            } else if self.he(c).next == a {
+            } else if next(c) == a {
                 3
             } else {
                 4
@@ -301,7 +350,7 @@ impl<P: Point> Mesh<P> {
 
     /// Vertex records and fans: one cycle covering all outgoing half-edges,
     /// no repeated neighbour, the boundary half-edge stored for boundary vertices.
-    fn vertex_pass(&self, s: &Scratch) -> Result<(), InvariantError> {
+    fn vertex_pass(&self, degrees: &[[u32; 2]]) -> Result<(), InvariantError> {
         let mut stamp = vec![NIL; self.vs.slots()];
         let mut live = 0;
         for v in self.vs.live() {
@@ -309,7 +358,7 @@ impl<P: Point> Mesh<P> {
             if !self.pos[v as usize].is_finite() {
                 return Err(InvariantError::NonFinitePosition { vertex: self.vk(v) });
             }
-            let [deg, bdeg] = s.deg[v as usize];
+            let [deg, bdeg] = degrees[v as usize];
             let out = self.out_ix(v);
             if out == NIL {
                 if deg != 0 {
@@ -358,14 +407,19 @@ impl<P: Point> Mesh<P> {
     /// Counted per vertex from degrees: a vertex with `k` outgoing half-edges,
     /// `b` of them boundary, owns `k/2` edges and `(k − b)/3` faces, so six
     /// times a component's characteristic is the sum of `6 − k − 2b`.
-    fn check_euler(&self, s: &mut Scratch, loop_starts: &[u32]) -> Result<(), InvariantError> {
-        let n = s.deg.len();
+    fn check_euler(
+        &self,
+        deg: &[[u32; 2]],
+        s: &mut Scratch,
+        loop_starts: &[u32],
+    ) -> Result<(), InvariantError> {
+        let n = deg.len();
         let mut chi6 = vec![0i64; n];
         let mut loops = vec![0usize; n];
         for v in self.vs.live() {
             if self.out_ix(v) != NIL {
                 let r = s.find(v) as usize;
-                let [k, b] = s.deg[v as usize];
+                let [k, b] = deg[v as usize];
                 chi6[r] += 6 - i64::from(k) - 2 * i64::from(b);
             }
         }
@@ -641,7 +695,8 @@ mod tests {
         // withheld gives chi = 1 with no boundary, which no genus fits.
         let mut s = Scratch::new(&m);
         m.edge_pass(&mut s).unwrap();
-        let r = m.check_euler(&mut s, &[]);
+        let deg = std::mem::take(&mut s.deg);
+        let r = m.check_euler(&deg, &mut s, &[]);
         assert_eq!(
             r,
             Err(InvariantError::EulerCharacteristic {

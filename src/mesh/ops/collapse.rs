@@ -91,7 +91,7 @@ impl<P: Point> Mesh<P> {
         let mut near = [NIL; 32];
         let mut n_near = 0;
         let mut spill = Vec::new();
-        for g in self.ring(u) {
+        for g in self.ring_from(h) {
             let y = self.tip_ix(g);
             if y == v || y == c || y == d {
                 continue;
@@ -103,7 +103,7 @@ impl<P: Point> Mesh<P> {
                 spill.push(y);
             }
         }
-        for g in self.ring(v) {
+        for g in self.ring_from(t) {
             let w = self.tip_ix(g);
             if near[..n_near].contains(&w) || spill.contains(&w) {
                 return Err(CollapseError::LinkCondition);

@@ -57,7 +57,9 @@ impl<P: Point> Mesh<P> {
     /// The flip's checks on edge slot `e`; its side-0 half-edge when it may be flipped.
     pub(crate) fn validate_flip(&self, e: u32) -> Result<u32, FlipError> {
         let q = self.flip_quad(e)?;
-        if q.c == q.d || self.find_ix(q.c, q.d).is_some() {
+        // Around c from its half-edge in the quad: no load of c's record.
+        let from_c = self.he(q.h).prev;
+        if q.c == q.d || self.ring_from(from_c).any(|g| self.tip_ix(g) == q.d) {
             return Err(FlipError::WouldDuplicateEdge);
         }
         let pos = |v: u32| self.pos[v as usize].as_planar();
