@@ -2,6 +2,7 @@
 
 use super::{FaceId, VertexId};
 use super::{He, Mesh, Point, NIL};
+use crate::csr::Csr;
 use thiserror::Error;
 
 /// Why an indexed triangle list is not a valid oriented manifold mesh.
@@ -141,42 +142,29 @@ impl<P: Point> Mesh<P> {
         let dst = |i: usize| faces[i / 3][(i % 3 + 1) % 3];
         let third = |i: usize| faces[i / 3][(i % 3 + 2) % 3];
 
-        // Outgoing corner half-edges per vertex (CSR), to find twins without hashing.
-        let mut start = vec![0u32; nv + 1];
-        for t in faces {
-            for &a in t {
-                start[a as usize + 1] += 1;
-            }
-        }
-        for v in 0..nv {
-            start[v + 1] += start[v];
-        }
-        let mut fill = start.clone();
-        let mut out = vec![0u32; 3 * nf];
-        // The tip of each entry of `out`, beside it: twin searches read no face rows.
-        let mut outd = vec![0u32; 3 * nf];
-        for i in 0..3 * nf {
-            let a = org(i) as usize;
-            out[fill[a] as usize] = i as u32;
-            outd[fill[a] as usize] = dst(i);
-            fill[a] += 1;
-        }
-        drop(fill);
-        let outs = |v: u32| &out[start[v as usize] as usize..start[v as usize + 1] as usize];
-        let range = |v: u32| start[v as usize] as usize..start[v as usize + 1] as usize;
+        // Outgoing corner half-edges per vertex, each with its tip beside it
+        // (twin searches read no face rows): twins are found without hashing.
+        let ring = Csr::corners_by_vertex(nv, faces, |f, k| {
+            ((3 * f + k) as u32, faces[f][(k + 1) % 3])
+        })
+        .ok_or(BuildError::TooLarge)?;
+        let out = |k: usize| ring.items[k].0;
+        let outd = |k: usize| ring.items[k].1;
+        let outs = |v: u32| ring.row(v as usize).iter().map(|&(c, _)| c);
+        let range = |v: u32| ring.range(v as usize);
 
         let mut twin = vec![NONE; 3 * nf];
         for (i, tw) in twin.iter_mut().enumerate() {
             let (a, b) = (org(i), dst(i));
             // Another face running a -> b too?
-            if let Some(k) = range(a).find(|&k| out[k] as usize != i && outd[k] == b) {
-                let j = out[k] as usize;
+            if let Some(k) = range(a).find(|&k| out(k) as usize != i && outd(k) == b) {
+                let j = out(k) as usize;
                 let (first, later) = (i.min(j) / 3, i.max(j) / 3);
                 if third(i) == third(j) {
                     return Err(BuildError::DuplicateFace { face: later, first });
                 }
-                let count = outs(a).iter().filter(|&&k| dst(k as usize) == b).count()
-                    + outs(b).iter().filter(|&&k| dst(k as usize) == a).count();
+                let count = outs(a).filter(|&k| dst(k as usize) == b).count()
+                    + outs(b).filter(|&k| dst(k as usize) == a).count();
                 if count >= 3 {
                     return Err(BuildError::NonManifoldEdge { a, b, faces: count });
                 }
@@ -187,8 +175,8 @@ impl<P: Point> Mesh<P> {
                     b,
                 });
             }
-            if let Some(k) = range(b).find(|&k| outd[k] == a) {
-                let j = out[k] as usize;
+            if let Some(k) = range(b).find(|&k| outd(k) == a) {
+                let j = out(k) as usize;
                 if third(i) == third(j) {
                     return Err(BuildError::DuplicateFace {
                         face: i.max(j) / 3,
@@ -221,12 +209,12 @@ impl<P: Point> Mesh<P> {
             if deg == 0 {
                 continue;
             }
-            let mut first = out[r.start] as usize;
+            let mut first = out(r.start) as usize;
             let mut ends = 0;
             for k in r {
-                if twin[out[k] as usize] == NONE {
+                if twin[out(k) as usize] == NONE {
                     ends += 1;
-                    first = out[k] as usize;
+                    first = out(k) as usize;
                 }
             }
             let mut count = 0;
@@ -243,7 +231,6 @@ impl<P: Point> Mesh<P> {
                 return Err(BuildError::NonManifoldVertex { vertex: v as u32 });
             }
         }
-        drop(outd);
 
         // Exact sizes up front: no regrowth while building, no slack left behind.
         let ne = twin
@@ -304,8 +291,8 @@ impl<P: Point> Mesh<P> {
         for v in 0..nv {
             let o = if bout[v] != NONE {
                 hid[bout[v] as usize] ^ 1
-            } else if start[v] < start[v + 1] {
-                hid[out[start[v] as usize] as usize]
+            } else if let Some(&(c, _)) = ring.row(v).first() {
+                hid[c as usize]
             } else {
                 NIL
             };

@@ -10,6 +10,7 @@
 //! the row passes run in parallel over fixed chunks of vertices and merge
 //! their results in vertex order: the same output on any number of threads.
 
+use crate::csr::Csr;
 use rayon::prelude::*;
 
 /// Neighbour entry of an edge with no other face.
@@ -21,7 +22,7 @@ const SAME: u32 = 1 << 31;
 
 /// One corner of a face: `id = 3 * face + k`, and the vertices after and
 /// before it in the face.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Corner {
     pub(crate) id: u32,
     pub(crate) next: u32,
@@ -36,56 +37,37 @@ impl Corner {
 }
 
 /// The corners at each vertex, in face order.
-pub(crate) struct Incidence {
-    offsets: Vec<u32>,
-    entries: Vec<Corner>,
-}
+pub(crate) struct Incidence(Csr<Corner>);
 
 impl Incidence {
     /// Builds the table; every index in `tris` must be `< n_vertices`, and
-    /// `3 * tris.len()` must fit in 31 bits (checked by `Work::new`).
+    /// `3 * tris.len()` must fit in 31 bits (both checked by `Work::new`).
     pub(crate) fn new(n_vertices: usize, tris: &[[u32; 3]]) -> Self {
-        let mut offsets = vec![0u32; n_vertices + 1];
-        for t in tris {
-            for &v in t {
-                offsets[v as usize + 1] += 1;
-            }
-        }
-        for i in 0..n_vertices {
-            offsets[i + 1] += offsets[i];
-        }
-        let mut fill: Vec<u32> = offsets[..n_vertices].to_vec();
-        let mut entries = vec![
+        let rows = Csr::corners_by_vertex(n_vertices, tris, |f, k| {
+            let t = tris[f];
             Corner {
-                id: 0,
-                next: 0,
-                prev: 0
-            };
-            tris.len() * 3
-        ];
-        for (f, t) in tris.iter().enumerate() {
-            for k in 0..3 {
-                let slot = &mut fill[t[k] as usize];
-                entries[*slot as usize] = Corner {
-                    id: (3 * f + k) as u32,
-                    next: t[(k + 1) % 3],
-                    prev: t[(k + 2) % 3],
-                };
-                *slot += 1;
+                id: (3 * f + k) as u32,
+                next: t[(k + 1) % 3],
+                prev: t[(k + 2) % 3],
             }
-        }
-        Incidence { offsets, entries }
+        });
+        debug_assert!(rows.is_some(), "indices are checked by Work::new");
+        // Unreachable by the precondition; empty rows rather than a panic.
+        Incidence(rows.unwrap_or_else(|| Csr {
+            start: vec![0; n_vertices + 1],
+            items: Vec::new(),
+        }))
     }
 
     /// Number of vertices.
     pub(crate) fn n_vertices(&self) -> usize {
-        self.offsets.len() - 1
+        self.0.rows()
     }
 
     /// Corners at vertex `v`.
     #[inline]
     pub(crate) fn corners(&self, v: usize) -> &[Corner] {
-        &self.entries[self.offsets[v] as usize..self.offsets[v + 1] as usize]
+        self.0.row(v)
     }
 
     /// Appends to `out` every face containing both `a` and `b`, ascending.
