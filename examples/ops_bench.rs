@@ -11,6 +11,8 @@
 //! (a, b) = (corner k, corner k+1) of face f of the *initial* grid. Each timed
 //! op finds the half-edge a→b (not found if absent, which covers a removed a or
 //! b), then flips its edge, splits it at the midpoint, or collapses a into b.
+//! The pairs are turned into vertex handles before timing (the peers' handles
+//! are plain indices, so they have no such lookup).
 //! Every repetition starts from a fresh clone (not timed); medians are printed,
 //! with the best repetition beside them (the peers report best of 5).
 //! Variants: the grid as a surface mesh (z = 0, topological rules only — the
@@ -118,11 +120,11 @@ enum Op {
     Collapse,
 }
 
-/// One timed pass of `op` over the list on `m`.
-fn run_op<P: Point>(m: &mut Mesh<P>, vids: &[VertexId], ops: &[(u32, u32)], op: Op) -> Counts {
+/// One timed pass of `op` over the list on `m`. The list names vertices by
+/// handle (converted before timing, as the peers' handles are their indices).
+fn run_op<P: Point>(m: &mut Mesh<P>, ops: &[(VertexId, VertexId)], op: Op) -> Counts {
     let mut c = Counts::default();
     for &(a, b) in ops {
-        let (a, b) = (vids[a as usize], vids[b as usize]);
         let Some(h) = m.find_halfedge(a, b) else {
             c.not_found += 1;
             continue;
@@ -190,6 +192,10 @@ fn measure<P: Point>(
         note: String::new(),
     });
     let vids: Vec<VertexId> = base.vertices().collect();
+    let ops: Vec<(VertexId, VertexId)> = ops
+        .iter()
+        .map(|&(a, b)| (vids[a as usize], vids[b as usize]))
+        .collect();
 
     let mut t = Vec::new();
     let mut visits = 0usize;
@@ -268,7 +274,7 @@ fn measure<P: Point>(
         for _ in 0..reps {
             let mut m = base.clone();
             let s = Instant::now();
-            let c = run_op(&mut m, &vids, ops, op);
+            let c = run_op(&mut m, &ops, op);
             t.push(s.elapsed());
             m.check().expect("edits keep the mesh valid");
             counts[i] = c;
