@@ -143,6 +143,23 @@ fn run_op<P: Point>(m: &mut Mesh<P>, ops: &[(VertexId, VertexId)], op: Op) -> Co
     c
 }
 
+/// Visits every vertex's neighbours; returns the visit count and the number
+/// of neighbours equal to their centre (0, read so the loop is not elided).
+/// Its own function, as a user's traversal would be, so the loop is compiled
+/// alone rather than inlined into the benchmark driver.
+#[inline(never)]
+fn one_ring<P: Point>(m: &Mesh<P>) -> (usize, usize) {
+    let mut n = 0usize;
+    let mut selfloops = 0usize;
+    for v in m.vertices() {
+        for w in m.neighbors(v) {
+            n += 1;
+            selfloops += usize::from(w == v);
+        }
+    }
+    (n, selfloops)
+}
+
 /// One measured line: our rate and the peers' (pmp-library, OpenMesh, tri-mesh).
 struct Line {
     name: &'static str,
@@ -201,14 +218,7 @@ fn measure<P: Point>(
     let mut visits = 0usize;
     for _ in 0..reps {
         let s = Instant::now();
-        let mut n = 0usize;
-        let mut selfloops = 0usize;
-        for v in base.vertices() {
-            for w in base.neighbors(v) {
-                n += 1;
-                selfloops += usize::from(w == v);
-            }
-        }
+        let (n, selfloops) = one_ring(&base);
         t.push(s.elapsed());
         assert_eq!(black_box(selfloops), 0);
         visits = n;
@@ -359,6 +369,7 @@ impl FlatRing {
     }
 
     /// Visits every vertex's neighbours counter-clockwise; returns the visit count.
+    #[inline(never)]
     fn traverse(&self) -> usize {
         let mut n = 0;
         let mut selfloops = 0;
