@@ -10,6 +10,7 @@
 //! * [`improve`]: constrained Delaunay edge flipping.
 //! * [`repair`]: from a triangle soup to a valid mesh, reporting every change.
 //! * [`io`]: OBJ, glTF/GLB, Gmsh MSH 4.1, VTK, SVG and PNG.
+//! * [`csr`]: compressed rows, e.g. the corners of indexed triangles by vertex.
 //!
 //! Numeric work runs on flat arrays: [`Mesh::to_indexed`] exports positions
 //! and faces with the handle of every row, so results can be written back
