@@ -3,52 +3,20 @@
 
 use halfmesh::geom::orient2d;
 
-/// Compressed rows: row `i` is `items[start[i]..start[i + 1]]`.
-#[derive(Clone, Debug, Default)]
-pub struct Csr {
-    /// Row offsets, `rows + 1` entries.
-    pub start: Vec<u32>,
-    /// Concatenated rows.
-    pub items: Vec<u32>,
-}
-
-impl Csr {
-    /// Row `i`.
-    #[inline]
-    pub fn row(&self, i: usize) -> &[u32] {
-        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
-    }
-
-    /// Number of rows.
-    pub fn rows(&self) -> usize {
-        self.start.len().saturating_sub(1)
-    }
-}
+/// Compressed rows of vertex or triangle indices (halfmesh's [`halfmesh::csr::Csr`]).
+pub type Csr = halfmesh::csr::Csr<u32>;
 
 /// For every vertex, the triangles that use it (ascending triangle index).
+///
+/// Every index must be `< n_vertices` (the pipeline checks its input first);
+/// a violation gives empty rows (and fails debug builds) rather than a panic.
 pub fn vertex_triangles(n_vertices: usize, triangles: &[[u32; 3]]) -> Csr {
-    let mut count = vec![0u32; n_vertices + 1];
-    for t in triangles {
-        for &v in t {
-            count[v as usize + 1] += 1;
-        }
-    }
-    for i in 0..n_vertices {
-        count[i + 1] += count[i];
-    }
-    let mut fill = count.clone();
-    let mut items = vec![0u32; count[n_vertices] as usize];
-    for (ti, t) in triangles.iter().enumerate() {
-        for &v in t {
-            let slot = &mut fill[v as usize];
-            items[*slot as usize] = ti as u32;
-            *slot += 1;
-        }
-    }
-    Csr {
-        start: count,
-        items,
-    }
+    let rows = Csr::corners_by_vertex(n_vertices, triangles, |f, _| f as u32);
+    debug_assert!(rows.is_some(), "triangle indices are checked first");
+    rows.unwrap_or_else(|| Csr {
+        start: vec![0; n_vertices + 1],
+        items: Vec::new(),
+    })
 }
 
 /// For every vertex, its distinct edge neighbours (ascending).
