@@ -17,9 +17,9 @@
 
 use halfmesh::geom::orient2d;
 
-use crate::kernels::{imr_grad, imr_vertex};
+use crate::kernels::{area2, imr_grad, imr_vertex, IMR_K};
 use crate::nlcg::{nlcg, CgRule, NlcgOptions, Objective};
-use crate::topology::{vertex_neighbors, vertex_triangles, Csr};
+use crate::topology::{vertex_triangles, Csr};
 
 /// Settings of step 4.
 #[derive(Clone, Copy, Debug)]
@@ -61,24 +61,84 @@ fn oriented(t: [u32; 3], v: usize) -> (usize, usize) {
     (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize)
 }
 
-/// `Σ q²` over the star of `v` with `v` at `p`, or `None` if a star triangle
-/// would not be strictly counter-clockwise (exact).
-fn star_value(
-    v: usize,
-    p: [f64; 2],
-    x: &[[f64; 2]],
-    tris: &[[u32; 3]],
-    vt: &Csr,
-    power: i32,
-) -> Option<f64> {
+/// For every vertex, the opposite edges of its star triangles, each
+/// counter-clockwise after the vertex (so `(v, a, b)` is the triangle):
+/// built once per call so the hot loops never search a triangle for `v`.
+struct Stars {
+    start: Vec<u32>,
+    edges: Vec<[u32; 2]>,
+}
+
+impl Stars {
+    fn new(n: usize, tris: &[[u32; 3]]) -> Self {
+        let vt = vertex_triangles(n, tris);
+        let edges = (0..n)
+            .flat_map(|v| {
+                vt.row(v).iter().map(move |&ti| {
+                    let (a, b) = oriented(tris[ti as usize], v);
+                    [a as u32, b as u32]
+                })
+            })
+            .collect();
+        Stars {
+            start: vt.start,
+            edges,
+        }
+    }
+
+    #[inline]
+    fn row(&self, v: usize) -> &[[u32; 2]] {
+        &self.edges[self.start[v] as usize..self.start[v + 1] as usize]
+    }
+}
+
+/// `a^n` by binary powering, for the small exponents of the star
+/// objectives (the same products as `f64::powi`, without its libcall).
+#[inline]
+fn ipow(mut a: f64, n: i32) -> f64 {
+    let mut b = n.unsigned_abs();
+    let mut r = 1.0;
+    loop {
+        if b & 1 != 0 {
+            r *= a;
+        }
+        b >>= 1;
+        if b == 0 {
+            break;
+        }
+        a *= a;
+    }
+    if n < 0 {
+        1.0 / r
+    } else {
+        r
+    }
+}
+
+/// IMR of the triangle `x, p, q` alone (the value of [`imr_vertex`], same
+/// arithmetic), or `None` when the floating-point area is not positive.
+#[inline]
+fn imr_value(x: [f64; 2], p: [f64; 2], q: [f64; 2]) -> Option<f64> {
+    let a = 0.5 * area2(x, p, q);
+    if a.is_nan() || a <= 0.0 {
+        return None;
+    }
+    let d = |u: [f64; 2], v: [f64; 2]| (u[0] - v[0]).powi(2) + (u[1] - v[1]).powi(2);
+    let s = d(x, p) + d(p, q) + d(q, x);
+    Some(s / (IMR_K * a))
+}
+
+/// `Σ q^power` over the star of `v` with `v` at `p`, or `None` if a star
+/// triangle would not be strictly counter-clockwise (exact).
+#[inline]
+fn star_value(v: usize, p: [f64; 2], x: &[[f64; 2]], stars: &Stars, power: i32) -> Option<f64> {
     let mut f = 0.0;
-    for &ti in vt.row(v) {
-        let (a, b) = oriented(tris[ti as usize], v);
-        if orient2d(p, x[a], x[b]) <= 0.0 {
+    for &[a, b] in stars.row(v) {
+        let (pa, pb) = (x[a as usize], x[b as usize]);
+        if orient2d(p, pa, pb) <= 0.0 {
             return None;
         }
-        let (q, _, _) = imr_vertex(p, x[a], x[b])?;
-        f += q.powi(power);
+        f += ipow(imr_value(p, pa, pb)?, power);
     }
     Some(f)
 }
@@ -103,8 +163,8 @@ pub fn smooth_local_from(
     start: Option<&[bool]>,
 ) -> SmoothReport {
     let n = x.len();
-    let vt = vertex_triangles(n, tris);
-    let nb = vertex_neighbors(n, tris, &vt);
+    let stars = Stars::new(n, tris);
+    let nb = star_neighbors(n, &stars);
     let mut dirty: Vec<bool> = match start {
         Some(s) if s.len() == n => (0..n).map(|v| s[v] && !fixed[v]).collect(),
         _ => fixed.iter().map(|f| !f).collect(),
@@ -115,12 +175,12 @@ pub fn smooth_local_from(
         order.clear();
         for v in 0..n {
             if dirty[v] {
-                let worst = vt
+                let p = x[v];
+                let worst = stars
                     .row(v)
                     .iter()
-                    .map(|&ti| {
-                        let (a, b) = oriented(tris[ti as usize], v);
-                        imr_vertex(x[v], x[a], x[b]).map_or(f64::INFINITY, |r| r.0)
+                    .map(|&[a, b]| {
+                        imr_value(p, x[a as usize], x[b as usize]).unwrap_or(f64::INFINITY)
                     })
                     .fold(0.0f64, f64::max);
                 order.push((worst, v as u32));
@@ -136,7 +196,7 @@ pub fn smooth_local_from(
             let v = v as usize;
             dirty[v] = false;
             rep.evaluations += 1;
-            if let Some(gain) = newton_vertex(v, x, tris, &vt, opt.power) {
+            if let Some(gain) = newton_vertex(v, x, &stars, opt.power) {
                 if gain > opt.tolerance {
                     for &w in nb.row(v) {
                         if !fixed[w as usize] {
@@ -151,26 +211,38 @@ pub fn smooth_local_from(
     rep
 }
 
+/// Distinct neighbours of every vertex (ascending), from its star edges.
+fn star_neighbors(n: usize, stars: &Stars) -> Csr {
+    let mut start = Vec::with_capacity(n + 1);
+    let mut items = Vec::with_capacity(stars.edges.len() * 2);
+    start.push(0u32);
+    let mut scratch = Vec::new();
+    for v in 0..n {
+        scratch.clear();
+        for e in stars.row(v) {
+            scratch.extend_from_slice(e);
+        }
+        scratch.sort_unstable();
+        scratch.dedup();
+        items.extend_from_slice(&scratch);
+        start.push(items.len() as u32);
+    }
+    Csr { start, items }
+}
+
 /// Newton steps on the star of `v`; returns the relative decrease achieved.
-fn newton_vertex(
-    v: usize,
-    x: &mut [[f64; 2]],
-    tris: &[[u32; 3]],
-    vt: &Csr,
-    power: i32,
-) -> Option<f64> {
+fn newton_vertex(v: usize, x: &mut [[f64; 2]], stars: &Stars, power: i32) -> Option<f64> {
     let pw = f64::from(power);
-    let f_start = star_value(v, x[v], x, tris, vt, power)?;
+    let f_start = star_value(v, x[v], x, stars, power)?;
     let mut f = f_start;
     for _ in 0..2 {
         let p = x[v];
         let (mut g, mut h) = ([0.0; 2], [[0.0; 2]; 2]);
-        for &ti in vt.row(v) {
-            let (a, b) = oriented(tris[ti as usize], v);
-            let (q, gq, hq) = imr_vertex(p, x[a], x[b])?;
+        for &[a, b] in stars.row(v) {
+            let (q, gq, hq) = imr_vertex(p, x[a as usize], x[b as usize])?;
             // f = q^p: ∇f = p q^(p−1) ∇q, ∇²f = p (p−1) q^(p−2) ∇q∇qᵀ + p q^(p−1) ∇²q
-            let d1 = pw * q.powi(power - 1);
-            let d2 = pw * (pw - 1.0) * q.powi(power - 2);
+            let d1 = pw * ipow(q, power - 1);
+            let d2 = pw * (pw - 1.0) * ipow(q, power - 2);
             for i in 0..2 {
                 g[i] += d1 * gq[i];
                 for j in 0..2 {
@@ -195,7 +267,7 @@ fn newton_vertex(
         let mut accepted = false;
         for _ in 0..20 {
             let q = [p[0] + t * d[0], p[1] + t * d[1]];
-            if let Some(fq) = star_value(v, q, x, tris, vt, power) {
+            if let Some(fq) = star_value(v, q, x, stars, power) {
                 if fq < f {
                     x[v] = q;
                     f = fq;
