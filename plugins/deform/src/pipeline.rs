@@ -16,7 +16,7 @@ use thiserror::Error;
 use crate::femwarp::{Coefficients, Femwarp, FemwarpError};
 use crate::motion::{check_boundary, MotionError};
 use crate::report::{MeshSize, Report, StepReport};
-use crate::smooth::{smooth_local, smooth_local_from, smooth_paper, SmoothOptions};
+use crate::smooth::{repair_worst, smooth_local, smooth_local_from, smooth_paper, SmoothOptions};
 use crate::swap::{delaunay_swaps, quality_swaps, SwapError};
 use crate::topology::{boundary_edges, boundary_vertices, count_inverted};
 use crate::untangle::{untangle_local_attempt, untangle_paper, UntangleOptions};
@@ -304,6 +304,14 @@ pub fn deform_with_progress(
                 smooth_time += t.elapsed().as_secs_f64();
                 smooth_it += r.iterations;
             }
+        }
+        if swap_on && smooth_on && opt.optimizer == Optimizer::Default {
+            // Flips that smoothing makes worthwhile, for the triangles worse
+            // than the initial mesh's worst (counted with the swaps).
+            let t = Instant::now();
+            let (f, _) = repair_worst(&mut x, &mut tris, &fixed, initial.max, opt.max_power);
+            flips += f;
+            swap_time += t.elapsed().as_secs_f64();
         }
         if smooth_on && opt.optimizer == Optimizer::Default && opt.max_power > opt.smooth.power {
             // A last pass on Σ q^p with a high p pulls the worst elements down.

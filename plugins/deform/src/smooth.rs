@@ -131,9 +131,9 @@ fn imr_value(x: [f64; 2], p: [f64; 2], q: [f64; 2]) -> Option<f64> {
 /// `Σ q^power` over the star of `v` with `v` at `p`, or `None` if a star
 /// triangle would not be strictly counter-clockwise (exact).
 #[inline]
-fn star_value(v: usize, p: [f64; 2], x: &[[f64; 2]], stars: &Stars, power: i32) -> Option<f64> {
+fn star_value(p: [f64; 2], x: &[[f64; 2]], star: &[[u32; 2]], power: i32) -> Option<f64> {
     let mut f = 0.0;
-    for &[a, b] in stars.row(v) {
+    for &[a, b] in star {
         let (pa, pb) = (x[a as usize], x[b as usize]);
         if orient2d(p, pa, pb) <= 0.0 {
             return None;
@@ -196,7 +196,7 @@ pub fn smooth_local_from(
             let v = v as usize;
             dirty[v] = false;
             rep.evaluations += 1;
-            if let Some(gain) = newton_vertex(v, x, &stars, opt.power) {
+            if let Some(gain) = newton_vertex(v, x, stars.row(v), opt.power) {
                 if gain > opt.tolerance {
                     for &w in nb.row(v) {
                         if !fixed[w as usize] {
@@ -231,14 +231,14 @@ fn star_neighbors(n: usize, stars: &Stars) -> Csr {
 }
 
 /// Newton steps on the star of `v`; returns the relative decrease achieved.
-fn newton_vertex(v: usize, x: &mut [[f64; 2]], stars: &Stars, power: i32) -> Option<f64> {
+fn newton_vertex(v: usize, x: &mut [[f64; 2]], star: &[[u32; 2]], power: i32) -> Option<f64> {
     let pw = f64::from(power);
-    let f_start = star_value(v, x[v], x, stars, power)?;
+    let f_start = star_value(x[v], x, star, power)?;
     let mut f = f_start;
     for _ in 0..2 {
         let p = x[v];
         let (mut g, mut h) = ([0.0; 2], [[0.0; 2]; 2]);
-        for &[a, b] in stars.row(v) {
+        for &[a, b] in star {
             let (q, gq, hq) = imr_vertex(p, x[a as usize], x[b as usize])?;
             // f = q^p: ∇f = p q^(p−1) ∇q, ∇²f = p (p−1) q^(p−2) ∇q∇qᵀ + p q^(p−1) ∇²q
             let d1 = pw * ipow(q, power - 1);
@@ -267,7 +267,7 @@ fn newton_vertex(v: usize, x: &mut [[f64; 2]], stars: &Stars, power: i32) -> Opt
         let mut accepted = false;
         for _ in 0..20 {
             let q = [p[0] + t * d[0], p[1] + t * d[1]];
-            if let Some(fq) = star_value(v, q, x, stars, power) {
+            if let Some(fq) = star_value(q, x, star, power) {
                 if fq < f {
                     x[v] = q;
                     f = fq;
@@ -282,6 +282,141 @@ fn newton_vertex(v: usize, x: &mut [[f64; 2]], stars: &Stars, power: i32) -> Opt
         }
     }
     Some((f_start - f) / f_start)
+}
+
+/// Repairs the worst triangles by flips that smoothing makes worthwhile.
+/// Each triangle whose IMR exceeds `threshold` (worst first) tries the flip
+/// of each of its interior edges (both new triangles strictly
+/// counter-clockwise, exact), followed by a few `power`-objective Newton
+/// passes on the free vertices of the flipped quad; the first flip after
+/// which the largest IMR around the quad is lower is kept, otherwise the
+/// flip and the moves are undone. Smoothing alone cannot fix some fans — a
+/// fixed boundary vertex with two triangles and one apex keeps them obtuse
+/// wherever the apex goes — and the Delaunay criterion keeps such fans, so
+/// this runs after the last Delaunay round. Positions stay valid: each move
+/// is checked exactly. Returns the flips kept and the vertices whose
+/// triangles changed.
+pub fn repair_worst(
+    x: &mut [[f64; 2]],
+    tris: &mut [[u32; 3]],
+    fixed: &[bool],
+    threshold: f64,
+    power: i32,
+) -> (usize, Vec<bool>) {
+    use std::collections::HashMap;
+    let n = x.len();
+    let mut changed = vec![false; n];
+    let tq = |x: &[[f64; 2]], t: [u32; 3]| {
+        imr_value(x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]).unwrap_or(f64::INFINITY)
+    };
+    let mut bad: Vec<(f64, u32)> = tris
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| (tq(x, t), i as u32))
+        .filter(|e| e.0 > threshold)
+        .collect();
+    if bad.is_empty() {
+        return (0, changed);
+    }
+    bad.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    // Directed edge (a, b) → the triangle that has it; vertex → triangles.
+    let mut owner: HashMap<(u32, u32), u32> = HashMap::with_capacity(tris.len() * 3);
+    let mut vt: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for (i, t) in tris.iter().enumerate() {
+        for k in 0..3 {
+            owner.insert((t[k], t[(k + 1) % 3]), i as u32);
+            vt[t[k] as usize].push(i as u32);
+        }
+    }
+    let region_max = |x: &[[f64; 2]], tris: &[[u32; 3]], vt: &[Vec<u32>], quad: [u32; 4]| {
+        quad.iter()
+            .flat_map(|&v| vt[v as usize].iter())
+            .map(|&t| tq(x, tris[t as usize]))
+            .fold(0.0f64, f64::max)
+    };
+    let star_of = |tris: &[[u32; 3]], vt: &[Vec<u32>], v: u32| -> Vec<[u32; 2]> {
+        vt[v as usize]
+            .iter()
+            .map(|&t| {
+                let (a, b) = oriented(tris[t as usize], v as usize);
+                [a as u32, b as u32]
+            })
+            .collect()
+    };
+    let mut flips = 0;
+    for &(_, ti) in &bad {
+        let t1 = tris[ti as usize];
+        if tq(x, t1) <= threshold {
+            continue;
+        }
+        for k in 0..3 {
+            let (a, b, c) = (t1[k], t1[(k + 1) % 3], t1[(k + 2) % 3]);
+            let Some(&tj) = owner.get(&(b, a)) else {
+                continue; // boundary edge
+            };
+            let t2 = tris[tj as usize];
+            let Some(&d) = t2.iter().find(|&&w| w != a && w != b) else {
+                continue;
+            };
+            let (n1, n2) = ([a, d, c], [d, b, c]);
+            let ok =
+                |t: [u32; 3]| orient2d(x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]) > 0.0;
+            if !ok(n1) || !ok(n2) || owner.contains_key(&(c, d)) || owner.contains_key(&(d, c)) {
+                continue;
+            }
+            let quad = [a, b, c, d];
+            let before = region_max(x, tris, &vt, quad);
+            let saved = quad.map(|v| x[v as usize]);
+            let set = |tris: &mut [[u32; 3]], vt: &mut [Vec<u32>], flip: bool| {
+                let (p1, p2) = if flip { (n1, n2) } else { (t1, t2) };
+                tris[ti as usize] = p1;
+                tris[tj as usize] = p2;
+                // a leaves tj, b leaves ti, c joins tj, d joins ti (or back).
+                let (del, add) = if flip {
+                    ([(a, tj), (b, ti)], [(c, tj), (d, ti)])
+                } else {
+                    ([(c, tj), (d, ti)], [(a, tj), (b, ti)])
+                };
+                for (v, t) in del {
+                    vt[v as usize].retain(|&e| e != t);
+                }
+                for (v, t) in add {
+                    vt[v as usize].push(t);
+                }
+            };
+            set(tris, &mut vt, true);
+            for _ in 0..3 {
+                for &v in &quad {
+                    if !fixed[v as usize] {
+                        let star = star_of(tris, &vt, v);
+                        newton_vertex(v as usize, x, &star, power);
+                    }
+                }
+            }
+            if region_max(x, tris, &vt, quad) < before {
+                for t in [t1, t2] {
+                    for k in 0..3 {
+                        owner.remove(&(t[k], t[(k + 1) % 3]));
+                    }
+                }
+                for (i, t) in [(ti, n1), (tj, n2)] {
+                    for k in 0..3 {
+                        owner.insert((t[k], t[(k + 1) % 3]), i);
+                    }
+                }
+                for v in quad {
+                    changed[v as usize] = true;
+                }
+                flips += 1;
+                break;
+            }
+            set(tris, &mut vt, false);
+            for (v, p) in quad.iter().zip(saved) {
+                x[*v as usize] = p;
+            }
+        }
+    }
+    (flips, changed)
 }
 
 /// Eigenvalues of a symmetric 2×2 matrix, ascending.
