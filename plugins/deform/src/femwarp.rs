@@ -8,10 +8,17 @@
 
 use std::time::Instant;
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use std::sync::Arc;
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Mat, Side};
+use faer::{Conj, Mat, Par, Side};
 use thiserror::Error;
 
 /// Why FEMWARP could not run.
@@ -116,6 +123,15 @@ pub struct FemwarpTimings {
     pub solve: f64,
 }
 
+/// Which Cholesky kernel the symbolic analysis selects.
+const SUPERNODAL: SupernodalThreshold = SupernodalThreshold::FORCE_SUPERNODAL;
+
+/// The symbolic Cholesky analysis (fill-reducing ordering and factor
+/// structure) of a FEMWARP operator: it depends only on the connectivity
+/// and the fixed set, so the sub-steps of one motion share it.
+#[derive(Clone, Debug)]
+pub struct SymbolicFactor(Arc<SymbolicCholesky<usize>>);
+
 /// A factorized FEMWARP operator on one mesh; solves for any boundary
 /// positions (used again by the sub-step fallback).
 pub struct Femwarp {
@@ -125,8 +141,9 @@ pub struct Femwarp {
     interior: Vec<u32>,
     /// Entries of A_IB: (interior index, fixed vertex, value), summed.
     a_ib: Vec<(u32, u32, f64)>,
-    llt: Option<Llt<usize, f64>>,
-    symbolic: Option<SymbolicLlt<usize>>,
+    /// Values of the Cholesky factor (layout of `symbolic`).
+    factor: Vec<f64>,
+    symbolic: Option<SymbolicFactor>,
     /// Phase timings of construction (assemble, factor).
     pub timings: FemwarpTimings,
 }
@@ -145,7 +162,7 @@ impl Femwarp {
 
     /// The symbolic factorization (ordering and elimination tree), shared
     /// cheaply; it depends only on the connectivity and the fixed set.
-    pub fn symbolic(&self) -> Option<SymbolicLlt<usize>> {
+    pub fn symbolic(&self) -> Option<SymbolicFactor> {
         self.symbolic.clone()
     }
 
@@ -157,7 +174,7 @@ impl Femwarp {
         triangles: &[[u32; 3]],
         fixed: &[bool],
         coef: Coefficients,
-        symbolic: Option<SymbolicLlt<usize>>,
+        symbolic: Option<SymbolicFactor>,
     ) -> Result<Self, FemwarpError> {
         let n = positions.len();
         if fixed.len() != n {
@@ -239,9 +256,9 @@ impl Femwarp {
         });
         let mut timings = FemwarpTimings::default();
         let mut symbolic_out = None;
-        let llt = if ni == 0 {
+        let mut factor = Vec::new();
+        if ni == 0 {
             timings.assemble = t0.elapsed().as_secs_f64();
-            None
         } else {
             let a = SparseColMat::<usize, f64>::try_new_from_triplets(ni, ni, &trip)
                 .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
@@ -249,21 +266,48 @@ impl Femwarp {
             let t1 = Instant::now();
             let sym = match symbolic {
                 Some(s) => s,
-                None => SymbolicLlt::try_new(a.symbolic(), Side::Upper)
-                    .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?,
+                None => {
+                    // Supernodal always: on these 2D meshes it factors about
+                    // twice as fast as the simplicial kernel faer would pick.
+                    let params = CholeskySymbolicParams {
+                        supernodal_flop_ratio_threshold: SUPERNODAL,
+                        ..Default::default()
+                    };
+                    let s = factorize_symbolic_cholesky(
+                        a.symbolic(),
+                        Side::Upper,
+                        SymmetricOrdering::Amd,
+                        params,
+                    )
+                    .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
+                    SymbolicFactor(Arc::new(s))
+                }
             };
-            symbolic_out = Some(sym.clone());
-            let llt = Llt::try_new_with_symbolic(sym, a.as_ref(), Side::Upper)
+            factor = vec![0.0; sym.0.len_val()];
+            let req = sym
+                .0
+                .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+            let mut buf = MemBuffer::new(req);
+            sym.0
+                .factorize_numeric_llt(
+                    &mut factor,
+                    a.as_ref(),
+                    Side::Upper,
+                    LltRegularization::default(),
+                    Par::Seq,
+                    MemStack::new(&mut buf),
+                    Default::default(),
+                )
                 .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
+            symbolic_out = Some(sym);
             timings.factor = t1.elapsed().as_secs_f64();
-            Some(llt)
-        };
+        }
         Ok(Femwarp {
             n_vertices: n,
             interior_index,
             interior,
             a_ib,
-            llt,
+            factor,
             symbolic: symbolic_out,
             timings,
         })
@@ -281,7 +325,7 @@ impl Femwarp {
             });
         }
         let mut out = boundary_positions.to_vec();
-        let Some(llt) = &self.llt else {
+        let Some(sym) = &self.symbolic else {
             return Ok(out);
         };
         let ni = self.interior.len();
@@ -291,7 +335,13 @@ impl Femwarp {
             rhs[(i as usize, 0)] -= k * xb[0];
             rhs[(i as usize, 1)] -= k * xb[1];
         }
-        llt.solve_in_place(rhs.as_mut());
+        let mut buf = MemBuffer::new(sym.0.solve_in_place_scratch::<f64>(2, Par::Seq));
+        LltRef::new(&sym.0, &self.factor).solve_in_place_with_conj(
+            Conj::No,
+            rhs.as_mut(),
+            Par::Seq,
+            MemStack::new(&mut buf),
+        );
         for (i, &v) in self.interior.iter().enumerate() {
             out[v as usize] = [rhs[(i, 0)], rhs[(i, 1)]];
         }
