@@ -17,7 +17,7 @@ use faer::sparse::linalg::cholesky::{
     SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, Mat, Par, Side};
 use thiserror::Error;
 
@@ -126,24 +126,129 @@ pub struct FemwarpTimings {
 /// Which Cholesky kernel the symbolic analysis selects.
 const SUPERNODAL: SupernodalThreshold = SupernodalThreshold::FORCE_SUPERNODAL;
 
-/// The symbolic Cholesky analysis (fill-reducing ordering and factor
-/// structure) of a FEMWARP operator: it depends only on the connectivity
-/// and the fixed set, so the sub-steps of one motion share it.
+/// What the FEMWARP operators of one mesh share: the split into interior
+/// and fixed vertices, the sparsity pattern of `A_II` with the slot every
+/// element entry adds into, and the symbolic Cholesky analysis
+/// (fill-reducing ordering and factor structure). It depends only on the
+/// connectivity and the fixed set, so the sub-steps of one motion build it
+/// once and only redo the element loop and the numeric factorization.
 #[derive(Clone, Debug)]
-pub struct SymbolicFactor(Arc<SymbolicCholesky<usize>>);
+pub struct SymbolicFactor(Arc<Plan>);
+
+#[derive(Debug)]
+struct Plan {
+    triangles: Vec<[u32; 3]>,
+    fixed: Vec<bool>,
+    /// vertex → interior index, or `u32::MAX` for fixed vertices.
+    interior_index: Vec<u32>,
+    interior: Vec<u32>,
+    /// Upper triangle of `A_II`, sorted columns.
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    /// Per triangle, 9 entries (`i * 3 + j`): a slot of `A_II`'s values,
+    /// `IB | k` for entry `k` of `ib`, or `u32::MAX` (not stored).
+    slots: Vec<u32>,
+    /// Entries of `A_IB`: (interior index, fixed vertex).
+    ib: Vec<(u32, u32)>,
+    cholesky: Option<SymbolicCholesky<usize>>,
+}
+
+/// Flag of a slot that points into `A_IB`.
+const IB: u32 = 1 << 31;
+
+impl Plan {
+    fn new(triangles: &[[u32; 3]], fixed: &[bool]) -> Result<Plan, FemwarpError> {
+        let n = fixed.len();
+        let mut interior_index = vec![u32::MAX; n];
+        let mut interior = Vec::new();
+        for v in 0..n {
+            if !fixed[v] {
+                interior_index[v] = interior.len() as u32;
+                interior.push(v as u32);
+            }
+        }
+        let ni = interior.len();
+        if 2 * triangles.len() * 9 >= IB as usize {
+            return Err(FemwarpError::Factorization("mesh too large".into()));
+        }
+        // (column, row, entry) of A_II's upper triangle; (row, vertex, entry) of A_IB.
+        let mut ii: Vec<(u32, u32, u32)> = Vec::with_capacity(triangles.len() * 6);
+        let mut ib: Vec<(u32, u32, u32)> = Vec::new();
+        for (ti, t) in triangles.iter().enumerate() {
+            for i in 0..3 {
+                for j in 0..3 {
+                    let e = (ti * 9 + i * 3 + j) as u32;
+                    let (a, b) = (interior_index[t[i] as usize], interior_index[t[j] as usize]);
+                    if a != u32::MAX && b != u32::MAX {
+                        if a <= b {
+                            ii.push((b, a, e));
+                        }
+                    } else if a != u32::MAX {
+                        ib.push((a, t[j], e));
+                    }
+                }
+            }
+        }
+        let mut slots = vec![u32::MAX; triangles.len() * 9];
+        ii.sort_unstable();
+        let mut col_ptr = vec![0usize; ni + 1];
+        let mut row_idx = Vec::new();
+        for (k, &(c, r, e)) in ii.iter().enumerate() {
+            if k == 0 || (ii[k - 1].0, ii[k - 1].1) != (c, r) {
+                row_idx.push(r as usize);
+                col_ptr[c as usize + 1] += 1;
+            }
+            slots[e as usize] = (row_idx.len() - 1) as u32;
+        }
+        for c in 0..ni {
+            col_ptr[c + 1] += col_ptr[c];
+        }
+        ib.sort_unstable();
+        let mut ib_keys: Vec<(u32, u32)> = Vec::new();
+        for &(r, v, e) in &ib {
+            if ib_keys.last() != Some(&(r, v)) {
+                ib_keys.push((r, v));
+            }
+            slots[e as usize] = IB | (ib_keys.len() - 1) as u32;
+        }
+        let cholesky = if ni == 0 {
+            None
+        } else {
+            let pattern = SymbolicSparseColMatRef::new_checked(ni, ni, &col_ptr, None, &row_idx);
+            // Supernodal always: on these 2D meshes it factors about three
+            // times as fast as the simplicial kernel faer's heuristic picks.
+            let params = CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: SUPERNODAL,
+                ..Default::default()
+            };
+            Some(
+                factorize_symbolic_cholesky(pattern, Side::Upper, SymmetricOrdering::Amd, params)
+                    .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?,
+            )
+        };
+        Ok(Plan {
+            triangles: triangles.to_vec(),
+            fixed: fixed.to_vec(),
+            interior_index,
+            interior,
+            col_ptr,
+            row_idx,
+            slots,
+            ib: ib_keys,
+            cholesky,
+        })
+    }
+}
 
 /// A factorized FEMWARP operator on one mesh; solves for any boundary
 /// positions (used again by the sub-step fallback).
 pub struct Femwarp {
     n_vertices: usize,
-    /// vertex → interior index, or `u32::MAX` for fixed vertices.
-    interior_index: Vec<u32>,
-    interior: Vec<u32>,
-    /// Entries of A_IB: (interior index, fixed vertex, value), summed.
-    a_ib: Vec<(u32, u32, f64)>,
-    /// Values of the Cholesky factor (layout of `symbolic`).
+    plan: Arc<Plan>,
+    /// Values of A_IB, parallel to `plan.ib`.
+    a_ib: Vec<f64>,
+    /// Values of the Cholesky factor (layout of `plan.cholesky`).
     factor: Vec<f64>,
-    symbolic: Option<SymbolicFactor>,
     /// Phase timings of construction (assemble, factor).
     pub timings: FemwarpTimings,
 }
@@ -160,15 +265,16 @@ impl Femwarp {
         Self::with_symbolic(positions, triangles, fixed, coef, None)
     }
 
-    /// The symbolic factorization (ordering and elimination tree), shared
-    /// cheaply; it depends only on the connectivity and the fixed set.
+    /// The structure this operator was built on, to share with operators
+    /// on the same triangles and fixed set.
     pub fn symbolic(&self) -> Option<SymbolicFactor> {
-        self.symbolic.clone()
+        Some(SymbolicFactor(self.plan.clone()))
     }
 
-    /// [`Femwarp::new`] reusing the symbolic factorization of an operator on
-    /// the same triangles and fixed set (the sub-steps of one motion): only
-    /// the numeric factorization is redone.
+    /// [`Femwarp::new`] reusing the structure of an operator on the same
+    /// triangles and fixed set (the sub-steps of one motion): only the
+    /// element loop and the numeric factorization are redone. A structure
+    /// of other triangles or another fixed set is ignored (rebuilt).
     pub fn with_symbolic(
         positions: &[[f64; 2]],
         triangles: &[[u32; 3]],
@@ -191,28 +297,23 @@ impl Femwarp {
                 beta: coef.beta,
             });
         }
-        let t0 = Instant::now();
-        let mut interior_index = vec![u32::MAX; n];
-        let mut interior = Vec::new();
-        for v in 0..n {
-            if !fixed[v] {
-                interior_index[v] = interior.len() as u32;
-                interior.push(v as u32);
+        for (ti, t) in triangles.iter().enumerate() {
+            if let Some(&v) = t.iter().find(|&&v| v as usize >= n) {
+                return Err(FemwarpError::BadIndex {
+                    triangle: ti,
+                    vertex: v,
+                    n_vertices: n,
+                });
             }
         }
-        let ni = interior.len();
-        let mut trip: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(triangles.len() * 6);
-        let mut a_ib = Vec::new();
+        let t0 = Instant::now();
+        let plan = match symbolic {
+            Some(SymbolicFactor(p)) if p.triangles == triangles && p.fixed == fixed => p,
+            _ => Arc::new(Plan::new(triangles, fixed)?),
+        };
+        let mut a_ii = vec![0.0; plan.row_idx.len()];
+        let mut a_ib = vec![0.0; plan.ib.len()];
         for (ti, t) in triangles.iter().enumerate() {
-            for &v in t {
-                if v as usize >= n {
-                    return Err(FemwarpError::BadIndex {
-                        triangle: ti,
-                        vertex: v,
-                        n_vertices: n,
-                    });
-                }
-            }
             let p = [
                 positions[t[0] as usize],
                 positions[t[1] as usize],
@@ -231,84 +332,53 @@ impl Femwarp {
             }
             // K_ij = A (α gx_i gx_j + β gy_i gy_j) / (2A)^2 = (...) / (2 · 2A).
             let s = 1.0 / (2.0 * area2);
+            let slots = &plan.slots[ti * 9..ti * 9 + 9];
             for i in 0..3 {
                 for j in 0..3 {
+                    let slot = slots[i * 3 + j];
+                    if slot == u32::MAX {
+                        continue;
+                    }
                     let k = s * (coef.alpha * g[i][0] * g[j][0] + coef.beta * g[i][1] * g[j][1]);
-                    let (ii, jj) = (interior_index[t[i] as usize], interior_index[t[j] as usize]);
-                    if ii != u32::MAX && jj != u32::MAX {
-                        if ii <= jj {
-                            trip.push(Triplet::new(ii as usize, jj as usize, k));
-                        }
-                    } else if ii != u32::MAX {
-                        a_ib.push((ii, t[j], k));
+                    if slot & IB != 0 {
+                        a_ib[(slot & !IB) as usize] += k;
+                    } else {
+                        a_ii[slot as usize] += k;
                     }
                 }
             }
         }
-        a_ib.sort_unstable_by_key(|e| (e.0, e.1));
-        a_ib.dedup_by(|b, a| {
-            if a.0 == b.0 && a.1 == b.1 {
-                a.2 += b.2;
-                true
-            } else {
-                false
-            }
-        });
-        let mut timings = FemwarpTimings::default();
-        let mut symbolic_out = None;
+        let mut timings = FemwarpTimings {
+            assemble: t0.elapsed().as_secs_f64(),
+            ..Default::default()
+        };
         let mut factor = Vec::new();
-        if ni == 0 {
-            timings.assemble = t0.elapsed().as_secs_f64();
-        } else {
-            let a = SparseColMat::<usize, f64>::try_new_from_triplets(ni, ni, &trip)
-                .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
-            timings.assemble = t0.elapsed().as_secs_f64();
+        if let Some(chol) = &plan.cholesky {
             let t1 = Instant::now();
-            let sym = match symbolic {
-                Some(s) => s,
-                None => {
-                    // Supernodal always: on these 2D meshes it factors about
-                    // twice as fast as the simplicial kernel faer would pick.
-                    let params = CholeskySymbolicParams {
-                        supernodal_flop_ratio_threshold: SUPERNODAL,
-                        ..Default::default()
-                    };
-                    let s = factorize_symbolic_cholesky(
-                        a.symbolic(),
-                        Side::Upper,
-                        SymmetricOrdering::Amd,
-                        params,
-                    )
-                    .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
-                    SymbolicFactor(Arc::new(s))
-                }
-            };
-            factor = vec![0.0; sym.0.len_val()];
-            let req = sym
-                .0
-                .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+            let ni = plan.interior.len();
+            let pattern =
+                SymbolicSparseColMatRef::new_checked(ni, ni, &plan.col_ptr, None, &plan.row_idx);
+            let a = SparseColMatRef::new(pattern, &a_ii);
+            factor = vec![0.0; chol.len_val()];
+            let req = chol.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
             let mut buf = MemBuffer::new(req);
-            sym.0
-                .factorize_numeric_llt(
-                    &mut factor,
-                    a.as_ref(),
-                    Side::Upper,
-                    LltRegularization::default(),
-                    Par::Seq,
-                    MemStack::new(&mut buf),
-                    Default::default(),
-                )
-                .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
-            symbolic_out = Some(sym);
+            chol.factorize_numeric_llt(
+                &mut factor,
+                a,
+                Side::Upper,
+                LltRegularization::default(),
+                Par::Seq,
+                MemStack::new(&mut buf),
+                Default::default(),
+            )
+            .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
             timings.factor = t1.elapsed().as_secs_f64();
         }
         Ok(Femwarp {
             n_vertices: n,
-            interior_index,
-            interior,
+            plan,
             a_ib,
             factor,
-            symbolic: symbolic_out,
             timings,
         })
     }
@@ -325,27 +395,28 @@ impl Femwarp {
             });
         }
         let mut out = boundary_positions.to_vec();
-        let Some(sym) = &self.symbolic else {
+        let plan = &self.plan;
+        let Some(chol) = &plan.cholesky else {
             return Ok(out);
         };
-        let ni = self.interior.len();
+        let ni = plan.interior.len();
         let mut rhs = Mat::<f64>::zeros(ni, 2);
-        for &(i, b, k) in &self.a_ib {
+        for (&(i, b), &k) in plan.ib.iter().zip(&self.a_ib) {
             let xb = boundary_positions[b as usize];
             rhs[(i as usize, 0)] -= k * xb[0];
             rhs[(i as usize, 1)] -= k * xb[1];
         }
-        let mut buf = MemBuffer::new(sym.0.solve_in_place_scratch::<f64>(2, Par::Seq));
-        LltRef::new(&sym.0, &self.factor).solve_in_place_with_conj(
+        let mut buf = MemBuffer::new(chol.solve_in_place_scratch::<f64>(2, Par::Seq));
+        LltRef::new(chol, &self.factor).solve_in_place_with_conj(
             Conj::No,
             rhs.as_mut(),
             Par::Seq,
             MemStack::new(&mut buf),
         );
-        for (i, &v) in self.interior.iter().enumerate() {
+        for (i, &v) in plan.interior.iter().enumerate() {
             out[v as usize] = [rhs[(i, 0)], rhs[(i, 1)]];
         }
-        debug_assert!(self.interior_index.len() == self.n_vertices);
+        debug_assert!(plan.interior_index.len() == self.n_vertices);
         Ok(out)
     }
 }
