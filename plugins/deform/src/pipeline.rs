@@ -2,9 +2,12 @@
 //! targets and returns the deformed mesh with its [`Report`].
 //!
 //! Steps 1–2 run inside the sub-step fallback: when untangling stalls with
-//! inverted triangles, the motion is split into `k` equal sub-steps (each a
-//! FEMWARP refactorized on the previous result, then untangling), with `k`
-//! doubled up to [`Options::max_substeps`]. Steps 3–4 alternate (swaps let
+//! inverted triangles, the motion is split into sub-steps (each a FEMWARP
+//! refactorized on the previous result, then untangling). The paper
+//! optimizer restarts with `k` equal sub-steps, `k` doubled up to
+//! [`Options::max_substeps`]; the default one keeps the untangled prefix and
+//! halves only the step that failed (down to `1 / max_substeps` of the
+//! motion), which needs about half the factorizations. Steps 3–4 alternate (swaps let
 //! vertices redistribute, smoothing moves them) until a round makes no flip,
 //! at most [`Options::max_rounds`] rounds.
 
@@ -237,7 +240,12 @@ pub fn deform_with_progress(
             let warped = Femwarp::new(positions, triangles, &fixed, coef)?.solve(&moved)?;
             snap("femwarp", &warped, triangles, &mut snapshots);
         }
-        let (s1, s2, best) = warp_and_untangle(positions, triangles, &fixed, &moved, coef, opt)?;
+        let (s1, s2, best) = match opt.optimizer {
+            Optimizer::Default => {
+                warp_and_untangle_adaptive(positions, triangles, &fixed, &moved, coef, opt)?
+            }
+            Optimizer::Paper => warp_and_untangle(positions, triangles, &fixed, &moved, coef, opt)?,
+        };
         x = best;
         push(s1, &mut steps);
         if let Some(s2) = s2 {
@@ -492,6 +500,122 @@ fn warp_and_untangle(
     let s2 = opt.steps[1].then(|| {
         let mut d = serde_json::Map::new();
         d.insert("substeps".into(), k.into());
+        StepReport {
+            step: 2,
+            name: "untangle".into(),
+            seconds: untangle_time,
+            iterations: untangle_it,
+            quality: QualityStats::of(&x, tris),
+            details: d,
+        }
+    });
+    Ok((s1, s2, x))
+}
+
+/// Steps 1 and 2 of the default optimizer, with an adaptive sub-step
+/// fallback: the motion is advanced from the last untangled state by a
+/// fraction `h` of the whole (first 1); a sub-step that cannot be untangled
+/// is retried from the same state with `h` halved, down to
+/// `1 / max_substeps`. Unlike restarting with twice as many equal sub-steps
+/// (the paper optimizer's fallback), the untangled prefix of the motion is
+/// never redone. Same outputs as [`warp_and_untangle`]; the step-2 details
+/// say how many sub-steps were accepted and how many attempts failed.
+fn warp_and_untangle_adaptive(
+    init: &[[f64; 2]],
+    tris: &[[u32; 3]],
+    fixed: &[bool],
+    moved: &[[f64; 2]],
+    coef: Coefficients,
+    opt: &Options,
+) -> Result<WarpOutcome, DeformError> {
+    let mut femwarp_time = 0.0;
+    let mut untangle_time = 0.0;
+    let mut untangle_it = 0;
+    let mut first: Option<(QualityStats, serde_json::Map<String, serde_json::Value>)> = None;
+    // Fewest inverted among the attempts that reached the whole motion
+    // (the boundary at its targets): what is returned if all fail.
+    let mut best_full: Option<(usize, Vec<[f64; 2]>)> = None;
+    let mut symbolic = None;
+    let min_h = 1.0 / opt.max_substeps.max(1) as f64;
+    let (mut done, mut h) = (0.0f64, 1.0f64);
+    let mut state = init.to_vec();
+    let (mut accepted, mut failed) = (0usize, 0usize);
+    let mut result = None;
+    while result.is_none() {
+        let f = (done + h).min(1.0);
+        let target: Vec<[f64; 2]> = init
+            .iter()
+            .zip(moved)
+            .map(|(p, q)| [p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1])])
+            .collect();
+        let t = Instant::now();
+        let op = Femwarp::with_symbolic(&state, tris, fixed, coef, symbolic.clone())?;
+        if symbolic.is_none() {
+            symbolic = op.symbolic();
+        }
+        let mut x = op.solve(&target)?;
+        femwarp_time += t.elapsed().as_secs_f64();
+        if first.is_none() {
+            let mut d = serde_json::Map::new();
+            d.insert("alpha".into(), coef.alpha.into());
+            d.insert("beta".into(), coef.beta.into());
+            d.insert("assemble_seconds".into(), op.timings.assemble.into());
+            d.insert("factor_seconds".into(), op.timings.factor.into());
+            first = Some((QualityStats::of(&x, tris), d));
+        }
+        if !opt.steps[1] {
+            let left = count_inverted(&x, tris);
+            result = Some((left, x));
+            break;
+        }
+        // A finer sub-step remains possible: give a hopeless attempt up early.
+        let can_halve = h * 0.5 >= min_h * (1.0 - 1e-12);
+        let t = Instant::now();
+        let r = untangle_local_attempt(init, &mut x, tris, fixed, &opt.untangle, can_halve);
+        untangle_time += t.elapsed().as_secs_f64();
+        untangle_it += r.iterations;
+        let whole = f >= 1.0;
+        if whole && best_full.as_ref().is_none_or(|b| r.inverted < b.0) {
+            best_full = Some((r.inverted, x.clone()));
+        }
+        if r.inverted == 0 {
+            accepted += 1;
+            done = f;
+            state = x;
+            if whole {
+                result = Some((0, state.clone()));
+            }
+        } else if can_halve {
+            failed += 1;
+            h *= 0.5;
+        } else {
+            failed += 1;
+            result = best_full.take();
+            if result.is_none() {
+                // No attempt reached the whole motion: untangle the
+                // single-step FEMWARP as far as possible.
+                let op = Femwarp::with_symbolic(init, tris, fixed, coef, symbolic.clone())?;
+                let mut x = op.solve(moved)?;
+                let r = untangle_local_attempt(init, &mut x, tris, fixed, &opt.untangle, false);
+                untangle_it += r.iterations;
+                result = Some((r.inverted, x));
+            }
+        }
+    }
+    let (q1, d1) = first.unwrap_or_else(|| (QualityStats::of(init, tris), Default::default()));
+    let s1 = StepReport {
+        step: 1,
+        name: "femwarp".into(),
+        seconds: femwarp_time,
+        iterations: 1,
+        quality: q1,
+        details: d1,
+    };
+    let (_, x) = result.unwrap_or((usize::MAX, init.to_vec()));
+    let s2 = opt.steps[1].then(|| {
+        let mut d = serde_json::Map::new();
+        d.insert("substeps".into(), accepted.into());
+        d.insert("failed_substeps".into(), failed.into());
         StepReport {
             step: 2,
             name: "untangle".into(),

@@ -27,8 +27,9 @@
 //!
 //! Neither untangles bar or particles in one go within the default
 //! iteration limits: vertices that the moving body swept over must travel
-//! around it. The pipeline's sub-step fallback handles that (bar: 4
-//! sub-steps, particles: 8 with the default optimizer).
+//! around it. The pipeline's sub-step fallback handles that (default
+//! optimizer: bar in 2 sub-steps, particles in 5, of 1/4 and 1/8 of the
+//! motion).
 
 use halfmesh::geom::orient2d;
 
