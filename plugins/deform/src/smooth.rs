@@ -230,12 +230,17 @@ fn star_neighbors(n: usize, stars: &Stars) -> Csr {
     Csr { start, items }
 }
 
+/// Newton steps per visit of a vertex. One: the sweeps revisit every vertex
+/// whose neighbourhood moved anyway, and a second step at once bought no
+/// quality for 40 % more time (measured on the bench).
+const NEWTON_STEPS: usize = 1;
+
 /// Newton steps on the star of `v`; returns the relative decrease achieved.
 fn newton_vertex(v: usize, x: &mut [[f64; 2]], star: &[[u32; 2]], power: i32) -> Option<f64> {
     let pw = f64::from(power);
     let f_start = star_value(x[v], x, star, power)?;
     let mut f = f_start;
-    for _ in 0..2 {
+    for _ in 0..NEWTON_STEPS {
         let p = x[v];
         let (mut g, mut h) = ([0.0; 2], [[0.0; 2]; 2]);
         for &[a, b] in star {
@@ -328,11 +333,18 @@ pub fn repair_worst(
             vt[t[k] as usize].push(i as u32);
         }
     }
-    let region_max = |x: &[[f64; 2]], tris: &[[u32; 3]], vt: &[Vec<u32>], quad: [u32; 4]| {
-        quad.iter()
-            .flat_map(|&v| vt[v as usize].iter())
-            .map(|&t| tq(x, tris[t as usize]))
-            .fold(0.0f64, f64::max)
+    // IMRs around the quad, worst first: the same triangle slots before and
+    // after a flip (the union of the four stars).
+    let region = |x: &[[f64; 2]], tris: &[[u32; 3]], vt: &[Vec<u32>], patch: &[u32]| {
+        let mut ts: Vec<u32> = patch
+            .iter()
+            .flat_map(|&v| vt[v as usize].iter().copied())
+            .collect();
+        ts.sort_unstable();
+        ts.dedup();
+        let mut q: Vec<f64> = ts.iter().map(|&t| tq(x, tris[t as usize])).collect();
+        q.sort_unstable_by(|a, b| b.total_cmp(a));
+        q
     };
     let star_of = |tris: &[[u32; 3]], vt: &[Vec<u32>], v: u32| -> Vec<[u32; 2]> {
         vt[v as usize]
@@ -365,8 +377,18 @@ pub fn repair_worst(
                 continue;
             }
             let quad = [a, b, c, d];
-            let before = region_max(x, tris, &vt, quad);
-            let saved = quad.map(|v| x[v as usize]);
+            // The quad and its neighbours move; the triangles touching them
+            // are compared (the same slots before and after the flip).
+            let mut patch: Vec<u32> = quad.to_vec();
+            for &v in &quad {
+                for &t in &vt[v as usize] {
+                    patch.extend_from_slice(&tris[t as usize]);
+                }
+            }
+            patch.sort_unstable();
+            patch.dedup();
+            let before = region(x, tris, &vt, &patch);
+            let saved: Vec<[f64; 2]> = patch.iter().map(|&v| x[v as usize]).collect();
             let set = |tris: &mut [[u32; 3]], vt: &mut [Vec<u32>], flip: bool| {
                 let (p1, p2) = if flip { (n1, n2) } else { (t1, t2) };
                 tris[ti as usize] = p1;
@@ -385,15 +407,16 @@ pub fn repair_worst(
                 }
             };
             set(tris, &mut vt, true);
-            for _ in 0..3 {
-                for &v in &quad {
+            for _ in 0..REPAIR_PASSES {
+                for &v in &patch {
                     if !fixed[v as usize] {
                         let star = star_of(tris, &vt, v);
                         newton_vertex(v as usize, x, &star, power);
                     }
                 }
             }
-            if region_max(x, tris, &vt, quad) < before {
+            let after = region(x, tris, &vt, &patch);
+            if leximax_less(&after, &before) {
                 for t in [t1, t2] {
                     for k in 0..3 {
                         owner.remove(&(t[k], t[(k + 1) % 3]));
@@ -404,19 +427,38 @@ pub fn repair_worst(
                         owner.insert((t[k], t[(k + 1) % 3]), i);
                     }
                 }
-                for v in quad {
+                for &v in &patch {
                     changed[v as usize] = true;
                 }
                 flips += 1;
                 break;
             }
             set(tris, &mut vt, false);
-            for (v, p) in quad.iter().zip(saved) {
+            for (v, p) in patch.iter().zip(saved) {
                 x[*v as usize] = p;
             }
         }
     }
     (flips, changed)
+}
+
+/// Newton passes over a repair patch after a tentative flip.
+const REPAIR_PASSES: usize = 4;
+
+/// Whether `a` is better than `b` in the leximax order (both sorted worst
+/// first, same length): the first entry that differs by more than a
+/// relative 1e-9 decides. A flip that fixes one of two bad triangles
+/// sharing a vertex counts as progress, though the largest value stays.
+fn leximax_less(a: &[f64], b: &[f64]) -> bool {
+    for (x, y) in a.iter().zip(b) {
+        if *x < *y * (1.0 - 1e-9) {
+            return true;
+        }
+        if *x > *y * (1.0 + 1e-9) {
+            return false;
+        }
+    }
+    false
 }
 
 /// Eigenvalues of a symmetric 2×2 matrix, ascending.
