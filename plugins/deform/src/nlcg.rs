@@ -133,7 +133,10 @@ pub fn nlcg(
         }
         step = t;
         if opt.rule == CgRule::PolakRibierePlus {
-            g_old.copy_from_slice(&g);
+            // Only free entries are read (the region may be a small part).
+            for &v in free {
+                g_old[v as usize] = g[v as usize];
+            }
         }
         for &v in free {
             x[v as usize] = trial[v as usize];

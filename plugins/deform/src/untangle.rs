@@ -115,6 +115,8 @@ pub fn untangle_paper(
         c: opt.c,
         f1_scale: 1.0,
         f2_scale: 1.0 / (4.0 * opt.beta * opt.beta),
+        verts: distinct_vertices(tris),
+        scratch: Vec::new(),
     };
     let (f1, _) = obj.parts(x, None);
     obj.f1_scale = if f1 > 0.0 { 1.0 / f1 } else { 1.0 };
@@ -155,6 +157,18 @@ struct PaperObjective<'a> {
     c: f64,
     f1_scale: f64,
     f2_scale: f64,
+    /// The distinct vertices of `tris`.
+    verts: Vec<u32>,
+    /// Reused buffer for the gradient of F2.
+    scratch: Vec<[f64; 2]>,
+}
+
+/// The distinct vertices of `tris`, ascending.
+fn distinct_vertices(tris: &[[u32; 3]]) -> Vec<u32> {
+    let mut v: Vec<u32> = tris.iter().flatten().copied().collect();
+    v.sort_unstable();
+    v.dedup();
+    v
 }
 
 impl PaperObjective<'_> {
@@ -162,8 +176,14 @@ impl PaperObjective<'_> {
     fn parts(&self, x: &[[f64; 2]], mut g: Option<GradPair<'_>>) -> (f64, f64) {
         let (mut f1, mut f2) = (0.0, 0.0);
         if let Some((g1, g2)) = g.as_mut() {
-            g1.fill([0.0; 2]);
-            g2.fill([0.0; 2]);
+            // Only the vertices of these triangles get gradient entries (the
+            // triangles may be a small region of the mesh).
+            for t in self.tris {
+                for &v in t {
+                    g1[v as usize] = [0.0; 2];
+                    g2[v as usize] = [0.0; 2];
+                }
+            }
         }
         for (t, m) in self.tris.iter().zip(self.m) {
             let (a, b, c) = (x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]);
@@ -210,13 +230,19 @@ impl Objective for PaperObjective<'_> {
     }
 
     fn gradient(&mut self, x: &[[f64; 2]], g: &mut [[f64; 2]]) -> f64 {
-        let mut g2 = vec![[0.0; 2]; g.len()];
+        // Only the entries of the triangles' vertices are written (the
+        // optimizer reads no others).
+        let mut g2 = std::mem::take(&mut self.scratch);
+        g2.resize(g.len(), [0.0; 2]);
         let (f1, f2) = self.parts(x, Some((g, &mut g2)));
         let (v, w1, w2) = self.lse(f1 * self.f1_scale, f2 * self.f2_scale);
         let (k1, k2) = (w1 * self.f1_scale, w2 * self.f2_scale);
-        for (a, b) in g.iter_mut().zip(&g2) {
-            *a = [k1 * a[0] + k2 * b[0], k1 * a[1] + k2 * b[1]];
+        for &i in &self.verts {
+            let i = i as usize;
+            let (a, b) = (g[i], g2[i]);
+            g[i] = [k1 * a[0] + k2 * b[0], k1 * a[1] + k2 * b[1]];
         }
+        self.scratch = g2;
         v
     }
 }
@@ -347,6 +373,8 @@ pub(crate) fn untangle_local_attempt(
             c: opt.c,
             f1_scale: 1.0,
             f2_scale: 1.0 / (4.0 * opt.beta * opt.beta),
+            verts: distinct_vertices(&lt),
+            scratch: Vec::new(),
         };
         let (f1, _) = obj.parts(x, None);
         obj.f1_scale = if f1 > 0.0 { 1.0 / f1 } else { 1.0 };
@@ -419,6 +447,8 @@ mod tests {
             c: 0.1,
             f1_scale: 0.3,
             f2_scale: 2.0,
+            verts: distinct_vertices(&tris),
+            scratch: Vec::new(),
         };
         let mut g = vec![[0.0; 2]; x.len()];
         obj.gradient(&x, &mut g);
