@@ -20,7 +20,7 @@ use crate::femwarp::{Coefficients, Femwarp, FemwarpError};
 use crate::motion::{check_boundary, MotionError};
 use crate::report::{MeshSize, Report, StepReport};
 use crate::smooth::{repair_worst, smooth_local, smooth_local_from, smooth_paper, SmoothOptions};
-use crate::swap::{delaunay_swaps, quality_swaps, SwapError};
+use crate::swap::{delaunay_swaps, quality_swaps, DelaunaySwapper, SwapError};
 use crate::topology::{boundary_edges, boundary_vertices, count_inverted};
 use crate::untangle::{untangle_local_attempt, untangle_paper, UntangleOptions};
 
@@ -273,6 +273,7 @@ pub fn deform_with_progress(
         } else {
             1
         };
+        let mut swapper: Option<DelaunaySwapper> = None;
         for round in 0..rounds_max {
             rounds += 1;
             let mut f_round = 0;
@@ -281,9 +282,16 @@ pub fn deform_with_progress(
                 // Optionally swap by quality after the first round (the
                 // Delaunay criterion would undo those flips every round).
                 let s = if opt.quality_swaps && round > 0 {
+                    swapper = None;
                     quality_swaps(&x, &tris)?
                 } else {
-                    delaunay_swaps(&x, &tris)?
+                    if swapper.is_none() {
+                        swapper = Some(DelaunaySwapper::new(&x, &tris)?);
+                    }
+                    match swapper.as_mut() {
+                        Some(sw) => sw.swap(&x)?,
+                        None => delaunay_swaps(&x, &tris)?,
+                    }
                 };
                 changed = changed_vertices(n, &tris, &s.triangles);
                 tris = s.triangles;

@@ -76,6 +76,76 @@ pub fn delaunay_swaps(
     })
 }
 
+/// [`delaunay_swaps`] over several rounds on one vertex set: the half-edge
+/// mesh is built once and kept between rounds (only the positions change
+/// in between), instead of being rebuilt from the flat arrays every round.
+pub struct DelaunaySwapper {
+    mesh: Mesh2,
+    /// Handle of every input vertex.
+    ids: Vec<halfmesh::VertexId>,
+    /// Input vertex of every output row of `to_indexed`.
+    row_to_input: Vec<u32>,
+}
+
+impl DelaunaySwapper {
+    /// Builds the half-edge mesh of `positions` / `triangles`.
+    pub fn new(positions: &[[f64; 2]], triangles: &[[u32; 3]]) -> Result<Self, SwapError> {
+        let mesh = Mesh2::from_indexed(positions, triangles)?;
+        let ids = mesh.to_indexed().vertex_ids;
+        if ids.len() != positions.len() {
+            return Err(SwapError::VerticesChanged);
+        }
+        let row_to_input = (0..ids.len() as u32).collect();
+        Ok(DelaunaySwapper {
+            mesh,
+            ids,
+            row_to_input,
+        })
+    }
+
+    /// Moves the vertices to `positions` (same vertex set), flips to the
+    /// constrained Delaunay triangulation and returns its triangles.
+    pub fn swap(&mut self, positions: &[[f64; 2]]) -> Result<Swapped, SwapError> {
+        if positions.len() != self.ids.len() {
+            return Err(SwapError::VerticesChanged);
+        }
+        for (&v, &p) in self.ids.iter().zip(positions) {
+            if !self.mesh.set_position(v, p) {
+                return Err(SwapError::VerticesChanged);
+            }
+        }
+        let rep = make_delaunay_with(&mut self.mesh, &DelaunayOptions::default());
+        let after = self.mesh.to_indexed();
+        if after.vertex_ids != self.ids {
+            // Rows come out in handle order; map them through the handles.
+            let mut by_id: Vec<(halfmesh::VertexId, u32)> = self
+                .ids
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| (v, i as u32))
+                .collect();
+            by_id.sort_unstable_by_key(|e| e.0);
+            self.row_to_input.clear();
+            for id in &after.vertex_ids {
+                let k = by_id
+                    .binary_search_by_key(id, |e| e.0)
+                    .map_err(|_| SwapError::VerticesChanged)?;
+                self.row_to_input.push(by_id[k].1);
+            }
+        }
+        let triangles = after
+            .faces
+            .iter()
+            .map(|f| f.map(|v| self.row_to_input[v as usize]))
+            .collect();
+        Ok(Swapped {
+            triangles,
+            flips: rep.flips,
+            remaining: rep.remaining,
+        })
+    }
+}
+
 /// Quality swaps: flips an interior edge whenever that lowers the larger
 /// IMR of its two triangles (by more than 1e-9 relative), in sweeps until
 /// none applies (at most 20 sweeps). Unlike the Delaunay criterion this can
