@@ -230,63 +230,55 @@ fn star_neighbors(n: usize, stars: &Stars) -> Csr {
     Csr { start, items }
 }
 
-/// Newton steps per visit of a vertex. One: the sweeps revisit every vertex
-/// whose neighbourhood moved anyway, and a second step at once bought no
-/// quality for 40 % more time (measured on the bench).
-const NEWTON_STEPS: usize = 1;
-
-/// Newton steps on the star of `v`; returns the relative decrease achieved.
+/// One Newton step on the star of `v` (one per visit: the sweeps revisit
+/// every vertex whose neighbourhood moved anyway, and a second step at once
+/// bought no quality for 40 % more time, measured on the bench); returns
+/// the relative decrease achieved. The current star is valid (only
+/// positions checked by [`star_value`] are ever written), so its value
+/// comes with the derivatives.
 fn newton_vertex(v: usize, x: &mut [[f64; 2]], star: &[[u32; 2]], power: i32) -> Option<f64> {
     let pw = f64::from(power);
-    let f_start = star_value(x[v], x, star, power)?;
-    let mut f = f_start;
-    for _ in 0..NEWTON_STEPS {
-        let p = x[v];
-        let (mut g, mut h) = ([0.0; 2], [[0.0; 2]; 2]);
-        for &[a, b] in star {
-            let (q, gq, hq) = imr_vertex(p, x[a as usize], x[b as usize])?;
-            // f = q^p: ∇f = p q^(p−1) ∇q, ∇²f = p (p−1) q^(p−2) ∇q∇qᵀ + p q^(p−1) ∇²q
-            let d1 = pw * ipow(q, power - 1);
-            let d2 = pw * (pw - 1.0) * ipow(q, power - 2);
-            for i in 0..2 {
-                g[i] += d1 * gq[i];
-                for j in 0..2 {
-                    h[i][j] += d2 * gq[i] * gq[j] + d1 * hq[i][j];
-                }
+    let p = x[v];
+    let mut f_start = 0.0;
+    let (mut g, mut h) = ([0.0; 2], [[0.0; 2]; 2]);
+    for &[a, b] in star {
+        let (q, gq, hq) = imr_vertex(p, x[a as usize], x[b as usize])?;
+        f_start += ipow(q, power);
+        // f = q^p: ∇f = p q^(p−1) ∇q, ∇²f = p (p−1) q^(p−2) ∇q∇qᵀ + p q^(p−1) ∇²q
+        let d1 = pw * ipow(q, power - 1);
+        let d2 = pw * (pw - 1.0) * ipow(q, power - 2);
+        for i in 0..2 {
+            g[i] += d1 * gq[i];
+            for j in 0..2 {
+                h[i][j] += d2 * gq[i] * gq[j] + d1 * hq[i][j];
             }
-        }
-        // Make the 2×2 Hessian positive definite if it is not.
-        let tr = h[0][0] + h[1][1];
-        let mut mu = 0.0;
-        let (ev_min, _) = eig2(&h);
-        if ev_min <= 1e-12 * tr.abs().max(1e-300) {
-            mu = -ev_min + 1e-6 * tr.abs().max(1e-300);
-        }
-        let (a, b, c) = (h[0][0] + mu, h[0][1], h[1][1] + mu);
-        let det = a * c - b * b;
-        if det.is_nan() || det <= 0.0 {
-            break;
-        }
-        let d = [-(c * g[0] - b * g[1]) / det, -(a * g[1] - b * g[0]) / det];
-        let mut t = 1.0;
-        let mut accepted = false;
-        for _ in 0..20 {
-            let q = [p[0] + t * d[0], p[1] + t * d[1]];
-            if let Some(fq) = star_value(q, x, star, power) {
-                if fq < f {
-                    x[v] = q;
-                    f = fq;
-                    accepted = true;
-                    break;
-                }
-            }
-            t *= 0.5;
-        }
-        if !accepted {
-            break;
         }
     }
-    Some((f_start - f) / f_start)
+    // Make the 2×2 Hessian positive definite if it is not.
+    let tr = h[0][0] + h[1][1];
+    let mut mu = 0.0;
+    let (ev_min, _) = eig2(&h);
+    if ev_min <= 1e-12 * tr.abs().max(1e-300) {
+        mu = -ev_min + 1e-6 * tr.abs().max(1e-300);
+    }
+    let (a, b, c) = (h[0][0] + mu, h[0][1], h[1][1] + mu);
+    let det = a * c - b * b;
+    if det.is_nan() || det <= 0.0 {
+        return Some(0.0);
+    }
+    let d = [-(c * g[0] - b * g[1]) / det, -(a * g[1] - b * g[0]) / det];
+    let mut t = 1.0;
+    for _ in 0..20 {
+        let q = [p[0] + t * d[0], p[1] + t * d[1]];
+        if let Some(fq) = star_value(q, x, star, power) {
+            if fq < f_start {
+                x[v] = q;
+                return Some((f_start - fq) / f_start);
+            }
+        }
+        t *= 0.5;
+    }
+    Some(0.0)
 }
 
 /// Repairs the worst triangles by flips that smoothing makes worthwhile.
