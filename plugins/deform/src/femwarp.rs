@@ -157,7 +157,8 @@ struct Plan {
 const IB: u32 = 1 << 31;
 
 impl Plan {
-    fn new(triangles: &[[u32; 3]], fixed: &[bool]) -> Result<Plan, FemwarpError> {
+    /// The plan and the seconds its symbolic Cholesky analysis took.
+    fn new(triangles: &[[u32; 3]], fixed: &[bool]) -> Result<(Plan, f64), FemwarpError> {
         let n = fixed.len();
         let mut interior_index = vec![u32::MAX; n];
         let mut interior = Vec::new();
@@ -211,6 +212,7 @@ impl Plan {
             }
             slots[e as usize] = IB | (ib_keys.len() - 1) as u32;
         }
+        let t_sym = Instant::now();
         let cholesky = if ni == 0 {
             None
         } else {
@@ -226,7 +228,8 @@ impl Plan {
                     .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?,
             )
         };
-        Ok(Plan {
+        let symbolic_seconds = t_sym.elapsed().as_secs_f64();
+        let plan = Plan {
             triangles: triangles.to_vec(),
             fixed: fixed.to_vec(),
             interior_index,
@@ -236,7 +239,8 @@ impl Plan {
             slots,
             ib: ib_keys,
             cholesky,
-        })
+        };
+        Ok((plan, symbolic_seconds))
     }
 }
 
@@ -307,9 +311,12 @@ impl Femwarp {
             }
         }
         let t0 = Instant::now();
-        let plan = match symbolic {
-            Some(SymbolicFactor(p)) if p.triangles == triangles && p.fixed == fixed => p,
-            _ => Arc::new(Plan::new(triangles, fixed)?),
+        let (plan, symbolic_seconds) = match symbolic {
+            Some(SymbolicFactor(p)) if p.triangles == triangles && p.fixed == fixed => (p, 0.0),
+            _ => {
+                let (p, s) = Plan::new(triangles, fixed)?;
+                (Arc::new(p), s)
+            }
         };
         let mut a_ii = vec![0.0; plan.row_idx.len()];
         let mut a_ib = vec![0.0; plan.ib.len()];
@@ -348,8 +355,10 @@ impl Femwarp {
                 }
             }
         }
+        // The ordering counts as factorization, as in the timings' docs.
         let mut timings = FemwarpTimings {
-            assemble: t0.elapsed().as_secs_f64(),
+            assemble: t0.elapsed().as_secs_f64() - symbolic_seconds,
+            factor: symbolic_seconds,
             ..Default::default()
         };
         let mut factor = Vec::new();
@@ -372,7 +381,7 @@ impl Femwarp {
                 Default::default(),
             )
             .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
-            timings.factor = t1.elapsed().as_secs_f64();
+            timings.factor += t1.elapsed().as_secs_f64();
         }
         Ok(Femwarp {
             n_vertices: n,
