@@ -191,18 +191,34 @@ impl Plan {
             }
         }
         let mut slots = vec![u32::MAX; triangles.len() * 9];
-        ii.sort_unstable();
-        let mut col_ptr = vec![0usize; ni + 1];
-        let mut row_idx = Vec::new();
-        for (k, &(c, r, e)) in ii.iter().enumerate() {
-            if k == 0 || (ii[k - 1].0, ii[k - 1].1) != (c, r) {
-                row_idx.push(r as usize);
-                col_ptr[c as usize + 1] += 1;
-            }
-            slots[e as usize] = (row_idx.len() - 1) as u32;
+        // Bucket the entries by column, then sort each short column by row
+        // (a global sort of all entries was most of the assembly time).
+        let mut start = vec![0usize; ni + 1];
+        for &(c, _, _) in &ii {
+            start[c as usize + 1] += 1;
         }
         for c in 0..ni {
-            col_ptr[c + 1] += col_ptr[c];
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut bucket = vec![(0u32, 0u32); ii.len()];
+        for &(c, r, e) in &ii {
+            bucket[fill[c as usize]] = (r, e);
+            fill[c as usize] += 1;
+        }
+        let mut col_ptr = vec![0usize; ni + 1];
+        let mut row_idx = Vec::new();
+        for c in 0..ni {
+            let col = &mut bucket[start[c]..start[c + 1]];
+            col.sort_unstable();
+            for k in 0..col.len() {
+                let (r, e) = col[k];
+                if k == 0 || col[k - 1].0 != r {
+                    row_idx.push(r as usize);
+                }
+                slots[e as usize] = (row_idx.len() - 1) as u32;
+            }
+            col_ptr[c + 1] = row_idx.len();
         }
         ib.sort_unstable();
         let mut ib_keys: Vec<(u32, u32)> = Vec::new();
