@@ -396,18 +396,20 @@ pub fn deform_with_progress(
     })
 }
 
-/// Vertices of triangles of `new` that are not in `old` (as vertex sets).
+/// Vertices of the triangles of `new` whose slot held another vertex set
+/// in `old`. The swaps keep every unflipped triangle in its slot (the
+/// half-edge mesh keeps its face handles), so this is the set of triangles
+/// the flips made, found without sorting; a reordering would only mark
+/// more vertices (more smoothing), never fewer.
 fn changed_vertices(n: usize, old: &[[u32; 3]], new: &[[u32; 3]]) -> Vec<bool> {
     let key = |t: &[u32; 3]| {
         let mut k = *t;
         k.sort_unstable();
         k
     };
-    let mut before: Vec<[u32; 3]> = old.iter().map(key).collect();
-    before.sort_unstable();
     let mut out = vec![false; n];
-    for t in new {
-        if before.binary_search(&key(t)).is_err() {
+    for (i, t) in new.iter().enumerate() {
+        if old.get(i).is_none_or(|o| key(o) != key(t)) {
             for &v in t {
                 out[v as usize] = true;
             }
