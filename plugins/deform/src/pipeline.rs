@@ -22,7 +22,7 @@ use crate::report::{MeshSize, Report, StepReport};
 use crate::smooth::{repair_worst, smooth_local, smooth_local_from, smooth_paper, SmoothOptions};
 use crate::swap::{delaunay_swaps, quality_swaps, DelaunaySwapper, SwapError};
 use crate::topology::{boundary_edges, boundary_vertices, count_inverted};
-use crate::untangle::{untangle_local_attempt, untangle_paper, UntangleOptions};
+use crate::untangle::{untangle_local_attempt, untangle_paper, LocalUntangler, UntangleOptions};
 
 /// Which optimizers steps 2 and 4 use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -547,6 +547,7 @@ fn warp_and_untangle_adaptive(
     let mut best_full: Option<(usize, Vec<[f64; 2]>)> = None;
     let mut symbolic = None;
     let min_h = 1.0 / opt.max_substeps.max(1) as f64;
+    let untangler = LocalUntangler::new(init, tris);
     let (mut done, mut h) = (0.0f64, 1.0f64);
     let mut state = init.to_vec();
     let (mut accepted, mut failed) = (0usize, 0usize);
@@ -581,7 +582,7 @@ fn warp_and_untangle_adaptive(
         // A finer sub-step remains possible: give a hopeless attempt up early.
         let can_halve = h * 0.5 >= min_h * (1.0 - 1e-12);
         let t = Instant::now();
-        let r = untangle_local_attempt(init, &mut x, tris, fixed, &opt.untangle, can_halve);
+        let r = untangler.attempt(&mut x, fixed, &opt.untangle, can_halve);
         untangle_time += t.elapsed().as_secs_f64();
         untangle_it += r.iterations;
         let whole = f >= 1.0;
@@ -606,7 +607,7 @@ fn warp_and_untangle_adaptive(
                 // single-step FEMWARP as far as possible.
                 let op = Femwarp::with_symbolic(init, tris, fixed, coef, symbolic.clone())?;
                 let mut x = op.solve(moved)?;
-                let r = untangle_local_attempt(init, &mut x, tris, fixed, &opt.untangle, false);
+                let r = untangler.attempt(&mut x, fixed, &opt.untangle, false);
                 untangle_it += r.iterations;
                 result = Some((r.inverted, x));
             }

@@ -37,7 +37,7 @@ use crate::kernels::{
     area2, chain_t, jacobian_inverse, shape_metric, target_matrix, untangle_metric,
 };
 use crate::nlcg::{nlcg, CgRule, NlcgOptions, Objective};
-use crate::topology::{count_inverted, vertex_neighbors, vertex_triangles};
+use crate::topology::{count_inverted, vertex_neighbors, vertex_triangles, Csr};
 
 /// Settings of step 2.
 #[derive(Clone, Copy, Debug)]
@@ -275,6 +275,62 @@ pub fn untangle_local(
     untangle_local_attempt(init, x, tris, fixed, opt, false)
 }
 
+/// What the default untangler derives from the initial mesh alone (target
+/// matrices, areas, incidence), built once for all sub-steps of a motion.
+pub(crate) struct LocalUntangler<'a> {
+    tris: &'a [[u32; 3]],
+    /// Inverse initial Jacobians, or `None` if an initial element is flat.
+    m: Option<Vec<[[f64; 2]; 2]>>,
+    /// 1 / (twice the initial signed area), per triangle.
+    s: Vec<f64>,
+    vt: Csr,
+    nb: Csr,
+    /// Mean initial edge length.
+    len: f64,
+}
+
+impl<'a> LocalUntangler<'a> {
+    /// Prepares the untangling of meshes with the triangles `tris` against
+    /// the initial positions `init`.
+    pub(crate) fn new(init: &[[f64; 2]], tris: &'a [[u32; 3]]) -> Self {
+        let n = init.len();
+        let s = tris
+            .iter()
+            .map(|t| {
+                1.0 / area2(
+                    init[t[0] as usize],
+                    init[t[1] as usize],
+                    init[t[2] as usize],
+                )
+            })
+            .collect();
+        let vt = vertex_triangles(n, tris);
+        let nb = vertex_neighbors(n, tris, &vt);
+        LocalUntangler {
+            tris,
+            m: inverses(init, tris),
+            s,
+            vt,
+            nb,
+            len: mean_edge(init, tris),
+        }
+    }
+
+    /// [`untangle_local`] of `x` (same vertex count as `init`); with
+    /// `give_up_on_growth`, stops after the first round if it left more
+    /// inverted triangles than there were at the start (for callers with a
+    /// fallback, such as the pipeline's sub-steps).
+    pub(crate) fn attempt(
+        &self,
+        x: &mut [[f64; 2]],
+        fixed: &[bool],
+        opt: &UntangleOptions,
+        give_up_on_growth: bool,
+    ) -> UntangleReport {
+        untangle_region(self, x, fixed, opt, give_up_on_growth)
+    }
+}
+
 /// [`untangle_local`]; with `give_up_on_growth`, stops after the first
 /// round if it left more inverted triangles than there were at the start
 /// (for callers with a fallback, such as the pipeline's sub-steps).
@@ -286,27 +342,26 @@ pub(crate) fn untangle_local_attempt(
     opt: &UntangleOptions,
     give_up_on_growth: bool,
 ) -> UntangleReport {
+    LocalUntangler::new(init, tris).attempt(x, fixed, opt, give_up_on_growth)
+}
+
+fn untangle_region(
+    u: &LocalUntangler<'_>,
+    x: &mut [[f64; 2]],
+    fixed: &[bool],
+    opt: &UntangleOptions,
+    give_up_on_growth: bool,
+) -> UntangleReport {
+    let tris = u.tris;
     let n = x.len();
     let start_inverted = count_inverted(x, tris);
-    let Some(m) = inverses(init, tris) else {
+    let Some(m) = u.m.as_ref() else {
         return UntangleReport {
             iterations: 0,
-            inverted: count_inverted(x, tris),
+            inverted: start_inverted,
         };
     };
-    let s: Vec<f64> = tris
-        .iter()
-        .map(|t| {
-            1.0 / area2(
-                init[t[0] as usize],
-                init[t[1] as usize],
-                init[t[2] as usize],
-            )
-        })
-        .collect();
-    let vt = vertex_triangles(n, tris);
-    let nb = vertex_neighbors(n, tris, &vt);
-    let len = mean_edge(init, tris);
+    let (s, vt, nb, len) = (&u.s, &u.vt, &u.nb, u.len);
     let mut iterations = 0;
     let mut in_region = vec![false; n];
     let mut tri_mark = vec![false; tris.len()];
@@ -331,7 +386,7 @@ pub(crate) fn untangle_local_attempt(
         // Region: free vertices within `rings` rings of elements below the margin.
         in_region.fill(false);
         let mut frontier: Vec<u32> = Vec::new();
-        for (t, &st) in tris.iter().zip(&s) {
+        for (t, &st) in tris.iter().zip(s) {
             let p = |k: usize| x[t[k] as usize];
             if st * area2(p(0), p(1), p(2)) < opt.beta || orient2d(p(0), p(1), p(2)) <= 0.0 {
                 for &w in t {
