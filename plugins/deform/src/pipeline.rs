@@ -16,19 +16,20 @@ use std::time::Instant;
 use halfmesh::geom::QualityStats;
 use thiserror::Error;
 
-use crate::femwarp::{Coefficients, Femwarp, FemwarpError};
+use crate::femwarp::{Coefficients, Femwarp, FemwarpError, SymbolicFactor};
 use crate::motion::{check_boundary, MotionError};
 use crate::report::{MeshSize, Report, StepReport};
 use crate::smooth::{repair_worst, smooth_local, smooth_local_from, smooth_paper, SmoothOptions};
 use crate::swap::{delaunay_swaps, quality_swaps, DelaunaySwapper, SwapError};
 use crate::topology::{boundary_edges, boundary_vertices, count_inverted};
-use crate::untangle::{untangle_local_attempt, untangle_paper, LocalUntangler, UntangleOptions};
+use crate::untangle::{untangle_paper, LocalUntangler, UntangleOptions, UntangleReport};
 
 /// Which optimizers steps 2 and 4 use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Optimizer {
-    /// Region Polak–Ribière+ untangling and Gauss–Seidel Newton smoothing,
-    /// with a final high-power pass for the worst elements.
+    /// Region Polak–Ribière+ untangling with adaptive sub-steps, Gauss–Seidel
+    /// Newton smoothing, a repair of the worst triangles by flips and local
+    /// smoothing, and a final high-power pass for the worst elements.
     #[default]
     Default,
     /// The paper's: Fletcher–Reeves NLCG for steps 2 and 4, Delaunay swaps.
@@ -421,10 +422,117 @@ fn changed_vertices(n: usize, old: &[[u32; 3]], new: &[[u32; 3]]) -> Vec<bool> {
 /// FEMWARP report, untangling report, best positions.
 type WarpOutcome = (StepReport, Option<StepReport>, Vec<[f64; 2]>);
 
-/// Steps 1 and 2 with the sub-step fallback. Returns the FEMWARP report (of
-/// the single-step attempt, as in the paper's tables; its time covers every
-/// FEMWARP solve), the untangling report (if step 2 runs) and the best
-/// positions found (fewest inverted triangles).
+/// Positions a fraction `f` of the way from `init` to `moved`.
+fn partway(init: &[[f64; 2]], moved: &[[f64; 2]], f: f64) -> Vec<[f64; 2]> {
+    init.iter()
+        .zip(moved)
+        .map(|(p, q)| [p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1])])
+        .collect()
+}
+
+/// Steps 1–2 bookkeeping shared by both sub-step fallbacks: FEMWARP solves
+/// (one symbolic analysis for all: connectivity and fixed set never change
+/// here), times, iterations and the single-step FEMWARP's figures.
+struct WarpLog<'a> {
+    tris: &'a [[u32; 3]],
+    fixed: &'a [bool],
+    coef: Coefficients,
+    symbolic: Option<SymbolicFactor>,
+    femwarp_time: f64,
+    untangle_time: f64,
+    untangle_it: usize,
+    first: Option<(QualityStats, serde_json::Map<String, serde_json::Value>)>,
+}
+
+impl<'a> WarpLog<'a> {
+    fn new(tris: &'a [[u32; 3]], fixed: &'a [bool], coef: Coefficients) -> Self {
+        WarpLog {
+            tris,
+            fixed,
+            coef,
+            symbolic: None,
+            femwarp_time: 0.0,
+            untangle_time: 0.0,
+            untangle_it: 0,
+            first: None,
+        }
+    }
+
+    /// FEMWARP with the operator assembled on `from`, boundary at `target`.
+    fn warp(
+        &mut self,
+        from: &[[f64; 2]],
+        target: &[[f64; 2]],
+    ) -> Result<Vec<[f64; 2]>, DeformError> {
+        let t = Instant::now();
+        let op = Femwarp::with_symbolic(
+            from,
+            self.tris,
+            self.fixed,
+            self.coef,
+            self.symbolic.clone(),
+        )?;
+        if self.symbolic.is_none() {
+            self.symbolic = op.symbolic();
+        }
+        let x = op.solve(target)?;
+        self.femwarp_time += t.elapsed().as_secs_f64();
+        if self.first.is_none() {
+            let mut d = serde_json::Map::new();
+            d.insert("alpha".into(), self.coef.alpha.into());
+            d.insert("beta".into(), self.coef.beta.into());
+            d.insert("assemble_seconds".into(), op.timings.assemble.into());
+            d.insert("factor_seconds".into(), op.timings.factor.into());
+            self.first = Some((QualityStats::of(&x, self.tris), d));
+        }
+        Ok(x)
+    }
+
+    /// Runs one untangling attempt, counting its time and iterations.
+    fn untangle(&mut self, run: impl FnOnce() -> UntangleReport) -> UntangleReport {
+        let t = Instant::now();
+        let r = run();
+        self.untangle_time += t.elapsed().as_secs_f64();
+        self.untangle_it += r.iterations;
+        r
+    }
+
+    /// The step-1 report (the single-step FEMWARP's quality, as in the
+    /// paper's tables; its time covers every FEMWARP solve) and, when step 2
+    /// ran, its report on the final positions `x` with `details`.
+    fn finish(
+        self,
+        init: &[[f64; 2]],
+        x: Vec<[f64; 2]>,
+        opt: &Options,
+        details: serde_json::Map<String, serde_json::Value>,
+    ) -> WarpOutcome {
+        let (q1, d1) = self
+            .first
+            .unwrap_or_else(|| (QualityStats::of(init, self.tris), Default::default()));
+        let s1 = StepReport {
+            step: 1,
+            name: "femwarp".into(),
+            seconds: self.femwarp_time,
+            iterations: 1,
+            quality: q1,
+            details: d1,
+        };
+        let s2 = opt.steps[1].then(|| StepReport {
+            step: 2,
+            name: "untangle".into(),
+            seconds: self.untangle_time,
+            iterations: self.untangle_it,
+            quality: QualityStats::of(&x, self.tris),
+            details,
+        });
+        (s1, s2, x)
+    }
+}
+
+/// Steps 1 and 2 of the paper optimizer with its sub-step fallback: `k`
+/// equal sub-steps, `k` doubled while untangling fails. Returns the reports
+/// and the best positions found (fewest inverted triangles).
 fn warp_and_untangle(
     init: &[[f64; 2]],
     tris: &[[u32; 3]],
@@ -433,55 +541,20 @@ fn warp_and_untangle(
     coef: Coefficients,
     opt: &Options,
 ) -> Result<WarpOutcome, DeformError> {
-    let mut femwarp_time = 0.0;
-    let mut untangle_time = 0.0;
-    let mut untangle_it = 0;
-    let mut first: Option<(QualityStats, serde_json::Map<String, serde_json::Value>)> = None;
+    let mut log = WarpLog::new(tris, fixed, coef);
     let mut best: Option<(usize, Vec<[f64; 2]>, usize)> = None;
     let mut k = 1usize;
-    // Connectivity and fixed set never change here: one symbolic analysis.
-    let mut symbolic = None;
     loop {
         let mut x = init.to_vec();
         let mut left = 0;
         for j in 1..=k {
-            let f = j as f64 / k as f64;
-            let target: Vec<[f64; 2]> = init
-                .iter()
-                .zip(moved)
-                .map(|(p, q)| [p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1])])
-                .collect();
-            let t = Instant::now();
-            let op = Femwarp::with_symbolic(&x, tris, fixed, coef, symbolic.clone())?;
-            if symbolic.is_none() {
-                symbolic = op.symbolic();
-            }
-            x = op.solve(&target)?;
-            femwarp_time += t.elapsed().as_secs_f64();
-            if first.is_none() {
-                let mut d = serde_json::Map::new();
-                d.insert("alpha".into(), coef.alpha.into());
-                d.insert("beta".into(), coef.beta.into());
-                d.insert("assemble_seconds".into(), op.timings.assemble.into());
-                d.insert("factor_seconds".into(), op.timings.factor.into());
-                first = Some((QualityStats::of(&x, tris), d));
-            }
+            x = log.warp(&x, &partway(init, moved, j as f64 / k as f64))?;
             if !opt.steps[1] {
                 break;
             }
-            let t = Instant::now();
-            let r = match opt.optimizer {
-                Optimizer::Default => {
-                    // Give up a hopeless attempt early when a finer
-                    // subdivision can still be tried.
-                    let retry = k * 2 <= opt.max_substeps;
-                    untangle_local_attempt(init, &mut x, tris, fixed, &opt.untangle, retry)
-                }
-                Optimizer::Paper => untangle_paper(init, &mut x, tris, fixed, &opt.untangle),
-            };
-            untangle_time += t.elapsed().as_secs_f64();
-            untangle_it += r.iterations;
-            left = r.inverted;
+            left = log
+                .untangle(|| untangle_paper(init, &mut x, tris, fixed, &opt.untangle))
+                .inverted;
             if left > 0 {
                 break;
             }
@@ -497,29 +570,10 @@ fn warp_and_untangle(
         }
         k *= 2;
     }
-    let (q1, d1) = first.unwrap_or_else(|| (QualityStats::of(init, tris), Default::default()));
-    let s1 = StepReport {
-        step: 1,
-        name: "femwarp".into(),
-        seconds: femwarp_time,
-        iterations: 1,
-        quality: q1,
-        details: d1,
-    };
     let (_, x, k) = best.unwrap_or((usize::MAX, init.to_vec(), 1));
-    let s2 = opt.steps[1].then(|| {
-        let mut d = serde_json::Map::new();
-        d.insert("substeps".into(), k.into());
-        StepReport {
-            step: 2,
-            name: "untangle".into(),
-            seconds: untangle_time,
-            iterations: untangle_it,
-            quality: QualityStats::of(&x, tris),
-            details: d,
-        }
-    });
-    Ok((s1, s2, x))
+    let mut d = serde_json::Map::new();
+    d.insert("substeps".into(), k.into());
+    Ok(log.finish(init, x, opt, d))
 }
 
 /// Steps 1 and 2 of the default optimizer, with an adaptive sub-step
@@ -538,14 +592,10 @@ fn warp_and_untangle_adaptive(
     coef: Coefficients,
     opt: &Options,
 ) -> Result<WarpOutcome, DeformError> {
-    let mut femwarp_time = 0.0;
-    let mut untangle_time = 0.0;
-    let mut untangle_it = 0;
-    let mut first: Option<(QualityStats, serde_json::Map<String, serde_json::Value>)> = None;
+    let mut log = WarpLog::new(tris, fixed, coef);
     // Fewest inverted among the attempts that reached the whole motion
     // (the boundary at its targets): what is returned if all fail.
     let mut best_full: Option<(usize, Vec<[f64; 2]>)> = None;
-    let mut symbolic = None;
     let min_h = 1.0 / opt.max_substeps.max(1) as f64;
     let untangler = LocalUntangler::new(init, tris);
     let (mut done, mut h) = (0.0f64, 1.0f64);
@@ -554,26 +604,7 @@ fn warp_and_untangle_adaptive(
     let mut result = None;
     while result.is_none() {
         let f = (done + h).min(1.0);
-        let target: Vec<[f64; 2]> = init
-            .iter()
-            .zip(moved)
-            .map(|(p, q)| [p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1])])
-            .collect();
-        let t = Instant::now();
-        let op = Femwarp::with_symbolic(&state, tris, fixed, coef, symbolic.clone())?;
-        if symbolic.is_none() {
-            symbolic = op.symbolic();
-        }
-        let mut x = op.solve(&target)?;
-        femwarp_time += t.elapsed().as_secs_f64();
-        if first.is_none() {
-            let mut d = serde_json::Map::new();
-            d.insert("alpha".into(), coef.alpha.into());
-            d.insert("beta".into(), coef.beta.into());
-            d.insert("assemble_seconds".into(), op.timings.assemble.into());
-            d.insert("factor_seconds".into(), op.timings.factor.into());
-            first = Some((QualityStats::of(&x, tris), d));
-        }
+        let mut x = log.warp(&state, &partway(init, moved, f))?;
         if !opt.steps[1] {
             let left = count_inverted(&x, tris);
             result = Some((left, x));
@@ -581,10 +612,7 @@ fn warp_and_untangle_adaptive(
         }
         // A finer sub-step remains possible: give a hopeless attempt up early.
         let can_halve = h * 0.5 >= min_h * (1.0 - 1e-12);
-        let t = Instant::now();
-        let r = untangler.attempt(&mut x, fixed, &opt.untangle, can_halve);
-        untangle_time += t.elapsed().as_secs_f64();
-        untangle_it += r.iterations;
+        let r = log.untangle(|| untangler.attempt(&mut x, fixed, &opt.untangle, can_halve));
         let whole = f >= 1.0;
         if whole && best_full.as_ref().is_none_or(|b| r.inverted < b.0) {
             best_full = Some((r.inverted, x.clone()));
@@ -605,38 +633,17 @@ fn warp_and_untangle_adaptive(
             if result.is_none() {
                 // No attempt reached the whole motion: untangle the
                 // single-step FEMWARP as far as possible.
-                let op = Femwarp::with_symbolic(init, tris, fixed, coef, symbolic.clone())?;
-                let mut x = op.solve(moved)?;
-                let r = untangler.attempt(&mut x, fixed, &opt.untangle, false);
-                untangle_it += r.iterations;
+                let mut x = log.warp(init, moved)?;
+                let r = log.untangle(|| untangler.attempt(&mut x, fixed, &opt.untangle, false));
                 result = Some((r.inverted, x));
             }
         }
     }
-    let (q1, d1) = first.unwrap_or_else(|| (QualityStats::of(init, tris), Default::default()));
-    let s1 = StepReport {
-        step: 1,
-        name: "femwarp".into(),
-        seconds: femwarp_time,
-        iterations: 1,
-        quality: q1,
-        details: d1,
-    };
     let (_, x) = result.unwrap_or((usize::MAX, init.to_vec()));
-    let s2 = opt.steps[1].then(|| {
-        let mut d = serde_json::Map::new();
-        d.insert("substeps".into(), accepted.into());
-        d.insert("failed_substeps".into(), failed.into());
-        StepReport {
-            step: 2,
-            name: "untangle".into(),
-            seconds: untangle_time,
-            iterations: untangle_it,
-            quality: QualityStats::of(&x, tris),
-            details: d,
-        }
-    });
-    Ok((s1, s2, x))
+    let mut d = serde_json::Map::new();
+    d.insert("substeps".into(), accepted.into());
+    d.insert("failed_substeps".into(), failed.into());
+    Ok(log.finish(init, x, opt, d))
 }
 
 #[cfg(test)]

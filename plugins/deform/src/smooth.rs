@@ -7,19 +7,26 @@
 //!   free vertex is not strictly counter-clockwise.
 //! * [`smooth_local`] (default) — Gauss–Seidel sweeps of per-vertex Newton
 //!   steps on the vertex's star (analytic 2×2 Hessian, backtracking under the
-//!   exact validity check), worst stars first, revisiting only vertices
-//!   whose neighbourhood changed; the objective is `Σ q^p` (`p = 2` by
-//!   default; the pipeline ends with a `p = 8` pass for the worst elements).
-//!   Measured in the full pipeline (deform_bench): final IMR max/avg on bar
-//!   1.91 / 1.071 against the paper's 2.32 / 1.143, on particles 1.68 /
-//!   1.046 against 2.78 / 1.060; on cylinder the paper's optimizer ends
-//!   better (1.51 / 1.058 against 1.67 / 1.069).
+//!   exact validity check), the first sweep worst stars first, later ones in
+//!   index order, revisiting only vertices whose neighbourhood changed; the
+//!   objective is `Σ q^p` (`p = 2` by default; the pipeline ends with a
+//!   `p = 8` pass for the worst elements).
+//! * [`repair_worst`] — after the last Delaunay round, flips around the
+//!   triangles worse than the initial mesh's worst, kept when local
+//!   smoothing then lowers the neighbourhood's IMRs (leximax order): it
+//!   fixes fans no smoothing can (a fixed boundary vertex with two
+//!   triangles and one apex).
+//!
+//! Measured in the full pipeline (deform_bench, default against paper
+//! optimizer), final IMR average / maximum: cylinder 1.060 / 1.30 against
+//! 1.058 / 1.51, bar 1.065 / 1.39 against 1.143 / 2.32, particles 1.044 /
+//! 1.59 against 1.060 / 2.78.
 
 use halfmesh::geom::orient2d;
 
 use crate::kernels::{area2, imr_grad, imr_vertex, IMR_K};
 use crate::nlcg::{nlcg, CgRule, NlcgOptions, Objective};
-use crate::topology::{vertex_triangles, Csr};
+use crate::topology::{vertex_neighbors, vertex_triangles, Csr};
 
 /// Settings of step 4.
 #[derive(Clone, Copy, Debug)]
@@ -70,8 +77,7 @@ struct Stars {
 }
 
 impl Stars {
-    fn new(n: usize, tris: &[[u32; 3]]) -> Self {
-        let vt = vertex_triangles(n, tris);
+    fn new(n: usize, tris: &[[u32; 3]], vt: &Csr) -> Self {
         let edges = (0..n)
             .flat_map(|v| {
                 vt.row(v).iter().map(move |&ti| {
@@ -81,7 +87,7 @@ impl Stars {
             })
             .collect();
         Stars {
-            start: vt.start,
+            start: vt.start.clone(),
             edges,
         }
     }
@@ -163,8 +169,9 @@ pub fn smooth_local_from(
     start: Option<&[bool]>,
 ) -> SmoothReport {
     let n = x.len();
-    let stars = Stars::new(n, tris);
-    let nb = star_neighbors(n, &stars);
+    let vt = vertex_triangles(n, tris);
+    let stars = Stars::new(n, tris, &vt);
+    let nb = vertex_neighbors(n, tris, &vt);
     let mut dirty: Vec<bool> = match start {
         Some(s) if s.len() == n => (0..n).map(|v| s[v] && !fixed[v]).collect(),
         _ => fixed.iter().map(|f| !f).collect(),
@@ -219,25 +226,6 @@ pub fn smooth_local_from(
         }
     }
     rep
-}
-
-/// Distinct neighbours of every vertex (ascending), from its star edges.
-fn star_neighbors(n: usize, stars: &Stars) -> Csr {
-    let mut start = Vec::with_capacity(n + 1);
-    let mut items = Vec::with_capacity(stars.edges.len() * 2);
-    start.push(0u32);
-    let mut scratch = Vec::new();
-    for v in 0..n {
-        scratch.clear();
-        for e in stars.row(v) {
-            scratch.extend_from_slice(e);
-        }
-        scratch.sort_unstable();
-        scratch.dedup();
-        items.extend_from_slice(&scratch);
-        start.push(items.len() as u32);
-    }
-    Csr { start, items }
 }
 
 /// One Newton step on the star of `v` (one per visit: the sweeps revisit

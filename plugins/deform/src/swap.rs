@@ -35,45 +35,7 @@ pub fn delaunay_swaps(
     positions: &[[f64; 2]],
     triangles: &[[u32; 3]],
 ) -> Result<Swapped, SwapError> {
-    let mut mesh = Mesh2::from_indexed(positions, triangles)?;
-    let before = mesh.to_indexed();
-    let rep = make_delaunay_with(&mut mesh, &DelaunayOptions::default());
-    let after = mesh.to_indexed();
-    if after.vertex_ids.len() != before.vertex_ids.len() {
-        return Err(SwapError::VerticesChanged);
-    }
-    // Map rows of the output back to input vertex indices through handles.
-    let mut row_to_input = vec![u32::MAX; after.vertex_ids.len()];
-    let same_order = after.vertex_ids == before.vertex_ids;
-    if same_order {
-        for (i, r) in row_to_input.iter_mut().enumerate() {
-            *r = i as u32;
-        }
-    } else {
-        let mut by_id: Vec<(halfmesh::VertexId, u32)> = before
-            .vertex_ids
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| (v, i as u32))
-            .collect();
-        by_id.sort_unstable_by_key(|e| e.0);
-        for (row, id) in after.vertex_ids.iter().enumerate() {
-            let k = by_id
-                .binary_search_by_key(id, |e| e.0)
-                .map_err(|_| SwapError::VerticesChanged)?;
-            row_to_input[row] = by_id[k].1;
-        }
-    }
-    let triangles = after
-        .faces
-        .iter()
-        .map(|f| f.map(|v| row_to_input[v as usize]))
-        .collect();
-    Ok(Swapped {
-        triangles,
-        flips: rep.flips,
-        remaining: rep.remaining,
-    })
+    DelaunaySwapper::new(positions, triangles)?.swap(positions)
 }
 
 /// [`delaunay_swaps`] over several rounds on one vertex set: the half-edge

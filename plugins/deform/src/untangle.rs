@@ -272,7 +272,7 @@ pub fn untangle_local(
     fixed: &[bool],
     opt: &UntangleOptions,
 ) -> UntangleReport {
-    untangle_local_attempt(init, x, tris, fixed, opt, false)
+    LocalUntangler::new(init, tris).attempt(x, fixed, opt, false)
 }
 
 /// What the default untangler derives from the initial mesh alone (target
@@ -331,20 +331,7 @@ impl<'a> LocalUntangler<'a> {
     }
 }
 
-/// [`untangle_local`]; with `give_up_on_growth`, stops after the first
-/// round if it left more inverted triangles than there were at the start
-/// (for callers with a fallback, such as the pipeline's sub-steps).
-pub(crate) fn untangle_local_attempt(
-    init: &[[f64; 2]],
-    x: &mut [[f64; 2]],
-    tris: &[[u32; 3]],
-    fixed: &[bool],
-    opt: &UntangleOptions,
-    give_up_on_growth: bool,
-) -> UntangleReport {
-    LocalUntangler::new(init, tris).attempt(x, fixed, opt, give_up_on_growth)
-}
-
+/// The rounds of [`LocalUntangler::attempt`].
 fn untangle_region(
     u: &LocalUntangler<'_>,
     x: &mut [[f64; 2]],
