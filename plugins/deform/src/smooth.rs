@@ -19,8 +19,8 @@
 //!
 //! Measured in the full pipeline (deform_bench, default against paper
 //! optimizer), final IMR average / maximum: cylinder 1.060 / 1.30 against
-//! 1.058 / 1.51, bar 1.065 / 1.39 against 1.143 / 2.32, particles 1.044 /
-//! 1.59 against 1.060 / 2.78.
+//! 1.062 / 1.76, bar 1.065 / 1.39 against 1.089 / 2.02, particles 1.044 /
+//! 1.59 against 1.077 / 3.47.
 
 use halfmesh::geom::orient2d;
 
