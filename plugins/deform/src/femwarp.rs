@@ -559,4 +559,32 @@ mod tests {
         };
         assert!(Femwarp::new(&p, &t, &fixed, zero).is_err());
     }
+
+    #[test]
+    fn a_shared_structure_gives_the_same_operator() {
+        let (p, t) = grid(6);
+        let fixed = crate::topology::boundary_vertices(p.len(), &t);
+        let coef = Coefficients {
+            alpha: 1.0,
+            beta: 0.25,
+        };
+        // A second mesh state: the same grid sheared (still valid).
+        let q: Vec<[f64; 2]> = p.iter().map(|v| [v[0] + 0.2 * v[1], v[1]]).collect();
+        let mut moved = q.clone();
+        for (v, m) in moved.iter_mut().enumerate() {
+            if fixed[v] {
+                m[1] += 0.1 * m[0];
+            }
+        }
+        let first = Femwarp::new(&p, &t, &fixed, coef).unwrap();
+        let shared = Femwarp::with_symbolic(&q, &t, &fixed, coef, first.symbolic()).unwrap();
+        let fresh = Femwarp::new(&q, &t, &fixed, coef).unwrap();
+        assert_eq!(shared.solve(&moved).unwrap(), fresh.solve(&moved).unwrap());
+        // A structure of other triangles is not used.
+        let (p2, t2) = grid(3);
+        let fixed2 = crate::topology::boundary_vertices(p2.len(), &t2);
+        let other = Femwarp::new(&p2, &t2, &fixed2, coef).unwrap();
+        let rebuilt = Femwarp::with_symbolic(&q, &t, &fixed, coef, other.symbolic()).unwrap();
+        assert_eq!(rebuilt.solve(&moved).unwrap(), fresh.solve(&moved).unwrap());
+    }
 }

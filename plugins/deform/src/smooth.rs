@@ -566,4 +566,57 @@ mod tests {
             );
         }
     }
+
+    #[test]
+    fn repair_gives_a_boundary_vertex_a_third_triangle() {
+        // Bottom boundary 0..3 on a line; interior vertex 6 is the apex of all
+        // three bottom triangles, so boundary vertices 1 and 2 have two
+        // triangles each and the outer two bottom triangles are obtuse.
+        let x0 = vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [2.0, 0.0],
+            [3.0, 0.0],
+            [3.0, 2.0],
+            [0.0, 2.0],
+            [1.5, 0.5],
+            [1.5, 1.3],
+        ];
+        let t0: Vec<[u32; 3]> = vec![
+            [0, 1, 6],
+            [1, 2, 6],
+            [2, 3, 6],
+            [3, 7, 6],
+            [3, 4, 7],
+            [4, 5, 7],
+            [5, 0, 7],
+            [0, 6, 7],
+        ];
+        let mut fixed = vec![true; 8];
+        fixed[6] = false;
+        fixed[7] = false;
+        let mut x = x0.clone();
+        let mut t = t0.clone();
+        assert_eq!(count_inverted(&x, &t), 0);
+        // Smoothing alone cannot fix the fan.
+        smooth_local(&mut x, &t, &fixed, &SmoothOptions::default());
+        let smoothed = QualityStats::of(&x, &t);
+        let (flips, changed) = repair_worst(&mut x, &mut t, &fixed, 1.3, 8);
+        let repaired = QualityStats::of(&x, &t);
+        assert!(flips >= 1, "{flips}");
+        assert!(changed[1] || changed[2]);
+        assert_eq!(count_inverted(&x, &t), 0);
+        assert!(
+            repaired.max < smoothed.max,
+            "{} vs {}",
+            repaired.max,
+            smoothed.max
+        );
+        for v in 0..6 {
+            assert_eq!(x[v], x0[v]);
+        }
+        // A boundary vertex of the bottom row now has three triangles.
+        let tri_count = |v: u32| t.iter().filter(|f| f.contains(&v)).count();
+        assert!(tri_count(1) == 3 || tri_count(2) == 3);
+    }
 }

@@ -179,4 +179,59 @@ mod tests {
         assert_eq!(crate::topology::count_inverted(&p, &q.triangles), 0);
         assert_eq!(quality_swaps(&p, &q.triangles).unwrap().flips, 0);
     }
+
+    /// Sorted vertex sets of the triangles, sorted.
+    fn canonical(t: &[[u32; 3]]) -> Vec<[u32; 3]> {
+        let mut out: Vec<[u32; 3]> = t
+            .iter()
+            .map(|f| {
+                let mut k = *f;
+                k.sort_unstable();
+                k
+            })
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    #[test]
+    fn the_kept_mesh_gives_the_triangulation_of_a_fresh_one() {
+        // A perturbed 5 x 5 grid (no four points on a circle).
+        let n = 5;
+        let mut p = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                let w = ((i * 7 + j * 13) % 11) as f64 / 11.0 - 0.5;
+                let inner = i > 0 && j > 0 && i < n - 1 && j < n - 1;
+                let d = if inner { 0.3 * w } else { 0.0 };
+                p.push([i as f64 + d, j as f64 - 0.7 * d]);
+            }
+        }
+        let id = |i: usize, j: usize| (j * n + i) as u32;
+        let mut t = Vec::new();
+        for j in 0..n - 1 {
+            for i in 0..n - 1 {
+                t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        let mut sw = DelaunaySwapper::new(&p, &t).unwrap();
+        let first = sw.swap(&p).unwrap();
+        assert_eq!(
+            canonical(&first.triangles),
+            canonical(&delaunay_swaps(&p, &t).unwrap().triangles)
+        );
+        // Move the inner vertices, swap again on the kept mesh.
+        let mut q = p.clone();
+        q[id(2, 2) as usize][0] += 0.45;
+        q[id(1, 3) as usize][1] -= 0.35;
+        assert_eq!(crate::topology::count_inverted(&q, &first.triangles), 0);
+        let second = sw.swap(&q).unwrap();
+        assert_eq!(
+            canonical(&second.triangles),
+            canonical(&delaunay_swaps(&q, &first.triangles).unwrap().triangles)
+        );
+        assert_eq!(crate::topology::count_inverted(&q, &second.triangles), 0);
+        assert!(sw.swap(&q[1..]).is_err());
+    }
 }
