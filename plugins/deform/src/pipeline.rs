@@ -7,9 +7,14 @@
 //! optimizer restarts with `k` equal sub-steps, `k` doubled up to
 //! [`Options::max_substeps`]; the default one keeps the untangled prefix and
 //! halves only the step that failed (down to `1 / max_substeps` of the
-//! motion), which needs about half the factorizations. Steps 3–4 alternate (swaps let
-//! vertices redistribute, smoothing moves them) until a round makes no flip,
-//! at most [`Options::max_rounds`] rounds.
+//! motion), which needs about half the factorizations.
+//!
+//! Steps 3–4 alternate (swaps let vertices redistribute, smoothing moves
+//! them) until a round makes no flip, at most [`Options::max_rounds`]
+//! rounds. The default optimizer then repairs the triangles worse than the
+//! initial mesh's worst by flips plus local smoothing
+//! ([`crate::smooth::repair_worst`], counted with the swaps) and ends with a
+//! `Σ q^max_power` smoothing pass.
 
 use std::time::Instant;
 
