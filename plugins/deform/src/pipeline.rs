@@ -551,9 +551,10 @@ fn warp_and_untangle(
     let mut k = 1usize;
     loop {
         let mut x = init.to_vec();
-        let mut left = 0;
+        let (mut left, mut reached) = (0, 0);
         for j in 1..=k {
             x = log.warp(&x, &partway(init, moved, j as f64 / k as f64))?;
+            reached = j;
             if !opt.steps[1] {
                 break;
             }
@@ -567,7 +568,9 @@ fn warp_and_untangle(
         if !opt.steps[1] {
             left = count_inverted(&x, tris);
         }
-        if best.as_ref().is_none_or(|b| left < b.0) {
+        // Only an attempt that reached the whole motion has the boundary at
+        // its targets (the first, k = 1, always does).
+        if reached == k && best.as_ref().is_none_or(|b| left < b.0) {
             best = Some((left, x, k));
         }
         if left == 0 || !opt.steps[1] || k * 2 > opt.max_substeps {

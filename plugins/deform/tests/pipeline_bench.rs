@@ -73,3 +73,38 @@ fn bar_meets_the_acceptance_figures() {
 fn particles_meets_the_acceptance_figures() {
     check_case("particles");
 }
+
+#[test]
+fn a_motion_too_large_to_untangle_fails_honestly_at_the_targets() {
+    // The bar moved 2.88 of its 3.0 gap: neither optimizer untangles it.
+    let case = common::load("bar");
+    let targets: Vec<(u32, [f64; 2])> = case
+        .targets()
+        .iter()
+        .map(|&(v, p)| {
+            let o = case.mesh.positions[v as usize];
+            (v, [o[0] + 1.2 * (p[0] - o[0]), o[1] + 1.2 * (p[1] - o[1])])
+        })
+        .collect();
+    let mut paper = Options::paper();
+    paper.max_substeps = 8;
+    paper.untangle.max_iterations = 200;
+    let default = Options {
+        max_substeps: 8,
+        ..Options::default()
+    };
+    for opt in [default, paper] {
+        let d = deform(&case.mesh.positions, &case.mesh.triangles, &targets, &opt).unwrap();
+        let left = halfmesh_deform::topology::count_inverted(&d.positions, &d.triangles);
+        assert!(left > 0, "{:?}: untangled after all", opt.optimizer);
+        assert!(!d.report.success);
+        assert_eq!(d.report.steps[1].quality.inverted, left);
+        for &(v, p) in &targets {
+            assert_eq!(
+                d.positions[v as usize], p,
+                "{:?}: vertex {v}",
+                opt.optimizer
+            );
+        }
+    }
+}
