@@ -32,6 +32,18 @@ fn peer(case: &str) -> (f64, f64, f64) {
     }
 }
 
+/// Best peer per step measured on this machine (bench README), seconds:
+/// FEMWARP with scipy + CHOLMOD (isotropic, one solve), Gmsh's Winslow
+/// untangler (step 2), Mesquite's IMR CG, 300 iterations (step 4; on
+/// particles its step 2 failed, so the figure is on the initial mesh).
+fn peer_steps(case: &str) -> (f64, f64, f64) {
+    match case {
+        "bar" => (0.006, 0.89, 0.99),
+        "cylinder" => (0.002, 0.20, 0.22),
+        _ => (0.066, 35.6, 5.5),
+    }
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
@@ -49,6 +61,7 @@ fn main() {
         "/../../../shared/bench"
     ));
     let mut summary = Vec::new();
+    let mut one_solve = Vec::new();
     for name in &cases {
         let case = match BenchCase::load(&root.join(name)) {
             Ok(c) => c,
@@ -74,6 +87,10 @@ fn main() {
                 }
             }
             if !a.is_empty() {
+                one_solve.push((
+                    name.clone(),
+                    median(a.clone()) + median(f.clone()) + median(s.clone()),
+                ));
                 println!(
                     "{name}: FEMWARP assemble / factor / solve (median): {:.4} / {:.4} / {:.4} s",
                     median(a),
@@ -216,9 +233,31 @@ fn main() {
             paper_total(name) / total, pt / total, ra, rm, inv
         );
         println!(
-            "{:<10} {:<8} final avg {avg:.4} max {max:.3} (best peer {pavg} / {pmax}); target avg <= 1.02x, max <= 1.25x: {}",
+            "{:<10} {:<8} final avg {avg:.4} max {max:.3} (best peer {pavg} / {pmax}); target avg <= 1.02x: {}, max <= 1.25x: {}",
             "", "",
-            if *ra <= 1.02 && *rm <= 1.25 { "met" } else { "not met" }
+            if *ra <= 1.02 { "met" } else { "not met" },
+            if *rm <= 1.25 { "met" } else { "not met" }
         );
     }
+    println!();
+    println!("Per step against the best peer (seconds, default optimizer medians)");
+    println!(
+        "{:<10} {:>12} {:>9} {:>12} {:>9} {:>9} {:>9} {:>9}",
+        "case", "FEMWARP 1x", "peer", "step 1 all", "step 2", "peer", "step 4", "peer"
+    );
+    for (name, label, med, ..) in &summary {
+        if *label != "default" {
+            continue;
+        }
+        let (p1, p2, p4) = peer_steps(name);
+        let one = one_solve
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or(f64::NAN, |e| e.1);
+        println!(
+            "{:<10} {:>12.4} {:>9.3} {:>12.4} {:>9.4} {:>9.2} {:>9.4} {:>9.2}",
+            name, one, p1, med[0], med[1], p2, med[3], p4
+        );
+    }
+    println!("(step 1 all: every FEMWARP solve of the sub-step fallback; FEMWARP 1x: one solve from the initial mesh)");
 }
