@@ -30,21 +30,19 @@ pub fn imr_vertex(x: [f64; 2], p: [f64; 2], q: [f64; 2]) -> Option<(f64, [f64; 2
     let ga = [0.5 * (p[1] - q[1]), 0.5 * (q[0] - p[0])];
     let ka = IMR_K * a;
     let v = s / ka;
+    // One division: the hot loop of the smoother calls this per triangle.
+    let r = 1.0 / ka;
     // ∇q = (∇S − q K ∇A) / (K A)
     let g = [
-        (gs[0] - v * IMR_K * ga[0]) / ka,
-        (gs[1] - v * IMR_K * ga[1]) / ka,
+        (gs[0] - v * IMR_K * ga[0]) * r,
+        (gs[1] - v * IMR_K * ga[1]) * r,
     ];
     // ∇²q = [4I − K(∇S ∇Aᵀ + ∇A ∇Sᵀ)/(K A) · ... ] written via ∇q:
-    // ∇²q = (4I − K(∇q ∇Aᵀ + ∇A ∇qᵀ)) / (K A)
-    let mut h = [[0.0; 2]; 2];
-    for i in 0..2 {
-        for j in 0..2 {
-            let diag = if i == j { 4.0 } else { 0.0 };
-            h[i][j] = (diag - IMR_K * (g[i] * ga[j] + ga[i] * g[j])) / ka;
-        }
-    }
-    Some((v, g, h))
+    // ∇²q = (4I − K(∇q ∇Aᵀ + ∇A ∇qᵀ)) / (K A), symmetric.
+    let h00 = (4.0 - 2.0 * IMR_K * g[0] * ga[0]) * r;
+    let h11 = (4.0 - 2.0 * IMR_K * g[1] * ga[1]) * r;
+    let h01 = -IMR_K * (g[0] * ga[1] + ga[0] * g[1]) * r;
+    Some((v, g, [[h00, h01], [h01, h11]]))
 }
 
 /// IMR of `a, b, c` and its gradient with respect to each vertex. `None`
