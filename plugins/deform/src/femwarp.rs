@@ -8,10 +8,17 @@
 
 use std::time::Instant;
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::sparse::{SparseColMat, Triplet};
-use faer::{Mat, Side};
+use std::sync::Arc;
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, Mat, Par, Side};
 use thiserror::Error;
 
 /// Why FEMWARP could not run.
@@ -116,17 +123,152 @@ pub struct FemwarpTimings {
     pub solve: f64,
 }
 
+/// Which Cholesky kernel the symbolic analysis selects.
+const SUPERNODAL: SupernodalThreshold = SupernodalThreshold::FORCE_SUPERNODAL;
+
+/// What the FEMWARP operators of one mesh share: the split into interior
+/// and fixed vertices, the sparsity pattern of `A_II` with the slot every
+/// element entry adds into, and the symbolic Cholesky analysis
+/// (fill-reducing ordering and factor structure). It depends only on the
+/// connectivity and the fixed set, so the sub-steps of one motion build it
+/// once and only redo the element loop and the numeric factorization.
+#[derive(Clone, Debug)]
+pub struct SymbolicFactor(Arc<Plan>);
+
+#[derive(Debug)]
+struct Plan {
+    triangles: Vec<[u32; 3]>,
+    fixed: Vec<bool>,
+    /// vertex → interior index, or `u32::MAX` for fixed vertices.
+    interior_index: Vec<u32>,
+    interior: Vec<u32>,
+    /// Upper triangle of `A_II`, sorted columns.
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    /// Per triangle, 9 entries (`i * 3 + j`): a slot of `A_II`'s values,
+    /// `IB | k` for entry `k` of `ib`, or `u32::MAX` (not stored).
+    slots: Vec<u32>,
+    /// Entries of `A_IB`: (interior index, fixed vertex).
+    ib: Vec<(u32, u32)>,
+    cholesky: Option<SymbolicCholesky<usize>>,
+}
+
+/// Flag of a slot that points into `A_IB`.
+const IB: u32 = 1 << 31;
+
+impl Plan {
+    /// The plan and the seconds its symbolic Cholesky analysis took.
+    fn new(triangles: &[[u32; 3]], fixed: &[bool]) -> Result<(Plan, f64), FemwarpError> {
+        let n = fixed.len();
+        let mut interior_index = vec![u32::MAX; n];
+        let mut interior = Vec::new();
+        for v in 0..n {
+            if !fixed[v] {
+                interior_index[v] = interior.len() as u32;
+                interior.push(v as u32);
+            }
+        }
+        let ni = interior.len();
+        if 2 * triangles.len() * 9 >= IB as usize {
+            return Err(FemwarpError::Factorization("mesh too large".into()));
+        }
+        // (column, row, entry) of A_II's upper triangle; (row, vertex, entry) of A_IB.
+        let mut ii: Vec<(u32, u32, u32)> = Vec::with_capacity(triangles.len() * 6);
+        let mut ib: Vec<(u32, u32, u32)> = Vec::new();
+        for (ti, t) in triangles.iter().enumerate() {
+            for i in 0..3 {
+                for j in 0..3 {
+                    let e = (ti * 9 + i * 3 + j) as u32;
+                    let (a, b) = (interior_index[t[i] as usize], interior_index[t[j] as usize]);
+                    if a != u32::MAX && b != u32::MAX {
+                        if a <= b {
+                            ii.push((b, a, e));
+                        }
+                    } else if a != u32::MAX {
+                        ib.push((a, t[j], e));
+                    }
+                }
+            }
+        }
+        let mut slots = vec![u32::MAX; triangles.len() * 9];
+        // Bucket the entries by column, then sort each short column by row
+        // (a global sort of all entries was most of the assembly time).
+        let mut start = vec![0usize; ni + 1];
+        for &(c, _, _) in &ii {
+            start[c as usize + 1] += 1;
+        }
+        for c in 0..ni {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut bucket = vec![(0u32, 0u32); ii.len()];
+        for &(c, r, e) in &ii {
+            bucket[fill[c as usize]] = (r, e);
+            fill[c as usize] += 1;
+        }
+        let mut col_ptr = vec![0usize; ni + 1];
+        let mut row_idx = Vec::new();
+        for c in 0..ni {
+            let col = &mut bucket[start[c]..start[c + 1]];
+            col.sort_unstable();
+            for k in 0..col.len() {
+                let (r, e) = col[k];
+                if k == 0 || col[k - 1].0 != r {
+                    row_idx.push(r as usize);
+                }
+                slots[e as usize] = (row_idx.len() - 1) as u32;
+            }
+            col_ptr[c + 1] = row_idx.len();
+        }
+        ib.sort_unstable();
+        let mut ib_keys: Vec<(u32, u32)> = Vec::new();
+        for &(r, v, e) in &ib {
+            if ib_keys.last() != Some(&(r, v)) {
+                ib_keys.push((r, v));
+            }
+            slots[e as usize] = IB | (ib_keys.len() - 1) as u32;
+        }
+        let t_sym = Instant::now();
+        let cholesky = if ni == 0 {
+            None
+        } else {
+            let pattern = SymbolicSparseColMatRef::new_checked(ni, ni, &col_ptr, None, &row_idx);
+            // Supernodal always: on these 2D meshes it factors about three
+            // times as fast as the simplicial kernel faer's heuristic picks.
+            let params = CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: SUPERNODAL,
+                ..Default::default()
+            };
+            Some(
+                factorize_symbolic_cholesky(pattern, Side::Upper, SymmetricOrdering::Amd, params)
+                    .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?,
+            )
+        };
+        let symbolic_seconds = t_sym.elapsed().as_secs_f64();
+        let plan = Plan {
+            triangles: triangles.to_vec(),
+            fixed: fixed.to_vec(),
+            interior_index,
+            interior,
+            col_ptr,
+            row_idx,
+            slots,
+            ib: ib_keys,
+            cholesky,
+        };
+        Ok((plan, symbolic_seconds))
+    }
+}
+
 /// A factorized FEMWARP operator on one mesh; solves for any boundary
 /// positions (used again by the sub-step fallback).
 pub struct Femwarp {
     n_vertices: usize,
-    /// vertex → interior index, or `u32::MAX` for fixed vertices.
-    interior_index: Vec<u32>,
-    interior: Vec<u32>,
-    /// Entries of A_IB: (interior index, fixed vertex, value), summed.
-    a_ib: Vec<(u32, u32, f64)>,
-    llt: Option<Llt<usize, f64>>,
-    symbolic: Option<SymbolicLlt<usize>>,
+    plan: Arc<Plan>,
+    /// Values of A_IB, parallel to `plan.ib`.
+    a_ib: Vec<f64>,
+    /// Values of the Cholesky factor (layout of `plan.cholesky`).
+    factor: Vec<f64>,
     /// Phase timings of construction (assemble, factor).
     pub timings: FemwarpTimings,
 }
@@ -143,21 +285,22 @@ impl Femwarp {
         Self::with_symbolic(positions, triangles, fixed, coef, None)
     }
 
-    /// The symbolic factorization (ordering and elimination tree), shared
-    /// cheaply; it depends only on the connectivity and the fixed set.
-    pub fn symbolic(&self) -> Option<SymbolicLlt<usize>> {
-        self.symbolic.clone()
+    /// The structure this operator was built on, to share with operators
+    /// on the same triangles and fixed set.
+    pub fn symbolic(&self) -> Option<SymbolicFactor> {
+        Some(SymbolicFactor(self.plan.clone()))
     }
 
-    /// [`Femwarp::new`] reusing the symbolic factorization of an operator on
-    /// the same triangles and fixed set (the sub-steps of one motion): only
-    /// the numeric factorization is redone.
+    /// [`Femwarp::new`] reusing the structure of an operator on the same
+    /// triangles and fixed set (the sub-steps of one motion): only the
+    /// element loop and the numeric factorization are redone. A structure
+    /// of other triangles or another fixed set is ignored (rebuilt).
     pub fn with_symbolic(
         positions: &[[f64; 2]],
         triangles: &[[u32; 3]],
         fixed: &[bool],
         coef: Coefficients,
-        symbolic: Option<SymbolicLlt<usize>>,
+        symbolic: Option<SymbolicFactor>,
     ) -> Result<Self, FemwarpError> {
         let n = positions.len();
         if fixed.len() != n {
@@ -174,28 +317,26 @@ impl Femwarp {
                 beta: coef.beta,
             });
         }
-        let t0 = Instant::now();
-        let mut interior_index = vec![u32::MAX; n];
-        let mut interior = Vec::new();
-        for v in 0..n {
-            if !fixed[v] {
-                interior_index[v] = interior.len() as u32;
-                interior.push(v as u32);
+        for (ti, t) in triangles.iter().enumerate() {
+            if let Some(&v) = t.iter().find(|&&v| v as usize >= n) {
+                return Err(FemwarpError::BadIndex {
+                    triangle: ti,
+                    vertex: v,
+                    n_vertices: n,
+                });
             }
         }
-        let ni = interior.len();
-        let mut trip: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(triangles.len() * 6);
-        let mut a_ib = Vec::new();
-        for (ti, t) in triangles.iter().enumerate() {
-            for &v in t {
-                if v as usize >= n {
-                    return Err(FemwarpError::BadIndex {
-                        triangle: ti,
-                        vertex: v,
-                        n_vertices: n,
-                    });
-                }
+        let t0 = Instant::now();
+        let (plan, symbolic_seconds) = match symbolic {
+            Some(SymbolicFactor(p)) if p.triangles == triangles && p.fixed == fixed => (p, 0.0),
+            _ => {
+                let (p, s) = Plan::new(triangles, fixed)?;
+                (Arc::new(p), s)
             }
+        };
+        let mut a_ii = vec![0.0; plan.row_idx.len()];
+        let mut a_ib = vec![0.0; plan.ib.len()];
+        for (ti, t) in triangles.iter().enumerate() {
             let p = [
                 positions[t[0] as usize],
                 positions[t[1] as usize],
@@ -214,57 +355,55 @@ impl Femwarp {
             }
             // K_ij = A (α gx_i gx_j + β gy_i gy_j) / (2A)^2 = (...) / (2 · 2A).
             let s = 1.0 / (2.0 * area2);
+            let slots = &plan.slots[ti * 9..ti * 9 + 9];
             for i in 0..3 {
                 for j in 0..3 {
+                    let slot = slots[i * 3 + j];
+                    if slot == u32::MAX {
+                        continue;
+                    }
                     let k = s * (coef.alpha * g[i][0] * g[j][0] + coef.beta * g[i][1] * g[j][1]);
-                    let (ii, jj) = (interior_index[t[i] as usize], interior_index[t[j] as usize]);
-                    if ii != u32::MAX && jj != u32::MAX {
-                        if ii <= jj {
-                            trip.push(Triplet::new(ii as usize, jj as usize, k));
-                        }
-                    } else if ii != u32::MAX {
-                        a_ib.push((ii, t[j], k));
+                    if slot & IB != 0 {
+                        a_ib[(slot & !IB) as usize] += k;
+                    } else {
+                        a_ii[slot as usize] += k;
                     }
                 }
             }
         }
-        a_ib.sort_unstable_by_key(|e| (e.0, e.1));
-        a_ib.dedup_by(|b, a| {
-            if a.0 == b.0 && a.1 == b.1 {
-                a.2 += b.2;
-                true
-            } else {
-                false
-            }
-        });
-        let mut timings = FemwarpTimings::default();
-        let mut symbolic_out = None;
-        let llt = if ni == 0 {
-            timings.assemble = t0.elapsed().as_secs_f64();
-            None
-        } else {
-            let a = SparseColMat::<usize, f64>::try_new_from_triplets(ni, ni, &trip)
-                .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
-            timings.assemble = t0.elapsed().as_secs_f64();
-            let t1 = Instant::now();
-            let sym = match symbolic {
-                Some(s) => s,
-                None => SymbolicLlt::try_new(a.symbolic(), Side::Upper)
-                    .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?,
-            };
-            symbolic_out = Some(sym.clone());
-            let llt = Llt::try_new_with_symbolic(sym, a.as_ref(), Side::Upper)
-                .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
-            timings.factor = t1.elapsed().as_secs_f64();
-            Some(llt)
+        // The ordering counts as factorization, as in the timings' docs.
+        let mut timings = FemwarpTimings {
+            assemble: t0.elapsed().as_secs_f64() - symbolic_seconds,
+            factor: symbolic_seconds,
+            ..Default::default()
         };
+        let mut factor = Vec::new();
+        if let Some(chol) = &plan.cholesky {
+            let t1 = Instant::now();
+            let ni = plan.interior.len();
+            let pattern =
+                SymbolicSparseColMatRef::new_checked(ni, ni, &plan.col_ptr, None, &plan.row_idx);
+            let a = SparseColMatRef::new(pattern, &a_ii);
+            factor = vec![0.0; chol.len_val()];
+            let req = chol.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+            let mut buf = MemBuffer::new(req);
+            chol.factorize_numeric_llt(
+                &mut factor,
+                a,
+                Side::Upper,
+                LltRegularization::default(),
+                Par::Seq,
+                MemStack::new(&mut buf),
+                Default::default(),
+            )
+            .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?;
+            timings.factor += t1.elapsed().as_secs_f64();
+        }
         Ok(Femwarp {
             n_vertices: n,
-            interior_index,
-            interior,
+            plan,
             a_ib,
-            llt,
-            symbolic: symbolic_out,
+            factor,
             timings,
         })
     }
@@ -281,21 +420,28 @@ impl Femwarp {
             });
         }
         let mut out = boundary_positions.to_vec();
-        let Some(llt) = &self.llt else {
+        let plan = &self.plan;
+        let Some(chol) = &plan.cholesky else {
             return Ok(out);
         };
-        let ni = self.interior.len();
+        let ni = plan.interior.len();
         let mut rhs = Mat::<f64>::zeros(ni, 2);
-        for &(i, b, k) in &self.a_ib {
+        for (&(i, b), &k) in plan.ib.iter().zip(&self.a_ib) {
             let xb = boundary_positions[b as usize];
             rhs[(i as usize, 0)] -= k * xb[0];
             rhs[(i as usize, 1)] -= k * xb[1];
         }
-        llt.solve_in_place(rhs.as_mut());
-        for (i, &v) in self.interior.iter().enumerate() {
+        let mut buf = MemBuffer::new(chol.solve_in_place_scratch::<f64>(2, Par::Seq));
+        LltRef::new(chol, &self.factor).solve_in_place_with_conj(
+            Conj::No,
+            rhs.as_mut(),
+            Par::Seq,
+            MemStack::new(&mut buf),
+        );
+        for (i, &v) in plan.interior.iter().enumerate() {
             out[v as usize] = [rhs[(i, 0)], rhs[(i, 1)]];
         }
-        debug_assert!(self.interior_index.len() == self.n_vertices);
+        debug_assert!(plan.interior_index.len() == self.n_vertices);
         Ok(out)
     }
 }
@@ -412,5 +558,33 @@ mod tests {
             beta: 0.0,
         };
         assert!(Femwarp::new(&p, &t, &fixed, zero).is_err());
+    }
+
+    #[test]
+    fn a_shared_structure_gives_the_same_operator() {
+        let (p, t) = grid(6);
+        let fixed = crate::topology::boundary_vertices(p.len(), &t);
+        let coef = Coefficients {
+            alpha: 1.0,
+            beta: 0.25,
+        };
+        // A second mesh state: the same grid sheared (still valid).
+        let q: Vec<[f64; 2]> = p.iter().map(|v| [v[0] + 0.2 * v[1], v[1]]).collect();
+        let mut moved = q.clone();
+        for (v, m) in moved.iter_mut().enumerate() {
+            if fixed[v] {
+                m[1] += 0.1 * m[0];
+            }
+        }
+        let first = Femwarp::new(&p, &t, &fixed, coef).unwrap();
+        let shared = Femwarp::with_symbolic(&q, &t, &fixed, coef, first.symbolic()).unwrap();
+        let fresh = Femwarp::new(&q, &t, &fixed, coef).unwrap();
+        assert_eq!(shared.solve(&moved).unwrap(), fresh.solve(&moved).unwrap());
+        // A structure of other triangles is not used.
+        let (p2, t2) = grid(3);
+        let fixed2 = crate::topology::boundary_vertices(p2.len(), &t2);
+        let other = Femwarp::new(&p2, &t2, &fixed2, coef).unwrap();
+        let rebuilt = Femwarp::with_symbolic(&q, &t, &fixed, coef, other.symbolic()).unwrap();
+        assert_eq!(rebuilt.solve(&moved).unwrap(), fresh.solve(&moved).unwrap());
     }
 }

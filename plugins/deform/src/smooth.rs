@@ -7,17 +7,24 @@
 //!   free vertex is not strictly counter-clockwise.
 //! * [`smooth_local`] (default) — Gauss–Seidel sweeps of per-vertex Newton
 //!   steps on the vertex's star (analytic 2×2 Hessian, backtracking under the
-//!   exact validity check), worst stars first, revisiting only vertices
-//!   whose neighbourhood changed; the objective is `Σ q^p` (`p = 2` by
-//!   default; the pipeline ends with a `p = 8` pass for the worst elements).
-//!   Measured in the full pipeline (deform_bench): final IMR max/avg on bar
-//!   1.91 / 1.071 against the paper's 2.32 / 1.143, on particles 1.68 /
-//!   1.046 against 2.78 / 1.060; on cylinder the paper's optimizer ends
-//!   better (1.51 / 1.058 against 1.67 / 1.069).
+//!   exact validity check), the first sweep worst stars first, later ones in
+//!   index order, revisiting only vertices whose neighbourhood changed; the
+//!   objective is `Σ q^p` (`p = 2` by default; the pipeline ends with a
+//!   `p = 8` pass for the worst elements).
+//! * [`repair_worst`] — after the last Delaunay round, flips around the
+//!   triangles worse than the initial mesh's worst, kept when local
+//!   smoothing then lowers the neighbourhood's IMRs (leximax order): it
+//!   fixes fans no smoothing can (a fixed boundary vertex with two
+//!   triangles and one apex).
+//!
+//! Measured in the full pipeline (deform_bench, default against paper
+//! optimizer), final IMR average / maximum: cylinder 1.060 / 1.30 against
+//! 1.062 / 1.76, bar 1.065 / 1.39 against 1.089 / 2.02, particles 1.044 /
+//! 1.59 against 1.077 / 3.47.
 
 use halfmesh::geom::orient2d;
 
-use crate::kernels::{imr_grad, imr_vertex};
+use crate::kernels::{area2, imr_grad, imr_vertex, IMR_K};
 use crate::nlcg::{nlcg, CgRule, NlcgOptions, Objective};
 use crate::topology::{vertex_neighbors, vertex_triangles, Csr};
 
@@ -61,24 +68,83 @@ fn oriented(t: [u32; 3], v: usize) -> (usize, usize) {
     (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize)
 }
 
-/// `Σ q²` over the star of `v` with `v` at `p`, or `None` if a star triangle
-/// would not be strictly counter-clockwise (exact).
-fn star_value(
-    v: usize,
-    p: [f64; 2],
-    x: &[[f64; 2]],
-    tris: &[[u32; 3]],
-    vt: &Csr,
-    power: i32,
-) -> Option<f64> {
+/// For every vertex, the opposite edges of its star triangles, each
+/// counter-clockwise after the vertex (so `(v, a, b)` is the triangle):
+/// built once per call so the hot loops never search a triangle for `v`.
+struct Stars {
+    start: Vec<u32>,
+    edges: Vec<[u32; 2]>,
+}
+
+impl Stars {
+    fn new(n: usize, tris: &[[u32; 3]], vt: &Csr) -> Self {
+        let edges = (0..n)
+            .flat_map(|v| {
+                vt.row(v).iter().map(move |&ti| {
+                    let (a, b) = oriented(tris[ti as usize], v);
+                    [a as u32, b as u32]
+                })
+            })
+            .collect();
+        Stars {
+            start: vt.start.clone(),
+            edges,
+        }
+    }
+
+    #[inline]
+    fn row(&self, v: usize) -> &[[u32; 2]] {
+        &self.edges[self.start[v] as usize..self.start[v + 1] as usize]
+    }
+}
+
+/// `a^n` by binary powering, for the small exponents of the star
+/// objectives (the same products as `f64::powi`, without its libcall).
+#[inline]
+fn ipow(mut a: f64, n: i32) -> f64 {
+    let mut b = n.unsigned_abs();
+    let mut r = 1.0;
+    loop {
+        if b & 1 != 0 {
+            r *= a;
+        }
+        b >>= 1;
+        if b == 0 {
+            break;
+        }
+        a *= a;
+    }
+    if n < 0 {
+        1.0 / r
+    } else {
+        r
+    }
+}
+
+/// IMR of the triangle `x, p, q` alone (the value of [`imr_vertex`], same
+/// arithmetic), or `None` when the floating-point area is not positive.
+#[inline]
+fn imr_value(x: [f64; 2], p: [f64; 2], q: [f64; 2]) -> Option<f64> {
+    let a = 0.5 * area2(x, p, q);
+    if a.is_nan() || a <= 0.0 {
+        return None;
+    }
+    let d = |u: [f64; 2], v: [f64; 2]| (u[0] - v[0]).powi(2) + (u[1] - v[1]).powi(2);
+    let s = d(x, p) + d(p, q) + d(q, x);
+    Some(s / (IMR_K * a))
+}
+
+/// `Σ q^power` over the star of `v` with `v` at `p`, or `None` if a star
+/// triangle would not be strictly counter-clockwise (exact).
+#[inline]
+fn star_value(p: [f64; 2], x: &[[f64; 2]], star: &[[u32; 2]], power: i32) -> Option<f64> {
     let mut f = 0.0;
-    for &ti in vt.row(v) {
-        let (a, b) = oriented(tris[ti as usize], v);
-        if orient2d(p, x[a], x[b]) <= 0.0 {
+    for &[a, b] in star {
+        let (pa, pb) = (x[a as usize], x[b as usize]);
+        if orient2d(p, pa, pb) <= 0.0 {
             return None;
         }
-        let (q, _, _) = imr_vertex(p, x[a], x[b])?;
-        f += q.powi(power);
+        f += ipow(imr_value(p, pa, pb)?, power);
     }
     Some(f)
 }
@@ -104,6 +170,7 @@ pub fn smooth_local_from(
 ) -> SmoothReport {
     let n = x.len();
     let vt = vertex_triangles(n, tris);
+    let stars = Stars::new(n, tris, &vt);
     let nb = vertex_neighbors(n, tris, &vt);
     let mut dirty: Vec<bool> = match start {
         Some(s) if s.len() == n => (0..n).map(|v| s[v] && !fixed[v]).collect(),
@@ -113,16 +180,24 @@ pub fn smooth_local_from(
     let mut order: Vec<(f64, u32)> = Vec::new();
     while rep.iterations < opt.max_iterations {
         order.clear();
+        // The first sweep goes worst star first; later ones in index order,
+        // which is as good for the quality and much kinder to the cache
+        // (measured: step 4 on particles 0.46 s -> 0.30 s, same average).
+        let sorted = rep.iterations == 0;
         for v in 0..n {
             if dirty[v] {
-                let worst = vt
-                    .row(v)
-                    .iter()
-                    .map(|&ti| {
-                        let (a, b) = oriented(tris[ti as usize], v);
-                        imr_vertex(x[v], x[a], x[b]).map_or(f64::INFINITY, |r| r.0)
-                    })
-                    .fold(0.0f64, f64::max);
+                let worst = if sorted {
+                    let p = x[v];
+                    stars
+                        .row(v)
+                        .iter()
+                        .map(|&[a, b]| {
+                            imr_value(p, x[a as usize], x[b as usize]).unwrap_or(f64::INFINITY)
+                        })
+                        .fold(0.0f64, f64::max)
+                } else {
+                    0.0
+                };
                 order.push((worst, v as u32));
             }
         }
@@ -130,13 +205,15 @@ pub fn smooth_local_from(
             break;
         }
         rep.iterations += 1;
-        // Worst stars first; ties by index keep the run deterministic.
-        order.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        // Ties by index keep the run deterministic.
+        if sorted {
+            order.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        }
         for &(_, v) in &order {
             let v = v as usize;
             dirty[v] = false;
             rep.evaluations += 1;
-            if let Some(gain) = newton_vertex(v, x, tris, &vt, opt.power) {
+            if let Some(gain) = newton_vertex(v, x, stars.row(v), opt.power) {
                 if gain > opt.tolerance {
                     for &w in nb.row(v) {
                         if !fixed[w as usize] {
@@ -151,65 +228,227 @@ pub fn smooth_local_from(
     rep
 }
 
-/// Newton steps on the star of `v`; returns the relative decrease achieved.
-fn newton_vertex(
-    v: usize,
-    x: &mut [[f64; 2]],
-    tris: &[[u32; 3]],
-    vt: &Csr,
-    power: i32,
-) -> Option<f64> {
+/// One Newton step on the star of `v` (one per visit: the sweeps revisit
+/// every vertex whose neighbourhood moved anyway, and a second step at once
+/// bought no quality for 40 % more time, measured on the bench); returns
+/// the relative decrease achieved. The current star is valid (only
+/// positions checked by [`star_value`] are ever written), so its value
+/// comes with the derivatives.
+fn newton_vertex(v: usize, x: &mut [[f64; 2]], star: &[[u32; 2]], power: i32) -> Option<f64> {
     let pw = f64::from(power);
-    let f_start = star_value(v, x[v], x, tris, vt, power)?;
-    let mut f = f_start;
-    for _ in 0..2 {
-        let p = x[v];
-        let (mut g, mut h) = ([0.0; 2], [[0.0; 2]; 2]);
-        for &ti in vt.row(v) {
-            let (a, b) = oriented(tris[ti as usize], v);
-            let (q, gq, hq) = imr_vertex(p, x[a], x[b])?;
-            // f = q^p: ∇f = p q^(p−1) ∇q, ∇²f = p (p−1) q^(p−2) ∇q∇qᵀ + p q^(p−1) ∇²q
-            let d1 = pw * q.powi(power - 1);
-            let d2 = pw * (pw - 1.0) * q.powi(power - 2);
-            for i in 0..2 {
-                g[i] += d1 * gq[i];
-                for j in 0..2 {
-                    h[i][j] += d2 * gq[i] * gq[j] + d1 * hq[i][j];
-                }
+    let p = x[v];
+    let mut f_start = 0.0;
+    let (mut g, mut h) = ([0.0; 2], [[0.0; 2]; 2]);
+    for &[a, b] in star {
+        let (q, gq, hq) = imr_vertex(p, x[a as usize], x[b as usize])?;
+        f_start += ipow(q, power);
+        // f = q^p: ∇f = p q^(p−1) ∇q, ∇²f = p (p−1) q^(p−2) ∇q∇qᵀ + p q^(p−1) ∇²q
+        let d1 = pw * ipow(q, power - 1);
+        let d2 = pw * (pw - 1.0) * ipow(q, power - 2);
+        for i in 0..2 {
+            g[i] += d1 * gq[i];
+            for j in 0..2 {
+                h[i][j] += d2 * gq[i] * gq[j] + d1 * hq[i][j];
             }
-        }
-        // Make the 2×2 Hessian positive definite if it is not.
-        let tr = h[0][0] + h[1][1];
-        let mut mu = 0.0;
-        let (ev_min, _) = eig2(&h);
-        if ev_min <= 1e-12 * tr.abs().max(1e-300) {
-            mu = -ev_min + 1e-6 * tr.abs().max(1e-300);
-        }
-        let (a, b, c) = (h[0][0] + mu, h[0][1], h[1][1] + mu);
-        let det = a * c - b * b;
-        if det.is_nan() || det <= 0.0 {
-            break;
-        }
-        let d = [-(c * g[0] - b * g[1]) / det, -(a * g[1] - b * g[0]) / det];
-        let mut t = 1.0;
-        let mut accepted = false;
-        for _ in 0..20 {
-            let q = [p[0] + t * d[0], p[1] + t * d[1]];
-            if let Some(fq) = star_value(v, q, x, tris, vt, power) {
-                if fq < f {
-                    x[v] = q;
-                    f = fq;
-                    accepted = true;
-                    break;
-                }
-            }
-            t *= 0.5;
-        }
-        if !accepted {
-            break;
         }
     }
-    Some((f_start - f) / f_start)
+    // Make the 2×2 Hessian positive definite if it is not.
+    let tr = h[0][0] + h[1][1];
+    let mut mu = 0.0;
+    let (ev_min, _) = eig2(&h);
+    if ev_min <= 1e-12 * tr.abs().max(1e-300) {
+        mu = -ev_min + 1e-6 * tr.abs().max(1e-300);
+    }
+    let (a, b, c) = (h[0][0] + mu, h[0][1], h[1][1] + mu);
+    let det = a * c - b * b;
+    if det.is_nan() || det <= 0.0 {
+        return Some(0.0);
+    }
+    let d = [-(c * g[0] - b * g[1]) / det, -(a * g[1] - b * g[0]) / det];
+    let mut t = 1.0;
+    for _ in 0..20 {
+        let q = [p[0] + t * d[0], p[1] + t * d[1]];
+        if let Some(fq) = star_value(q, x, star, power) {
+            if fq < f_start {
+                x[v] = q;
+                return Some((f_start - fq) / f_start);
+            }
+        }
+        t *= 0.5;
+    }
+    Some(0.0)
+}
+
+/// Repairs the worst triangles by flips that smoothing makes worthwhile.
+/// Each triangle whose IMR exceeds `threshold` (worst first) tries the flip
+/// of each of its interior edges (both new triangles strictly
+/// counter-clockwise, exact), followed by a few `power`-objective Newton
+/// passes on the free vertices of the flipped quad; the first flip after
+/// which the largest IMR around the quad is lower is kept, otherwise the
+/// flip and the moves are undone. Smoothing alone cannot fix some fans — a
+/// fixed boundary vertex with two triangles and one apex keeps them obtuse
+/// wherever the apex goes — and the Delaunay criterion keeps such fans, so
+/// this runs after the last Delaunay round. Positions stay valid: each move
+/// is checked exactly. Returns the flips kept and the vertices whose
+/// triangles changed.
+pub fn repair_worst(
+    x: &mut [[f64; 2]],
+    tris: &mut [[u32; 3]],
+    fixed: &[bool],
+    threshold: f64,
+    power: i32,
+) -> (usize, Vec<bool>) {
+    use std::collections::HashMap;
+    let n = x.len();
+    let mut changed = vec![false; n];
+    let tq = |x: &[[f64; 2]], t: [u32; 3]| {
+        imr_value(x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]).unwrap_or(f64::INFINITY)
+    };
+    let mut bad: Vec<(f64, u32)> = tris
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| (tq(x, t), i as u32))
+        .filter(|e| e.0 > threshold)
+        .collect();
+    if bad.is_empty() {
+        return (0, changed);
+    }
+    bad.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    // Directed edge (a, b) → the triangle that has it; vertex → triangles.
+    let mut owner: HashMap<(u32, u32), u32> = HashMap::with_capacity(tris.len() * 3);
+    let mut vt: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for (i, t) in tris.iter().enumerate() {
+        for k in 0..3 {
+            owner.insert((t[k], t[(k + 1) % 3]), i as u32);
+            vt[t[k] as usize].push(i as u32);
+        }
+    }
+    // IMRs around the quad, worst first: the same triangle slots before and
+    // after a flip (the union of the four stars).
+    let region = |x: &[[f64; 2]], tris: &[[u32; 3]], vt: &[Vec<u32>], patch: &[u32]| {
+        let mut ts: Vec<u32> = patch
+            .iter()
+            .flat_map(|&v| vt[v as usize].iter().copied())
+            .collect();
+        ts.sort_unstable();
+        ts.dedup();
+        let mut q: Vec<f64> = ts.iter().map(|&t| tq(x, tris[t as usize])).collect();
+        q.sort_unstable_by(|a, b| b.total_cmp(a));
+        q
+    };
+    let star_of = |tris: &[[u32; 3]], vt: &[Vec<u32>], v: u32| -> Vec<[u32; 2]> {
+        vt[v as usize]
+            .iter()
+            .map(|&t| {
+                let (a, b) = oriented(tris[t as usize], v as usize);
+                [a as u32, b as u32]
+            })
+            .collect()
+    };
+    let mut flips = 0;
+    for &(_, ti) in &bad {
+        let t1 = tris[ti as usize];
+        if tq(x, t1) <= threshold {
+            continue;
+        }
+        for k in 0..3 {
+            let (a, b, c) = (t1[k], t1[(k + 1) % 3], t1[(k + 2) % 3]);
+            let Some(&tj) = owner.get(&(b, a)) else {
+                continue; // boundary edge
+            };
+            let t2 = tris[tj as usize];
+            let Some(&d) = t2.iter().find(|&&w| w != a && w != b) else {
+                continue;
+            };
+            let (n1, n2) = ([a, d, c], [d, b, c]);
+            let ok =
+                |t: [u32; 3]| orient2d(x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]) > 0.0;
+            if !ok(n1) || !ok(n2) || owner.contains_key(&(c, d)) || owner.contains_key(&(d, c)) {
+                continue;
+            }
+            let quad = [a, b, c, d];
+            // The quad and its neighbours move; the triangles touching them
+            // are compared (the same slots before and after the flip).
+            let mut patch: Vec<u32> = quad.to_vec();
+            for &v in &quad {
+                for &t in &vt[v as usize] {
+                    patch.extend_from_slice(&tris[t as usize]);
+                }
+            }
+            patch.sort_unstable();
+            patch.dedup();
+            let before = region(x, tris, &vt, &patch);
+            let saved: Vec<[f64; 2]> = patch.iter().map(|&v| x[v as usize]).collect();
+            let set = |tris: &mut [[u32; 3]], vt: &mut [Vec<u32>], flip: bool| {
+                let (p1, p2) = if flip { (n1, n2) } else { (t1, t2) };
+                tris[ti as usize] = p1;
+                tris[tj as usize] = p2;
+                // a leaves tj, b leaves ti, c joins tj, d joins ti (or back).
+                let (del, add) = if flip {
+                    ([(a, tj), (b, ti)], [(c, tj), (d, ti)])
+                } else {
+                    ([(c, tj), (d, ti)], [(a, tj), (b, ti)])
+                };
+                for (v, t) in del {
+                    vt[v as usize].retain(|&e| e != t);
+                }
+                for (v, t) in add {
+                    vt[v as usize].push(t);
+                }
+            };
+            set(tris, &mut vt, true);
+            for _ in 0..REPAIR_PASSES {
+                for &v in &patch {
+                    if !fixed[v as usize] {
+                        let star = star_of(tris, &vt, v);
+                        newton_vertex(v as usize, x, &star, power);
+                    }
+                }
+            }
+            let after = region(x, tris, &vt, &patch);
+            if leximax_less(&after, &before) {
+                for t in [t1, t2] {
+                    for k in 0..3 {
+                        owner.remove(&(t[k], t[(k + 1) % 3]));
+                    }
+                }
+                for (i, t) in [(ti, n1), (tj, n2)] {
+                    for k in 0..3 {
+                        owner.insert((t[k], t[(k + 1) % 3]), i);
+                    }
+                }
+                for &v in &patch {
+                    changed[v as usize] = true;
+                }
+                flips += 1;
+                break;
+            }
+            set(tris, &mut vt, false);
+            for (v, p) in patch.iter().zip(saved) {
+                x[*v as usize] = p;
+            }
+        }
+    }
+    (flips, changed)
+}
+
+/// Newton passes over a repair patch after a tentative flip.
+const REPAIR_PASSES: usize = 4;
+
+/// Whether `a` is better than `b` in the leximax order (both sorted worst
+/// first, same length): the first entry that differs by more than a
+/// relative 1e-9 decides. A flip that fixes one of two bad triangles
+/// sharing a vertex counts as progress, though the largest value stays.
+fn leximax_less(a: &[f64], b: &[f64]) -> bool {
+    for (x, y) in a.iter().zip(b) {
+        if *x < *y * (1.0 - 1e-9) {
+            return true;
+        }
+        if *x > *y * (1.0 + 1e-9) {
+            return false;
+        }
+    }
+    false
 }
 
 /// Eigenvalues of a symmetric 2×2 matrix, ascending.
@@ -326,5 +565,58 @@ mod tests {
                 x[0]
             );
         }
+    }
+
+    #[test]
+    fn repair_gives_a_boundary_vertex_a_third_triangle() {
+        // Bottom boundary 0..3 on a line; interior vertex 6 is the apex of all
+        // three bottom triangles, so boundary vertices 1 and 2 have two
+        // triangles each and the outer two bottom triangles are obtuse.
+        let x0 = vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [2.0, 0.0],
+            [3.0, 0.0],
+            [3.0, 2.0],
+            [0.0, 2.0],
+            [1.5, 0.5],
+            [1.5, 1.3],
+        ];
+        let t0: Vec<[u32; 3]> = vec![
+            [0, 1, 6],
+            [1, 2, 6],
+            [2, 3, 6],
+            [3, 7, 6],
+            [3, 4, 7],
+            [4, 5, 7],
+            [5, 0, 7],
+            [0, 6, 7],
+        ];
+        let mut fixed = vec![true; 8];
+        fixed[6] = false;
+        fixed[7] = false;
+        let mut x = x0.clone();
+        let mut t = t0.clone();
+        assert_eq!(count_inverted(&x, &t), 0);
+        // Smoothing alone cannot fix the fan.
+        smooth_local(&mut x, &t, &fixed, &SmoothOptions::default());
+        let smoothed = QualityStats::of(&x, &t);
+        let (flips, changed) = repair_worst(&mut x, &mut t, &fixed, 1.3, 8);
+        let repaired = QualityStats::of(&x, &t);
+        assert!(flips >= 1, "{flips}");
+        assert!(changed[1] || changed[2]);
+        assert_eq!(count_inverted(&x, &t), 0);
+        assert!(
+            repaired.max < smoothed.max,
+            "{} vs {}",
+            repaired.max,
+            smoothed.max
+        );
+        for v in 0..6 {
+            assert_eq!(x[v], x0[v]);
+        }
+        // A boundary vertex of the bottom row now has three triangles.
+        let tri_count = |v: u32| t.iter().filter(|f| f.contains(&v)).count();
+        assert!(tri_count(1) == 3 || tri_count(2) == 3);
     }
 }

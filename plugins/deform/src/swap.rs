@@ -35,45 +35,77 @@ pub fn delaunay_swaps(
     positions: &[[f64; 2]],
     triangles: &[[u32; 3]],
 ) -> Result<Swapped, SwapError> {
-    let mut mesh = Mesh2::from_indexed(positions, triangles)?;
-    let before = mesh.to_indexed();
-    let rep = make_delaunay_with(&mut mesh, &DelaunayOptions::default());
-    let after = mesh.to_indexed();
-    if after.vertex_ids.len() != before.vertex_ids.len() {
-        return Err(SwapError::VerticesChanged);
-    }
-    // Map rows of the output back to input vertex indices through handles.
-    let mut row_to_input = vec![u32::MAX; after.vertex_ids.len()];
-    let same_order = after.vertex_ids == before.vertex_ids;
-    if same_order {
-        for (i, r) in row_to_input.iter_mut().enumerate() {
-            *r = i as u32;
+    DelaunaySwapper::new(positions, triangles)?.swap(positions)
+}
+
+/// [`delaunay_swaps`] over several rounds on one vertex set: the half-edge
+/// mesh is built once and kept between rounds (only the positions change
+/// in between), instead of being rebuilt from the flat arrays every round.
+pub struct DelaunaySwapper {
+    mesh: Mesh2,
+    /// Handle of every input vertex.
+    ids: Vec<halfmesh::VertexId>,
+    /// Input vertex of every output row of `to_indexed`.
+    row_to_input: Vec<u32>,
+}
+
+impl DelaunaySwapper {
+    /// Builds the half-edge mesh of `positions` / `triangles`.
+    pub fn new(positions: &[[f64; 2]], triangles: &[[u32; 3]]) -> Result<Self, SwapError> {
+        let mesh = Mesh2::from_indexed(positions, triangles)?;
+        let ids = mesh.to_indexed().vertex_ids;
+        if ids.len() != positions.len() {
+            return Err(SwapError::VerticesChanged);
         }
-    } else {
-        let mut by_id: Vec<(halfmesh::VertexId, u32)> = before
-            .vertex_ids
+        let row_to_input = (0..ids.len() as u32).collect();
+        Ok(DelaunaySwapper {
+            mesh,
+            ids,
+            row_to_input,
+        })
+    }
+
+    /// Moves the vertices to `positions` (same vertex set), flips to the
+    /// constrained Delaunay triangulation and returns its triangles.
+    pub fn swap(&mut self, positions: &[[f64; 2]]) -> Result<Swapped, SwapError> {
+        if positions.len() != self.ids.len() {
+            return Err(SwapError::VerticesChanged);
+        }
+        for (&v, &p) in self.ids.iter().zip(positions) {
+            if !self.mesh.set_position(v, p) {
+                return Err(SwapError::VerticesChanged);
+            }
+        }
+        let rep = make_delaunay_with(&mut self.mesh, &DelaunayOptions::default());
+        let after = self.mesh.to_indexed();
+        if after.vertex_ids != self.ids {
+            // Rows come out in handle order; map them through the handles.
+            let mut by_id: Vec<(halfmesh::VertexId, u32)> = self
+                .ids
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| (v, i as u32))
+                .collect();
+            by_id.sort_unstable_by_key(|e| e.0);
+            self.row_to_input.clear();
+            for id in &after.vertex_ids {
+                let k = by_id
+                    .binary_search_by_key(id, |e| e.0)
+                    .map_err(|_| SwapError::VerticesChanged)?;
+                self.row_to_input.push(by_id[k].1);
+            }
+        }
+        let triangles = after
+            .faces
             .iter()
-            .enumerate()
-            .map(|(i, &v)| (v, i as u32))
+            .map(|f| f.map(|v| self.row_to_input[v as usize]))
             .collect();
-        by_id.sort_unstable_by_key(|e| e.0);
-        for (row, id) in after.vertex_ids.iter().enumerate() {
-            let k = by_id
-                .binary_search_by_key(id, |e| e.0)
-                .map_err(|_| SwapError::VerticesChanged)?;
-            row_to_input[row] = by_id[k].1;
-        }
+        Ok(Swapped {
+            triangles,
+            flips: rep.flips,
+            remaining: rep.remaining,
+        })
     }
-    let triangles = after
-        .faces
-        .iter()
-        .map(|f| f.map(|v| row_to_input[v as usize]))
-        .collect();
-    Ok(Swapped {
-        triangles,
-        flips: rep.flips,
-        remaining: rep.remaining,
-    })
 }
 
 /// Quality swaps: flips an interior edge whenever that lowers the larger
@@ -146,5 +178,60 @@ mod tests {
         assert_eq!(q.flips, 1);
         assert_eq!(crate::topology::count_inverted(&p, &q.triangles), 0);
         assert_eq!(quality_swaps(&p, &q.triangles).unwrap().flips, 0);
+    }
+
+    /// Sorted vertex sets of the triangles, sorted.
+    fn canonical(t: &[[u32; 3]]) -> Vec<[u32; 3]> {
+        let mut out: Vec<[u32; 3]> = t
+            .iter()
+            .map(|f| {
+                let mut k = *f;
+                k.sort_unstable();
+                k
+            })
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    #[test]
+    fn the_kept_mesh_gives_the_triangulation_of_a_fresh_one() {
+        // A perturbed 5 x 5 grid (no four points on a circle).
+        let n = 5;
+        let mut p = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                let w = ((i * 7 + j * 13) % 11) as f64 / 11.0 - 0.5;
+                let inner = i > 0 && j > 0 && i < n - 1 && j < n - 1;
+                let d = if inner { 0.3 * w } else { 0.0 };
+                p.push([i as f64 + d, j as f64 - 0.7 * d]);
+            }
+        }
+        let id = |i: usize, j: usize| (j * n + i) as u32;
+        let mut t = Vec::new();
+        for j in 0..n - 1 {
+            for i in 0..n - 1 {
+                t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        let mut sw = DelaunaySwapper::new(&p, &t).unwrap();
+        let first = sw.swap(&p).unwrap();
+        assert_eq!(
+            canonical(&first.triangles),
+            canonical(&delaunay_swaps(&p, &t).unwrap().triangles)
+        );
+        // Move the inner vertices, swap again on the kept mesh.
+        let mut q = p.clone();
+        q[id(2, 2) as usize][0] += 0.45;
+        q[id(1, 3) as usize][1] -= 0.35;
+        assert_eq!(crate::topology::count_inverted(&q, &first.triangles), 0);
+        let second = sw.swap(&q).unwrap();
+        assert_eq!(
+            canonical(&second.triangles),
+            canonical(&delaunay_swaps(&q, &first.triangles).unwrap().triangles)
+        );
+        assert_eq!(crate::topology::count_inverted(&q, &second.triangles), 0);
+        assert!(sw.swap(&q[1..]).is_err());
     }
 }

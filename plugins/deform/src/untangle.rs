@@ -27,8 +27,9 @@
 //!
 //! Neither untangles bar or particles in one go within the default
 //! iteration limits: vertices that the moving body swept over must travel
-//! around it. The pipeline's sub-step fallback handles that (bar: 4
-//! sub-steps, particles: 8 with the default optimizer).
+//! around it. The pipeline's sub-step fallback handles that (default
+//! optimizer: bar in 2 sub-steps, particles in 5, of 1/4 and 1/8 of the
+//! motion).
 
 use halfmesh::geom::orient2d;
 
@@ -36,7 +37,7 @@ use crate::kernels::{
     area2, chain_t, jacobian_inverse, shape_metric, target_matrix, untangle_metric,
 };
 use crate::nlcg::{nlcg, CgRule, NlcgOptions, Objective};
-use crate::topology::{count_inverted, vertex_neighbors, vertex_triangles};
+use crate::topology::{count_inverted, vertex_neighbors, vertex_triangles, Csr};
 
 /// Settings of step 2.
 #[derive(Clone, Copy, Debug)]
@@ -114,6 +115,8 @@ pub fn untangle_paper(
         c: opt.c,
         f1_scale: 1.0,
         f2_scale: 1.0 / (4.0 * opt.beta * opt.beta),
+        verts: distinct_vertices(tris),
+        scratch: Vec::new(),
     };
     let (f1, _) = obj.parts(x, None);
     obj.f1_scale = if f1 > 0.0 { 1.0 / f1 } else { 1.0 };
@@ -154,6 +157,18 @@ struct PaperObjective<'a> {
     c: f64,
     f1_scale: f64,
     f2_scale: f64,
+    /// The distinct vertices of `tris`.
+    verts: Vec<u32>,
+    /// Reused buffer for the gradient of F2.
+    scratch: Vec<[f64; 2]>,
+}
+
+/// The distinct vertices of `tris`, ascending.
+fn distinct_vertices(tris: &[[u32; 3]]) -> Vec<u32> {
+    let mut v: Vec<u32> = tris.iter().flatten().copied().collect();
+    v.sort_unstable();
+    v.dedup();
+    v
 }
 
 impl PaperObjective<'_> {
@@ -161,8 +176,14 @@ impl PaperObjective<'_> {
     fn parts(&self, x: &[[f64; 2]], mut g: Option<GradPair<'_>>) -> (f64, f64) {
         let (mut f1, mut f2) = (0.0, 0.0);
         if let Some((g1, g2)) = g.as_mut() {
-            g1.fill([0.0; 2]);
-            g2.fill([0.0; 2]);
+            // Only the vertices of these triangles get gradient entries (the
+            // triangles may be a small region of the mesh).
+            for t in self.tris {
+                for &v in t {
+                    g1[v as usize] = [0.0; 2];
+                    g2[v as usize] = [0.0; 2];
+                }
+            }
         }
         for (t, m) in self.tris.iter().zip(self.m) {
             let (a, b, c) = (x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]);
@@ -209,13 +230,19 @@ impl Objective for PaperObjective<'_> {
     }
 
     fn gradient(&mut self, x: &[[f64; 2]], g: &mut [[f64; 2]]) -> f64 {
-        let mut g2 = vec![[0.0; 2]; g.len()];
+        // Only the entries of the triangles' vertices are written (the
+        // optimizer reads no others).
+        let mut g2 = std::mem::take(&mut self.scratch);
+        g2.resize(g.len(), [0.0; 2]);
         let (f1, f2) = self.parts(x, Some((g, &mut g2)));
         let (v, w1, w2) = self.lse(f1 * self.f1_scale, f2 * self.f2_scale);
         let (k1, k2) = (w1 * self.f1_scale, w2 * self.f2_scale);
-        for (a, b) in g.iter_mut().zip(&g2) {
-            *a = [k1 * a[0] + k2 * b[0], k1 * a[1] + k2 * b[1]];
+        for &i in &self.verts {
+            let i = i as usize;
+            let (a, b) = (g[i], g2[i]);
+            g[i] = [k1 * a[0] + k2 * b[0], k1 * a[1] + k2 * b[1]];
         }
+        self.scratch = g2;
         v
     }
 }
@@ -245,41 +272,83 @@ pub fn untangle_local(
     fixed: &[bool],
     opt: &UntangleOptions,
 ) -> UntangleReport {
-    untangle_local_attempt(init, x, tris, fixed, opt, false)
+    LocalUntangler::new(init, tris).attempt(x, fixed, opt, false)
 }
 
-/// [`untangle_local`]; with `give_up_on_growth`, stops after the first
-/// round if it left more inverted triangles than there were at the start
-/// (for callers with a fallback, such as the pipeline's sub-steps).
-pub(crate) fn untangle_local_attempt(
-    init: &[[f64; 2]],
+/// What the default untangler derives from the initial mesh alone (target
+/// matrices, areas, incidence), built once for all sub-steps of a motion.
+pub(crate) struct LocalUntangler<'a> {
+    tris: &'a [[u32; 3]],
+    /// Inverse initial Jacobians, or `None` if an initial element is flat.
+    m: Option<Vec<[[f64; 2]; 2]>>,
+    /// 1 / (twice the initial signed area), per triangle.
+    s: Vec<f64>,
+    vt: Csr,
+    nb: Csr,
+    /// Mean initial edge length.
+    len: f64,
+}
+
+impl<'a> LocalUntangler<'a> {
+    /// Prepares the untangling of meshes with the triangles `tris` against
+    /// the initial positions `init`.
+    pub(crate) fn new(init: &[[f64; 2]], tris: &'a [[u32; 3]]) -> Self {
+        let n = init.len();
+        let s = tris
+            .iter()
+            .map(|t| {
+                1.0 / area2(
+                    init[t[0] as usize],
+                    init[t[1] as usize],
+                    init[t[2] as usize],
+                )
+            })
+            .collect();
+        let vt = vertex_triangles(n, tris);
+        let nb = vertex_neighbors(n, tris, &vt);
+        LocalUntangler {
+            tris,
+            m: inverses(init, tris),
+            s,
+            vt,
+            nb,
+            len: mean_edge(init, tris),
+        }
+    }
+
+    /// [`untangle_local`] of `x` (same vertex count as `init`); with
+    /// `give_up_on_growth`, stops after the first round if it left more
+    /// inverted triangles than there were at the start (for callers with a
+    /// fallback, such as the pipeline's sub-steps).
+    pub(crate) fn attempt(
+        &self,
+        x: &mut [[f64; 2]],
+        fixed: &[bool],
+        opt: &UntangleOptions,
+        give_up_on_growth: bool,
+    ) -> UntangleReport {
+        untangle_region(self, x, fixed, opt, give_up_on_growth)
+    }
+}
+
+/// The rounds of [`LocalUntangler::attempt`].
+fn untangle_region(
+    u: &LocalUntangler<'_>,
     x: &mut [[f64; 2]],
-    tris: &[[u32; 3]],
     fixed: &[bool],
     opt: &UntangleOptions,
     give_up_on_growth: bool,
 ) -> UntangleReport {
+    let tris = u.tris;
     let n = x.len();
     let start_inverted = count_inverted(x, tris);
-    let Some(m) = inverses(init, tris) else {
+    let Some(m) = u.m.as_ref() else {
         return UntangleReport {
             iterations: 0,
-            inverted: count_inverted(x, tris),
+            inverted: start_inverted,
         };
     };
-    let s: Vec<f64> = tris
-        .iter()
-        .map(|t| {
-            1.0 / area2(
-                init[t[0] as usize],
-                init[t[1] as usize],
-                init[t[2] as usize],
-            )
-        })
-        .collect();
-    let vt = vertex_triangles(n, tris);
-    let nb = vertex_neighbors(n, tris, &vt);
-    let len = mean_edge(init, tris);
+    let (s, vt, nb, len) = (&u.s, &u.vt, &u.nb, u.len);
     let mut iterations = 0;
     let mut in_region = vec![false; n];
     let mut tri_mark = vec![false; tris.len()];
@@ -304,7 +373,7 @@ pub(crate) fn untangle_local_attempt(
         // Region: free vertices within `rings` rings of elements below the margin.
         in_region.fill(false);
         let mut frontier: Vec<u32> = Vec::new();
-        for (t, &st) in tris.iter().zip(&s) {
+        for (t, &st) in tris.iter().zip(s) {
             let p = |k: usize| x[t[k] as usize];
             if st * area2(p(0), p(1), p(2)) < opt.beta || orient2d(p(0), p(1), p(2)) <= 0.0 {
                 for &w in t {
@@ -346,6 +415,8 @@ pub(crate) fn untangle_local_attempt(
             c: opt.c,
             f1_scale: 1.0,
             f2_scale: 1.0 / (4.0 * opt.beta * opt.beta),
+            verts: distinct_vertices(&lt),
+            scratch: Vec::new(),
         };
         let (f1, _) = obj.parts(x, None);
         obj.f1_scale = if f1 > 0.0 { 1.0 / f1 } else { 1.0 };
@@ -418,6 +489,8 @@ mod tests {
             c: 0.1,
             f1_scale: 0.3,
             f2_scale: 2.0,
+            verts: distinct_vertices(&tris),
+            scratch: Vec::new(),
         };
         let mut g = vec![[0.0; 2]; x.len()];
         obj.gradient(&x, &mut g);
