@@ -321,7 +321,7 @@ impl<P: Point> Mesh<P> {
         for f in self.fs.live() {
             faces.push(self.face_corners(f).map(r));
             face_ids.push(self.fk(f));
-            face_tags.push(self.ftag[f as usize]);
+            face_tags.push(self.fs.rec[f as usize].tag);
         }
         let tagged_edges = self
             .es
@@ -357,7 +357,9 @@ impl<P: Point> Mesh<P> {
         let mut m = Mesh::from_indexed(&ix.positions, &ix.faces)?;
         // Row i is slot i + 1 of the fresh mesh.
         m.vtag[1..].copy_from_slice(&ix.vertex_tags);
-        m.ftag[1..].copy_from_slice(&ix.face_tags);
+        for (r, &t) in m.fs.rec[1..].iter_mut().zip(&ix.face_tags) {
+            r.tag = t;
+        }
         for &([a, b], t) in &ix.tagged_edges {
             if let Some(h) = m.find_ix(a + 1, b + 1) {
                 m.es.rec[(h >> 1) as usize].tag = t;

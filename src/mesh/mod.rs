@@ -151,11 +151,13 @@ pub(crate) struct ERec {
     pub(crate) tag: u32,
 }
 
-/// A face record: one of its half-edges and its slot's version.
+/// A face record: one of its half-edges, its slot's version and its tag
+/// (the tag beside the half-edge: a split reads both).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct FRec {
     pub(crate) he: u32,
     ver: u32,
+    pub(crate) tag: u32,
 }
 
 macro_rules! versioned {
@@ -178,7 +180,14 @@ macro_rules! versioned {
 }
 versioned!(VRec, VRec { out: NIL, ver: 0 });
 versioned!(ERec, ERec { ver: 0, tag: 0 });
-versioned!(FRec, FRec { he: NIL, ver: 0 });
+versioned!(
+    FRec,
+    FRec {
+        he: NIL,
+        ver: 0,
+        tag: 0
+    }
+);
 
 /// A half-edge triangle mesh with positions of type `P`.
 ///
@@ -199,8 +208,6 @@ pub struct Mesh<P: Point> {
     /// Half-edges by `2 · edge slot + side`.
     pub(crate) he: Vec<He>,
     pub(crate) fs: Store<FaceId, FRec>,
-    /// Face tags by face slot.
-    pub(crate) ftag: Vec<u32>,
 }
 
 impl<P: Point> Default for Mesh<P> {
@@ -235,8 +242,6 @@ impl<P: Point> Mesh<P> {
         vtag.push(0);
         let mut he = Vec::with_capacity(2 * ne + 2);
         he.extend([HE_NIL; 2]);
-        let mut ftag = Vec::with_capacity(nf + 1);
-        ftag.push(0);
         Mesh {
             vs: Store::with_capacity(nv),
             pos,
@@ -244,7 +249,6 @@ impl<P: Point> Mesh<P> {
             es: Store::with_capacity(ne),
             he,
             fs: Store::with_capacity(nf),
-            ftag,
         }
     }
 
@@ -351,9 +355,7 @@ impl<P: Point> Mesh<P> {
 
     /// Adds a face record; returns its slot.
     pub(crate) fn add_face(&mut self, he: u32, tag: u32) -> u32 {
-        let s = self.fs.insert(FRec { he, ver: 0 });
-        put(&mut self.ftag, s, tag);
-        s
+        self.fs.insert(FRec { he, ver: 0, tag })
     }
 
     /// The half-edge from vertex slot `a` to `b`, by one turn around `a`.
@@ -414,7 +416,6 @@ impl<P: Point> Mesh<P> {
             + cap(&self.pos)
             + cap(&self.vtag)
             + cap(&self.he)
-            + cap(&self.ftag)
     }
 
     /// Euler characteristic `V − E + F`.
@@ -680,12 +681,14 @@ impl<P: Point> Mesh<P> {
     /// The user tag of `f` (0 when untagged).
     #[inline]
     pub fn face_tag(&self, f: FaceId) -> Option<u32> {
-        self.fi(f).map(|f| self.ftag[f as usize])
+        self.fi(f).map(|f| self.fs.rec[f as usize].tag)
     }
 
     /// Sets the user tag of `f`; false for a stale face.
     pub fn set_face_tag(&mut self, f: FaceId, tag: u32) -> bool {
-        self.fi(f).map(|f| self.ftag[f as usize] = tag).is_some()
+        self.fi(f)
+            .map(|f| self.fs.rec[f as usize].tag = tag)
+            .is_some()
     }
 
     /// Positions of the three corners of `f`.

@@ -92,7 +92,7 @@ impl<P: Point> Mesh<P> {
             let (y, z) = (2 * e3, 2 * e3 + 1); // m -> c, c -> m
             self.he_mut(y).origin = m;
             self.he_mut(z).origin = c;
-            let g = self.add_face(h2, self.ftag[f as usize]);
+            let g = self.add_face(h2, self.fs.rec[f as usize].tag);
             self.link3(h, y, hp, f); // (a, m, c)
             self.link3(h2, hn, z, g); // (m, b, c)
             self.fs.rec[f as usize].he = h;
@@ -112,7 +112,7 @@ impl<P: Point> Mesh<P> {
             let (w, z) = (2 * e4, 2 * e4 + 1); // m -> d, d -> m
             self.he_mut(w).origin = m;
             self.he_mut(z).origin = d;
-            let g = self.add_face(t2, self.ftag[f as usize]);
+            let g = self.add_face(t2, self.fs.rec[f as usize].tag);
             self.link3(t, tn, z, f); // (m, a, d)
             self.link3(t2, w, tp, g); // (b, m, d)
             self.fs.rec[f as usize].he = t;
