@@ -37,7 +37,9 @@
 //! # Ok(())
 //! # }
 //! ```
-#![forbid(unsafe_code)]
+// No unsafe code except the two unchecked reads of the vertex circulators
+// (src/mesh/iter.rs: measured, and sound by a checked invariant).
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod csr;

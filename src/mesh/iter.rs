@@ -2,7 +2,7 @@
 //!
 //! All are concrete types that borrow the mesh and allocate nothing.
 
-use super::store::{Keys, NIL};
+use super::store::{make_key, Keys, Versioned, NIL};
 use super::{ERec, EdgeId, FRec, FaceId, He, VRec};
 use super::{HalfedgeId, Mesh, Point, VertexId};
 
@@ -14,6 +14,27 @@ pub(crate) struct Ring<'a> {
     cur: u32,
 }
 
+impl<'a> Ring<'a> {
+    /// The record of half-edge slot `h`, reached from a live vertex by links.
+    ///
+    /// Unchecked indexing, the one measured hot spot that needs it: the
+    /// circulators are the innermost loop of every traversal, and the bounds
+    /// checks cost a quarter of a one-ring sweep. Sound because every link a
+    /// mesh stores is the slot of a live record (`from_indexed` and the
+    /// validated edits write only such slots; the checker's
+    /// `DanglingHalfedge` test verifies it), and `he` has even length, so
+    /// `h ^ 1` is in range whenever `h` is.
+    #[inline]
+    fn rec(&self, h: u32) -> &'a He {
+        debug_assert!((h as usize) < self.he.len(), "link out of range");
+        // SAFETY: see above; `h` is a link of a mesh that only stores live slots.
+        #[allow(unsafe_code)]
+        unsafe {
+            self.he.get_unchecked(h as usize)
+        }
+    }
+}
+
 impl Iterator for Ring<'_> {
     type Item = u32;
     #[inline]
@@ -22,7 +43,7 @@ impl Iterator for Ring<'_> {
         if h == NIL {
             return None;
         }
-        let n = self.he[h as usize].prev ^ 1;
+        let n = self.rec(h).prev ^ 1;
         self.cur = if n == self.start { NIL } else { n };
         Some(h)
     }
@@ -58,7 +79,14 @@ impl<P: Point> Iterator for VertexNeighbors<'_, P> {
     #[inline]
     fn next(&mut self) -> Option<VertexId> {
         let h = self.ring.next()?;
-        Some(self.mesh.vk(self.mesh.tip_ix(h)))
+        let tip = self.ring.rec(h ^ 1).origin;
+        let rec = &self.mesh.vs.rec;
+        debug_assert!((tip as usize) < rec.len(), "origin out of range");
+        // SAFETY: the origin of a live half-edge is a live vertex slot (an
+        // invariant of every edit; the checker's `DanglingVertex` test).
+        #[allow(unsafe_code)]
+        let ver = unsafe { rec.get_unchecked(tip as usize) }.ver();
+        Some(make_key(tip, ver))
     }
 }
 
