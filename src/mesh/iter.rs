@@ -170,16 +170,6 @@ impl<P: Point> Mesh<P> {
         }
     }
 
-    /// Internal circulator around the origin of half-edge slot `h`, starting at `h`.
-    #[inline]
-    pub(crate) fn ring_from(&self, h: u32) -> Ring<'_> {
-        Ring {
-            he: &self.he,
-            start: h,
-            cur: h,
-        }
-    }
-
     /// A circulator that yields nothing (for stale vertices).
     #[inline]
     fn no_ring(&self) -> Ring<'_> {

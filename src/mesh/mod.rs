@@ -361,7 +361,57 @@ impl<P: Point> Mesh<P> {
     /// The half-edge from vertex slot `a` to `b`, by one turn around `a`.
     #[inline]
     pub(crate) fn find_ix(&self, a: u32, b: u32) -> Option<u32> {
-        self.ring(a).find(|&h| self.tip_ix(h) == b)
+        match self.out_ix(a) {
+            NIL => None,
+            h => self.find_around(h, b),
+        }
+    }
+
+    /// The half-edge around the origin of half-edge slot `start` that points
+    /// to vertex slot `b`.
+    #[inline]
+    pub(crate) fn find_around(&self, start: u32, b: u32) -> Option<u32> {
+        let mut found = None;
+        self.any_around(start, |h| {
+            let hit = self.tip_ix(h) == b;
+            if hit {
+                found = Some(h);
+            }
+            hit
+        });
+        found
+    }
+
+    /// Calls `f` on the half-edges around the origin of half-edge slot
+    /// `start` until it returns true (then true), or on all of them (then
+    /// false); `start` first, the others in no promised order.
+    ///
+    /// The turn goes both ways at once, counter-clockwise by `prev ^ 1` and
+    /// clockwise by `next` of the twin, until the two meet: two independent
+    /// chains of loads, so on a large mesh the cache misses of one overlap
+    /// those of the other (a one-way turn waits for each in sequence).
+    #[inline]
+    pub(crate) fn any_around(&self, start: u32, mut f: impl FnMut(u32) -> bool) -> bool {
+        if f(start) {
+            return true;
+        }
+        let (mut ccw, mut cw) = (start, start);
+        loop {
+            ccw = self.he(ccw).prev ^ 1;
+            if ccw == cw {
+                return false;
+            }
+            if f(ccw) {
+                return true;
+            }
+            cw = self.he(cw ^ 1).next;
+            if cw == ccw {
+                return false;
+            }
+            if f(cw) {
+                return true;
+            }
+        }
     }
 
     /// True when vertex slot `v` has an outgoing boundary half-edge.

@@ -91,23 +91,24 @@ impl<P: Point> Mesh<P> {
         let mut near = [NIL; 32];
         let mut n_near = 0;
         let mut spill = Vec::new();
-        for g in self.ring_from(h) {
+        self.any_around(h, |g| {
             let y = self.tip_ix(g);
-            if y == v || y == c || y == d {
-                continue;
+            if y != v && y != c && y != d {
+                if n_near < near.len() {
+                    near[n_near] = y;
+                    n_near += 1;
+                } else {
+                    spill.push(y);
+                }
             }
-            if n_near < near.len() {
-                near[n_near] = y;
-                n_near += 1;
-            } else {
-                spill.push(y);
-            }
-        }
-        for g in self.ring_from(t) {
+            false
+        });
+        let shared = self.any_around(t, |g| {
             let w = self.tip_ix(g);
-            if near[..n_near].contains(&w) || spill.contains(&w) {
-                return Err(CollapseError::LinkCondition);
-            }
+            near[..n_near].contains(&w) || spill.contains(&w)
+        });
+        if shared {
+            return Err(CollapseError::LinkCondition);
         }
         // Edge part: triangles (u, c, d) and (v, c, d) may not both exist.
         if c != NIL && d != NIL {

@@ -59,7 +59,7 @@ impl<P: Point> Mesh<P> {
         let q = self.flip_quad(e)?;
         // Around c from its half-edge in the quad: no load of c's record.
         let from_c = self.he(q.h).prev;
-        if q.c == q.d || self.ring_from(from_c).any(|g| self.tip_ix(g) == q.d) {
+        if q.c == q.d || self.find_around(from_c, q.d).is_some() {
             return Err(FlipError::WouldDuplicateEdge);
         }
         let pos = |v: u32| self.pos[v as usize].as_planar();
