@@ -1,9 +1,9 @@
 //! Stable, generational element handles.
 //!
-//! Vertices, edges and faces live in `slotmap`s: a handle is an index plus a
-//! generation, so a handle to a deleted element is *detected* (every accessor
-//! answers `None` or an error) instead of silently naming a new element that
-//! reused the slot.
+//! Vertices, edges and faces get their keys from `slotmap`s: a handle is a
+//! slot index plus a generation, so a handle to a deleted element is
+//! *detected* (every accessor answers `None` or an error) instead of silently
+//! naming a new element that reused the slot.
 //!
 //! Half-edges are not stored on their own: an edge owns its two half-edges,
 //! and a [`HalfedgeId`] is an [`EdgeId`] plus a side bit. So the twin of a
@@ -27,8 +27,8 @@ new_key_type! {
 /// Side 0 and side 1 of an edge are twins. A half-edge handle is valid exactly
 /// as long as its edge is.
 ///
-/// It packs into one 64-bit word (half-edge links are the bulk of the mesh's
-/// memory): the edge key's index in the low 32 bits and its version above,
+/// It packs into one 64-bit word, like the other handles: the edge key's
+/// index in the low 32 bits and its version above,
 /// except that the version's lowest bit — always 1 for a slotmap key — holds
 /// the side. The word is never zero (slot 0 is slotmap's sentinel), so
 /// `Option<HalfedgeId>` is 8 bytes too.
