@@ -14,9 +14,9 @@
 //!
 //! The mesh is generic over its position type `P: `[`Point`] — `[f64; 2]` for
 //! planar meshes ([`Mesh2`]) and `[f64; 3]` for surfaces ([`Mesh3`]). Positions
-//! are stored in their own vector by vertex slot, and no topological code reads them: navigation, the
-//! invariant checker's topological part and the topological half of every
-//! operation are the same for both. Geometry enters in exactly one place: an
+//! are stored in their own vector by vertex slot, and no topological code
+//! reads them: navigation, the invariant checker's topological part and the
+//! topological half of every operation are the same for both. Geometry enters in exactly one place: an
 //! operation's *validity* on a planar mesh (a flip that is not strictly convex,
 //! a split or collapse that would invert or flatten a triangle) is decided with
 //! exact predicates through [`Point::as_planar`]. A surface mesh gets the
