@@ -17,6 +17,14 @@ pub struct Csr<T> {
 }
 
 impl<T> Csr<T> {
+    /// `rows` empty rows.
+    pub fn empty(rows: usize) -> Self {
+        Csr {
+            start: vec![0; rows + 1],
+            items: Vec::new(),
+        }
+    }
+
     /// Row `i`.
     #[inline]
     pub fn row(&self, i: usize) -> &[T] {
@@ -88,6 +96,9 @@ mod tests {
         assert_eq!(c.row(3), &[(1, 2)]);
         assert!(c.row(4).is_empty());
         assert_eq!(c.items.len(), 6);
+        let e = Csr::<u32>::empty(3);
+        assert_eq!(e.rows(), 3);
+        assert!((0..3).all(|i| e.row(i).is_empty()));
     }
 
     #[test]

@@ -53,10 +53,7 @@ impl Incidence {
         });
         debug_assert!(rows.is_some(), "indices are checked by Work::new");
         // Unreachable by the precondition; empty rows rather than a panic.
-        Incidence(rows.unwrap_or_else(|| Csr {
-            start: vec![0; n_vertices + 1],
-            items: Vec::new(),
-        }))
+        Incidence(rows.unwrap_or_else(|| Csr::empty(n_vertices)))
     }
 
     /// Number of vertices.

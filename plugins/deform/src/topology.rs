@@ -13,10 +13,7 @@ pub type Csr = halfmesh::csr::Csr<u32>;
 pub fn vertex_triangles(n_vertices: usize, triangles: &[[u32; 3]]) -> Csr {
     let rows = Csr::corners_by_vertex(n_vertices, triangles, |f, _| f as u32);
     debug_assert!(rows.is_some(), "triangle indices are checked first");
-    rows.unwrap_or_else(|| Csr {
-        start: vec![0; n_vertices + 1],
-        items: Vec::new(),
-    })
+    rows.unwrap_or_else(|| Csr::empty(n_vertices))
 }
 
 /// For every vertex, its distinct edge neighbours (ascending).
