@@ -78,11 +78,11 @@ fn violation(mesh: &Mesh2, e: u32, opt: &DelaunayOptions) -> Option<f64> {
     if mesh.is_boundary_edge_ix(e) || (opt.keep_tagged_edges && mesh.edge_tag_ix(e) != 0) {
         return None;
     }
-    let (x, y) = (*mesh.he(2 * e), *mesh.he(2 * e + 1));
+    let (x, y) = (mesh.he(2 * e), mesh.he(2 * e + 1));
     let p = |v: u32| mesh.pos[v as usize];
     let (a, b) = (p(x.origin), p(y.origin));
-    let c = p(mesh.he(x.prev).origin);
-    let d = p(mesh.he(y.prev).origin);
+    let c = p(mesh.origin_ix(x.prev));
+    let d = p(mesh.origin_ix(y.prev));
     // (a, b, c) is counter-clockwise; d inside its circumcircle means not Delaunay.
     if incircle(a, b, c, d) > 0.0 {
         Some(angle_at(a, c, b).max(angle_at(b, d, a)))
@@ -119,7 +119,7 @@ pub fn make_delaunay_with(mesh: &mut Mesh2, opt: &DelaunayOptions) -> DelaunayRe
         *n += 1;
         report.flips += 1;
         for g in [h, h ^ 1] {
-            let r = *mesh.he(g);
+            let r = mesh.he(g);
             for k in [r.next, r.prev] {
                 let e = k >> 1;
                 if let Some(angle) = violation(mesh, e, opt) {

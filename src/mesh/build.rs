@@ -1,7 +1,7 @@
 //! Building a mesh from indexed triangles, and exporting it back.
 
 use super::{FaceId, VertexId};
-use super::{He, Mesh, Point, NIL};
+use super::{FaceLink, Mesh, Point, RingLink, NIL};
 use crate::csr::Csr;
 use thiserror::Error;
 
@@ -266,10 +266,14 @@ impl<P: Point> Mesh<P> {
             let f = i / 3;
             let k = i % 3;
             let h = hid[i];
-            *mesh.he_mut(h) = He {
-                next: hid[3 * f + (k + 1) % 3],
+            // Each corner writes its own tip; a boundary twin's tip is the
+            // corner's origin (and so a half-edge's origin is its twin's tip).
+            *mesh.rl_mut(h) = RingLink {
                 prev: hid[3 * f + (k + 2) % 3],
-                origin: org(i) + 1,
+                tip: dst(i) + 1,
+            };
+            *mesh.fl_mut(h) = FaceLink {
+                next: hid[3 * f + (k + 1) % 3],
                 face: f as u32 + 1,
             };
             if twin[i] == NONE {
@@ -278,11 +282,9 @@ impl<P: Point> Mesh<P> {
                 let nb = bout[a] as usize; // exists: a has an incoming twinless corner too
                 let next = hid[nb] ^ 1;
                 let bh = h ^ 1;
-                let x = mesh.he_mut(bh);
-                x.origin = dst(i) + 1;
-                x.face = NIL;
-                x.next = next;
-                mesh.he_mut(next).prev = bh;
+                mesh.rl_mut(bh).tip = org(i) + 1;
+                *mesh.fl_mut(bh) = FaceLink { next, face: NIL };
+                mesh.set_prev(next, bh);
             }
         }
         for f in 0..nf {
@@ -330,7 +332,7 @@ impl<P: Point> Mesh<P> {
             .map(|e| {
                 let h = 2 * e;
                 (
-                    [r(self.he(h).origin), r(self.tip_ix(h))],
+                    [r(self.origin_ix(h)), r(self.tip_ix(h))],
                     self.es.rec[e as usize].tag,
                 )
             })

@@ -207,7 +207,7 @@ impl<P: Point> Mesh<P> {
     /// True when half-edge slot `h` is in range and its edge is live.
     #[inline]
     fn live_he(&self, h: u32) -> bool {
-        (h as usize) < self.he.len() && self.es.is_live(h >> 1)
+        (h as usize) < self.he_slots() && self.es.is_live(h >> 1)
     }
 
     /// Per-half-edge link checks; fills degrees, components and the list of
@@ -217,7 +217,7 @@ impl<P: Point> Mesh<P> {
         for e in self.es.live() {
             live += 1;
             let (h0, h1) = (2 * e, 2 * e + 1);
-            let (r0, r1) = (*self.he(h0), *self.he(h1));
+            let (r0, r1) = (self.he(h0), self.he(h1));
             for (h, r) in [(h0, r0), (h1, r1)] {
                 if !self.vs.is_live(r.origin) {
                     return Err(InvariantError::DanglingVertex {
@@ -244,7 +244,7 @@ impl<P: Point> Mesh<P> {
                     });
                 }
                 let nx = self.he(r.next);
-                if nx.prev != h || self.he(r.prev).next != h {
+                if nx.prev != h || self.next_ix(r.prev) != h {
                     return Err(InvariantError::NextPrevMismatch {
                         halfedge: self.hk(h),
                     });
@@ -280,13 +280,13 @@ impl<P: Point> Mesh<P> {
         for f in self.fs.live() {
             live += 1;
             let a = self.fs.rec[f as usize].he;
-            if !self.live_he(a) || self.he(a).face != f {
+            if !self.live_he(a) || self.face_ix(a) != f {
                 return Err(InvariantError::FaceHalfedge { face: self.fk(f) });
             }
             // Read defensively: this pass may run before the edge pass has
             // validated the links (a bad link is then reported by that pass).
             let next = |h: u32| {
-                self.he
+                self.fl
                     .get(h as usize)
                     .map_or(NIL, |r| if r.face == f { r.next } else { NIL })
             };
@@ -307,7 +307,7 @@ impl<P: Point> Mesh<P> {
                     len,
                 });
             }
-            let (va, vb, vc) = (self.he(a).origin, self.he(b).origin, self.he(c).origin);
+            let (va, vb, vc) = (self.origin_ix(a), self.origin_ix(b), self.origin_ix(c));
             if va == vb || vb == vc || va == vc {
                 return Err(InvariantError::DegenerateFace { face: self.fk(f) });
             }
@@ -321,7 +321,7 @@ impl<P: Point> Mesh<P> {
     /// Boundary loops are closed by next/prev consistency; each must have at
     /// least three half-edges. Returns one half-edge per loop.
     fn loop_pass(&self, s: &Scratch) -> Result<Vec<u32>, InvariantError> {
-        let mut seen = vec![false; self.he.len()];
+        let mut seen = vec![false; self.he_slots()];
         let mut starts = Vec::new();
         for &h in &s.boundary {
             if seen[h as usize] {
@@ -332,7 +332,7 @@ impl<P: Point> Mesh<P> {
             loop {
                 seen[g as usize] = true;
                 len += 1;
-                g = self.he(g).next;
+                g = self.next_ix(g);
                 if g == h {
                     break;
                 }
@@ -366,13 +366,13 @@ impl<P: Point> Mesh<P> {
                 }
                 continue;
             }
-            if !self.live_he(out) || self.he(out).origin != v {
+            if !self.live_he(out) || self.origin_ix(out) != v {
                 return Err(InvariantError::VertexHalfedge { vertex: self.vk(v) });
             }
             if bdeg > 1 {
                 return Err(InvariantError::NonManifoldVertex { vertex: self.vk(v) });
             }
-            if bdeg == 1 && self.he(out).face != NIL {
+            if bdeg == 1 && self.face_ix(out) != NIL {
                 return Err(InvariantError::BoundaryVertexHalfedge { vertex: self.vk(v) });
             }
             let mut h = out;
@@ -387,7 +387,7 @@ impl<P: Point> Mesh<P> {
                 }
                 stamp[tip as usize] = v;
                 count += 1;
-                h = self.he(h).prev ^ 1;
+                h = self.prev_ix(h) ^ 1;
                 if h == out || count > deg {
                     break;
                 }
@@ -424,7 +424,7 @@ impl<P: Point> Mesh<P> {
             }
         }
         for &h in loop_starts {
-            let r = s.find(self.he(h).origin) as usize;
+            let r = s.find(self.origin_ix(h)) as usize;
             loops[r] += 1;
         }
         for v in self.vs.live() {
@@ -529,7 +529,7 @@ mod tests {
         let e = interior_edge(&m);
         let other = m.edges().find(|&x| x != e).unwrap();
         let (ei, oi) = (m.ei(e).unwrap(), m.ei(other).unwrap());
-        m.he[2 * ei as usize].next = 2 * oi;
+        m.set_next(2 * ei, 2 * oi);
         assert!(matches!(
             m.check(),
             Err(InvariantError::NextPrevMismatch { .. })
@@ -543,7 +543,7 @@ mod tests {
         let dead = m.add_edge(0);
         m.es.remove(dead);
         let ei = m.ei(e).unwrap();
-        m.he[2 * ei as usize].next = 2 * dead;
+        m.set_next(2 * ei, 2 * dead);
         assert_eq!(
             m.check(),
             Err(InvariantError::DanglingHalfedge {
@@ -560,15 +560,15 @@ mod tests {
         let v = m.add_vertex([0.0, 0.0], 0);
         m.vs.remove(v);
         let mut m2 = m.clone();
-        let ei = m.ei(e).unwrap() as usize;
-        m.he[2 * ei + 1].origin = v;
+        let ei = m.ei(e).unwrap();
+        m.set_origin(2 * ei + 1, v);
         assert!(matches!(
             m.check(),
             Err(InvariantError::DanglingVertex { .. })
         ));
         let f = m2.add_face(NIL, 0);
         m2.fs.remove(f);
-        m2.he[2 * ei + 1].face = f;
+        m2.set_face(2 * ei + 1, f);
         assert!(matches!(
             m2.check(),
             Err(InvariantError::DanglingFace { .. })
@@ -581,15 +581,15 @@ mod tests {
         let e = interior_edge(&m);
         let [a, b] = m.edge_vertices(e).unwrap();
         // Swap the origins of both sides: links stay consistent but tips do not.
-        let ei = m.ei(e).unwrap() as usize;
-        m.he[2 * ei].origin = m.vi(b).unwrap();
-        m.he[2 * ei + 1].origin = m.vi(a).unwrap();
+        let ei = m.ei(e).unwrap();
+        m.set_origin(2 * ei, m.vi(b).unwrap());
+        m.set_origin(2 * ei + 1, m.vi(a).unwrap());
         assert!(matches!(m.check(), Err(InvariantError::TipMismatch { .. })));
 
         let mut m = square();
         let e = interior_edge(&m);
-        let ei = m.ei(e).unwrap() as usize;
-        m.he[2 * ei].face = m.he[2 * ei + 1].face;
+        let ei = m.ei(e).unwrap();
+        m.set_face(2 * ei, m.face_ix(2 * ei + 1));
         assert!(matches!(
             m.check(),
             Err(InvariantError::FaceMismatch { .. })
@@ -681,7 +681,7 @@ mod tests {
         let hs = m.face_ring(fi);
         m.fs.remove(fi);
         for h in hs {
-            m.he_mut(h).face = NIL;
+            m.set_face(h, NIL);
         }
         // The tetrahedron minus a face is a disk: valid.
         m.check().unwrap();
@@ -719,7 +719,7 @@ mod tests {
         let target = n[2];
         // Rewire: the tip of h becomes `target` at every place it is stored.
         let (hi, ti) = (m.hi(h).unwrap(), m.vi(target).unwrap());
-        m.he_mut(hi ^ 1).origin = ti;
+        m.set_origin(hi ^ 1, ti);
         let r = m.check_topology();
         assert!(r.is_err(), "corruption must be found");
 
@@ -728,7 +728,7 @@ mod tests {
         let [a, b, _] = m.face_halfedges(f).unwrap();
         let va = m.vi(m.origin(a).unwrap()).unwrap();
         let bi = m.hi(b).unwrap();
-        m.he_mut(bi).origin = va;
+        m.set_origin(bi, va);
         assert!(m.check_topology().is_err());
     }
 

@@ -3,34 +3,34 @@
 //! All are concrete types that borrow the mesh and allocate nothing.
 
 use super::store::{make_key, Keys, Versioned, NIL};
-use super::{ERec, EdgeId, FRec, FaceId, He, VRec};
+use super::{ERec, EdgeId, FRec, FaceId, RingLink, VRec};
 use super::{HalfedgeId, Mesh, Point, VertexId};
 
 /// Internal circulator: the outgoing half-edge slots of a vertex.
 #[derive(Clone)]
 pub(crate) struct Ring<'a> {
-    he: &'a [He],
+    rl: &'a [RingLink],
     start: u32,
     cur: u32,
 }
 
 impl<'a> Ring<'a> {
-    /// The record of half-edge slot `h`, reached from a live vertex by links.
+    /// The ring links of half-edge slot `h`, reached from a live vertex by links.
     ///
     /// Unchecked indexing, the one measured hot spot that needs it: the
     /// circulators are the innermost loop of every traversal, and the bounds
     /// checks cost a quarter of a one-ring sweep. Sound because every link a
     /// mesh stores is the slot of a live record (`from_indexed` and the
     /// validated edits write only such slots; the checker's
-    /// `DanglingHalfedge` test verifies it), and `he` has even length, so
-    /// `h ^ 1` is in range whenever `h` is.
+    /// `DanglingHalfedge` test verifies it), and `rl` has even length, so
+    /// the twin `prev ^ 1` of a stored link is in range too.
     #[inline]
-    fn rec(&self, h: u32) -> &'a He {
-        debug_assert!((h as usize) < self.he.len(), "link out of range");
+    fn rec(&self, h: u32) -> &'a RingLink {
+        debug_assert!((h as usize) < self.rl.len(), "link out of range");
         // SAFETY: see above; `h` is a link of a mesh that only stores live slots.
         #[allow(unsafe_code)]
         unsafe {
-            self.he.get_unchecked(h as usize)
+            self.rl.get_unchecked(h as usize)
         }
     }
 }
@@ -79,7 +79,7 @@ impl<P: Point> Iterator for VertexNeighbors<'_, P> {
     #[inline]
     fn next(&mut self) -> Option<VertexId> {
         let h = self.ring.next()?;
-        let tip = self.ring.rec(h ^ 1).origin;
+        let tip = self.ring.rec(h).tip;
         let rec = &self.mesh.vs.rec;
         debug_assert!((tip as usize) < rec.len(), "origin out of range");
         // SAFETY: the origin of a live half-edge is a live vertex slot (an
@@ -102,7 +102,7 @@ impl<P: Point> Iterator for VertexFaces<'_, P> {
     #[inline]
     fn next(&mut self) -> Option<FaceId> {
         loop {
-            let f = self.mesh.he(self.ring.next()?).face;
+            let f = self.mesh.face_ix(self.ring.next()?);
             if f != NIL {
                 return Some(self.mesh.fk(f));
             }
@@ -164,7 +164,7 @@ impl<P: Point> Mesh<P> {
     pub(crate) fn ring(&self, v: u32) -> Ring<'_> {
         let start = self.out_ix(v);
         Ring {
-            he: &self.he,
+            rl: &self.rl,
             start,
             cur: start,
         }
@@ -174,7 +174,7 @@ impl<P: Point> Mesh<P> {
     #[inline]
     fn no_ring(&self) -> Ring<'_> {
         Ring {
-            he: &self.he,
+            rl: &self.rl,
             start: NIL,
             cur: NIL,
         }

@@ -3,7 +3,10 @@
 //! [`Mesh<P>`] stores its elements in three stores (vertices, edges, faces): a
 //! slotmap per kind hands out the generational keys and recycles slots, and
 //! the records sit in dense vectors indexed by slot, linked by `u32` slot
-//! indices (16 bytes per half-edge; see `store`). Every edge owns its two
+//! indices (see `store`). A half-edge is two 8-byte records in two arrays:
+//! `prev` and tip, all a turn around a vertex reads, and `next` and face, so
+//! a one-ring sweep streams half the bytes of a 16-byte record (the origin
+//! of a half-edge is the tip of its twin). Every edge owns its two
 //! half-edges (see [`handles`]): half-edge `2e + s` is side `s` of edge slot
 //! `e`. Handles are validated once, where the public API takes them; inside,
 //! topology code follows plain indices. Boundaries are explicit:
@@ -115,12 +118,9 @@ pub type Mesh2 = Mesh<[f64; 2]>;
 /// A surface triangle mesh in 3D.
 pub type Mesh3 = Mesh<[f64; 3]>;
 
-/// A half-edge record: four `u32` slot links, 16 bytes.
-///
-/// Half-edge `2e + s` is side `s` of the edge in slot `e`, so the twin of `h`
-/// is `h ^ 1` and twins share a cache line.
+/// The four links of a half-edge, as one value (a copy; the mesh keeps them
+/// in two arrays, [`RingLink`] and [`FaceLink`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(C, align(16))]
 pub(crate) struct He {
     pub(crate) next: u32,
     pub(crate) prev: u32,
@@ -129,10 +129,32 @@ pub(crate) struct He {
     pub(crate) face: u32,
 }
 
-const HE_NIL: He = He {
-    next: NIL,
+/// The links a turn around a vertex reads: `prev` (the next outgoing
+/// half-edge counter-clockwise is `prev ^ 1`) and the tip. 8 bytes, so a
+/// one-ring reads one small record per step; a half-edge's origin is the
+/// tip of its twin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(C, align(8))]
+pub(crate) struct RingLink {
+    pub(crate) prev: u32,
+    pub(crate) tip: u32,
+}
+
+/// The links a walk around a face reads besides the corners: `next` and the
+/// face ([`NIL`] on the boundary).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(C, align(8))]
+pub(crate) struct FaceLink {
+    pub(crate) next: u32,
+    pub(crate) face: u32,
+}
+
+const RING_NIL: RingLink = RingLink {
     prev: NIL,
-    origin: NIL,
+    tip: NIL,
+};
+const FACE_NIL: FaceLink = FaceLink {
+    next: NIL,
     face: NIL,
 };
 
@@ -195,8 +217,8 @@ versioned!(
 /// [`Mesh::split`] and [`Mesh::collapse`] (each checked first, and a no-op on
 /// error); verify it with [`Mesh::check`]; export it with [`Mesh::to_indexed`].
 ///
-/// Internally every link is a `u32` slot index (half-edge records are 16
-/// bytes); handles are validated once, where the public API takes them.
+/// Internally every link is a `u32` slot index (a half-edge is two 8-byte
+/// records); handles are validated once, where the public API takes them.
 #[derive(Clone, Debug)]
 pub struct Mesh<P: Point> {
     pub(crate) vs: Store<VertexId, VRec>,
@@ -205,8 +227,10 @@ pub struct Mesh<P: Point> {
     /// Vertex tags by vertex slot.
     pub(crate) vtag: Vec<u32>,
     pub(crate) es: Store<EdgeId, ERec>,
-    /// Half-edges by `2 · edge slot + side`.
-    pub(crate) he: Vec<He>,
+    /// Half-edge ring links by `2 · edge slot + side`.
+    pub(crate) rl: Vec<RingLink>,
+    /// Half-edge face links, indexed as `rl`.
+    pub(crate) fl: Vec<FaceLink>,
     pub(crate) fs: Store<FaceId, FRec>,
 }
 
@@ -240,35 +264,110 @@ impl<P: Point> Mesh<P> {
         pos.push(P::default());
         let mut vtag = Vec::with_capacity(nv + 1);
         vtag.push(0);
-        let mut he = Vec::with_capacity(2 * ne + 2);
-        he.extend([HE_NIL; 2]);
+        let mut rl = Vec::with_capacity(2 * ne + 2);
+        rl.extend([RING_NIL; 2]);
+        let mut fl = Vec::with_capacity(2 * ne + 2);
+        fl.extend([FACE_NIL; 2]);
         Mesh {
             vs: Store::with_capacity(nv),
             pos,
             vtag,
             es: Store::with_capacity(ne),
-            he,
+            rl,
+            fl,
             fs: Store::with_capacity(nf),
         }
     }
 
     // ----- internal: slots, keys and records -----
 
-    /// The half-edge record `h`.
     #[inline]
-    pub(crate) fn he(&self, h: u32) -> &He {
-        &self.he[h as usize]
+    pub(crate) fn rl_mut(&mut self, h: u32) -> &mut RingLink {
+        &mut self.rl[h as usize]
     }
 
     #[inline]
-    pub(crate) fn he_mut(&mut self, h: u32) -> &mut He {
-        &mut self.he[h as usize]
+    pub(crate) fn fl_mut(&mut self, h: u32) -> &mut FaceLink {
+        &mut self.fl[h as usize]
+    }
+
+    /// The four links of half-edge slot `h`, as a value.
+    #[inline]
+    pub(crate) fn he(&self, h: u32) -> He {
+        let (r, f) = (self.rl[h as usize], self.fl[h as usize]);
+        He {
+            next: f.next,
+            prev: r.prev,
+            origin: self.rl[(h ^ 1) as usize].tip,
+            face: f.face,
+        }
+    }
+
+    /// Writes all four links of half-edge slot `h`.
+    #[inline]
+    pub(crate) fn set_he(&mut self, h: u32, x: He) {
+        self.rl[h as usize].prev = x.prev;
+        self.rl[(h ^ 1) as usize].tip = x.origin;
+        self.fl[h as usize] = FaceLink {
+            next: x.next,
+            face: x.face,
+        };
+    }
+
+    /// The half-edge after `h` in its face (or boundary loop).
+    #[inline]
+    pub(crate) fn next_ix(&self, h: u32) -> u32 {
+        self.fl[h as usize].next
+    }
+
+    /// The half-edge before `h` in its face (or boundary loop).
+    #[inline]
+    pub(crate) fn prev_ix(&self, h: u32) -> u32 {
+        self.rl[h as usize].prev
+    }
+
+    /// The vertex half-edge `h` leaves (the tip of its twin).
+    #[inline]
+    pub(crate) fn origin_ix(&self, h: u32) -> u32 {
+        self.rl[(h ^ 1) as usize].tip
     }
 
     /// The vertex half-edge `h` points to.
     #[inline]
     pub(crate) fn tip_ix(&self, h: u32) -> u32 {
-        self.he[(h ^ 1) as usize].origin
+        self.rl[h as usize].tip
+    }
+
+    /// The face of `h`; [`NIL`] for a boundary half-edge.
+    #[inline]
+    pub(crate) fn face_ix(&self, h: u32) -> u32 {
+        self.fl[h as usize].face
+    }
+
+    #[inline]
+    pub(crate) fn set_next(&mut self, h: u32, x: u32) {
+        self.fl[h as usize].next = x;
+    }
+
+    #[inline]
+    pub(crate) fn set_prev(&mut self, h: u32, x: u32) {
+        self.rl[h as usize].prev = x;
+    }
+
+    #[inline]
+    pub(crate) fn set_origin(&mut self, h: u32, v: u32) {
+        self.rl[(h ^ 1) as usize].tip = v;
+    }
+
+    #[inline]
+    pub(crate) fn set_face(&mut self, h: u32, f: u32) {
+        self.fl[h as usize].face = f;
+    }
+
+    /// Number of half-edge slots (twice the edge slots, the unused slot 0 included).
+    #[inline]
+    pub(crate) fn he_slots(&self) -> usize {
+        self.rl.len()
     }
 
     /// The stored outgoing half-edge of vertex slot `v`.
@@ -286,14 +385,14 @@ impl<P: Point> Mesh<P> {
     #[inline]
     pub(crate) fn face_ring(&self, f: u32) -> [u32; 3] {
         let a = self.fs.rec[f as usize].he;
-        let b = self.he(a).next;
-        [a, b, self.he(b).next]
+        let b = self.next_ix(a);
+        [a, b, self.next_ix(b)]
     }
 
     /// The three corner vertex slots of face slot `f`.
     #[inline]
     pub(crate) fn face_corners(&self, f: u32) -> [u32; 3] {
-        self.face_ring(f).map(|h| self.he(h).origin)
+        self.face_ring(f).map(|h| self.origin_ix(h))
     }
 
     #[inline]
@@ -346,10 +445,12 @@ impl<P: Point> Mesh<P> {
     /// Adds an edge with unlinked half-edges; returns its slot.
     pub(crate) fn add_edge(&mut self, tag: u32) -> u32 {
         let s = self.es.insert(ERec { ver: 0, tag });
-        let need = 2 * s as usize + 2;
-        if self.he.len() < need {
-            self.he.resize(need, HE_NIL);
+        // A fresh slot is the next one: its two half-edges go at the end.
+        if self.rl.len() == 2 * s as usize {
+            self.rl.extend([RING_NIL; 2]);
+            self.fl.extend([FACE_NIL; 2]);
         }
+        debug_assert!(self.rl.len() >= 2 * s as usize + 2);
         s
     }
 
@@ -397,14 +498,14 @@ impl<P: Point> Mesh<P> {
         }
         let (mut ccw, mut cw) = (start, start);
         loop {
-            ccw = self.he(ccw).prev ^ 1;
+            ccw = self.prev_ix(ccw) ^ 1;
             if ccw == cw {
                 return false;
             }
             if f(ccw) {
                 return true;
             }
-            cw = self.he(cw ^ 1).next;
+            cw = self.next_ix(cw ^ 1);
             if cw == ccw {
                 return false;
             }
@@ -418,7 +519,7 @@ impl<P: Point> Mesh<P> {
     #[inline]
     pub(crate) fn on_boundary(&self, v: u32) -> bool {
         let o = self.out_ix(v);
-        o != NIL && self.he(o).face == NIL
+        o != NIL && self.face_ix(o) == NIL
     }
 
     /// The position of vertex slot `v` in the plane (origin for surfaces).
@@ -465,7 +566,8 @@ impl<P: Point> Mesh<P> {
             + self.fs.memory_bytes()
             + cap(&self.pos)
             + cap(&self.vtag)
-            + cap(&self.he)
+            + cap(&self.rl)
+            + cap(&self.fl)
     }
 
     /// Euler characteristic `V − E + F`.
@@ -504,13 +606,13 @@ impl<P: Point> Mesh<P> {
     /// The next half-edge around the face (or boundary loop) of `h`.
     #[inline]
     pub fn next(&self, h: HalfedgeId) -> Option<HalfedgeId> {
-        self.hi(h).map(|i| self.hk(self.he(i).next))
+        self.hi(h).map(|i| self.hk(self.next_ix(i)))
     }
 
     /// The previous half-edge around the face (or boundary loop) of `h`.
     #[inline]
     pub fn prev(&self, h: HalfedgeId) -> Option<HalfedgeId> {
-        self.hi(h).map(|i| self.hk(self.he(i).prev))
+        self.hi(h).map(|i| self.hk(self.prev_ix(i)))
     }
 
     /// The opposite half-edge, when `h` is live.
@@ -522,7 +624,7 @@ impl<P: Point> Mesh<P> {
     /// The vertex `h` leaves.
     #[inline]
     pub fn origin(&self, h: HalfedgeId) -> Option<VertexId> {
-        self.hi(h).map(|i| self.vk(self.he(i).origin))
+        self.hi(h).map(|i| self.vk(self.origin_ix(i)))
     }
 
     /// The vertex `h` points to.
@@ -534,14 +636,14 @@ impl<P: Point> Mesh<P> {
     /// The face on the left of `h`; `None` for a boundary or stale half-edge.
     #[inline]
     pub fn face(&self, h: HalfedgeId) -> Option<FaceId> {
-        let f = self.he(self.hi(h)?).face;
+        let f = self.face_ix(self.hi(h)?);
         (f != NIL).then(|| self.fk(f))
     }
 
     /// True when `h` is a live boundary half-edge (no face on its left).
     #[inline]
     pub fn is_boundary_halfedge(&self, h: HalfedgeId) -> bool {
-        self.hi(h).is_some_and(|i| self.he(i).face == NIL)
+        self.hi(h).is_some_and(|i| self.face_ix(i) == NIL)
     }
 
     /// An outgoing half-edge of `v` (the boundary one for a boundary vertex);
@@ -574,7 +676,7 @@ impl<P: Point> Mesh<P> {
     #[inline]
     pub fn edge_vertices(&self, e: EdgeId) -> Option<[VertexId; 2]> {
         let h = 2 * self.ei(e)?;
-        Some([self.vk(self.he(h).origin), self.vk(self.tip_ix(h))])
+        Some([self.vk(self.origin_ix(h)), self.vk(self.tip_ix(h))])
     }
 
     /// The half-edge from `a` to `b`, if there is one. O(degree of `a`).
@@ -616,7 +718,7 @@ impl<P: Point> Mesh<P> {
 
     #[inline]
     pub(crate) fn is_boundary_edge_ix(&self, e: u32) -> bool {
-        self.he(2 * e).face == NIL || self.he(2 * e + 1).face == NIL
+        self.face_ix(2 * e) == NIL || self.face_ix(2 * e + 1) == NIL
     }
 
     /// The tag of edge slot `e`.
@@ -642,7 +744,7 @@ impl<P: Point> Mesh<P> {
         self.fi(f).is_some_and(|f| {
             self.face_ring(f)
                 .iter()
-                .any(|&h| self.he(h ^ 1).face == NIL)
+                .any(|&h| self.face_ix(h ^ 1) == NIL)
         })
     }
 
@@ -650,21 +752,21 @@ impl<P: Point> Mesh<P> {
     /// interior on the right of a boundary half-edge). Loops start at their
     /// smallest half-edge handle, and are sorted, so the result is deterministic.
     pub fn boundary_loops(&self) -> Vec<Vec<HalfedgeId>> {
-        let mut seen = vec![false; self.he.len()];
+        let mut seen = vec![false; self.he_slots()];
         let mut loops = Vec::new();
         for e in self.es.live() {
             for start in [2 * e, 2 * e + 1] {
-                if self.he(start).face != NIL || seen[start as usize] {
+                if self.face_ix(start) != NIL || seen[start as usize] {
                     continue;
                 }
                 let mut lp = Vec::new();
                 let mut h = start;
                 // Bounded walk: a corrupted loop cannot make this spin forever.
-                for _ in 0..=self.he.len() {
+                for _ in 0..=self.he_slots() {
                     seen[h as usize] = true;
                     lp.push(self.hk(h));
-                    h = self.he(h).next;
-                    if h == start || h as usize >= self.he.len() {
+                    h = self.next_ix(h);
+                    if h == start || h as usize >= self.he_slots() {
                         break;
                     }
                 }

@@ -51,7 +51,7 @@ impl<P: Point> Mesh<P> {
         if r.face == NIL {
             NIL
         } else {
-            self.he(r.prev).origin
+            self.origin_ix(r.prev)
         }
     }
 
@@ -64,8 +64,8 @@ impl<P: Point> Mesh<P> {
 
     fn validate_collapse(&self, h: u32, at: Option<P>) -> Result<Plan<P>, CollapseError> {
         let t = h ^ 1;
-        let u = self.he(h).origin;
-        let v = self.he(t).origin;
+        let u = self.origin_ix(h);
+        let v = self.origin_ix(t);
         let p = at.unwrap_or(self.pos[v as usize]);
         if !p.is_finite() {
             return Err(CollapseError::NonFinitePoint);
@@ -78,8 +78,8 @@ impl<P: Point> Mesh<P> {
         }
         if c == NIL || d == NIL {
             let b = if c == NIL { h } else { t };
-            let n = self.he(b).next;
-            if self.he(self.he(n).next).next == b {
+            let n = self.next_ix(b);
+            if self.next_ix(self.next_ix(n)) == b {
                 return Err(CollapseError::BoundaryLoopTooShort);
             }
         } else if self.on_boundary(u) && self.on_boundary(v) {
@@ -130,7 +130,7 @@ impl<P: Point> Mesh<P> {
                     }
                     // Face (w, a, b): a is g's tip, b its prev's origin.
                     let a = self.tip_ix(g);
-                    let b = self.he(r.prev).origin;
+                    let b = self.origin_ix(r.prev);
                     if a == u || a == v || b == u || b == v {
                         continue; // one of the two faces that disappear
                     }
@@ -159,7 +159,7 @@ impl<P: Point> Mesh<P> {
     fn collapse_unchecked(&mut self, plan: Plan<P>) {
         let Plan { h, u, v, c, d, p } = plan;
         let t = h ^ 1;
-        let (f0, f1) = (self.he(h).face, self.he(t).face);
+        let (f0, f1) = (self.face_ix(h), self.face_ix(t));
         // Only vertices on a boundary before can be on one after (a collapse
         // opens no hole); the others need no search for a boundary half-edge.
         let fix_v = self.on_boundary(u) || self.on_boundary(v);
@@ -172,24 +172,24 @@ impl<P: Point> Mesh<P> {
         };
         let mut g = s;
         loop {
-            self.he_mut(g).origin = v;
-            g = self.he(g).prev ^ 1;
+            self.set_origin(g, v);
+            g = self.prev_ix(g) ^ 1;
             if g == s {
                 break;
             }
         }
         if f0 == NIL {
-            let r = *self.he(h);
+            let r = self.he(h);
             self.set_link(r.prev, r.next);
         }
         if f1 == NIL {
-            let r = *self.he(t);
+            let r = self.he(t);
             self.set_link(r.prev, r.next);
         }
         let mut dead_edges = [h >> 1; 3];
         let mut n_dead = 1;
         if f0 != NIL {
-            let r = *self.he(h);
+            let r = self.he(h);
             let (hn, hp) = (r.next, r.prev); // v -> c survives, c -> u dies
             self.merge_into(hn, hp ^ 1);
             self.inherit_tag(hn >> 1, hp >> 1);
@@ -200,7 +200,7 @@ impl<P: Point> Mesh<P> {
             n_dead += 1;
         }
         if f1 != NIL {
-            let r = *self.he(t);
+            let r = self.he(t);
             let (tn, tp) = (r.next, r.prev); // u -> d dies, d -> v survives
             self.merge_into(tp, tn ^ 1);
             self.inherit_tag(tp >> 1, tn >> 1);
@@ -209,9 +209,9 @@ impl<P: Point> Mesh<P> {
         }
         // Any live outgoing half-edge of v, before deleting.
         let start = if f0 != NIL {
-            self.he(h).next
+            self.next_ix(h)
         } else {
-            self.he(t).prev ^ 1
+            self.prev_ix(t) ^ 1
         };
         for &e in &dead_edges[..n_dead] {
             self.es.remove(e);
@@ -238,10 +238,10 @@ impl<P: Point> Mesh<P> {
     /// Moves the record of half-edge slot `gone` into `keep`, redirecting
     /// every reference to `gone`.
     fn merge_into(&mut self, keep: u32, gone: u32) {
-        let r = *self.he(gone);
-        *self.he_mut(keep) = r;
-        self.he_mut(r.next).prev = keep;
-        self.he_mut(r.prev).next = keep;
+        let r = self.he(gone);
+        self.set_he(keep, r);
+        self.set_prev(r.next, keep);
+        self.set_next(r.prev, keep);
         if r.face != NIL && self.fs.rec[r.face as usize].he == gone {
             self.fs.rec[r.face as usize].he = keep;
         }
@@ -259,7 +259,7 @@ impl<P: Point> Mesh<P> {
     /// Restores "a boundary vertex stores its boundary half-edge" for vertex
     /// slot `v`, whose stored half-edge is live.
     pub(crate) fn fix_outgoing(&mut self, v: u32) {
-        if let Some(b) = self.ring(v).find(|&g| self.he(g).face == NIL) {
+        if let Some(b) = self.ring(v).find(|&g| self.face_ix(g) == NIL) {
             self.set_out(v, b);
         }
     }

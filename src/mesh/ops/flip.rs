@@ -1,7 +1,7 @@
 //! Edge flip.
 
 use crate::geom::orient2d;
-use crate::mesh::{EdgeId, Mesh, Point, NIL};
+use crate::mesh::{EdgeId, FaceLink, Mesh, Point, NIL};
 use thiserror::Error;
 
 /// Why an edge cannot be flipped.
@@ -34,7 +34,7 @@ impl<P: Point> Mesh<P> {
     fn flip_quad(&self, e: u32) -> Result<Quad, FlipError> {
         let h = 2 * e;
         let t = h + 1;
-        let (x, y) = (*self.he(h), *self.he(t));
+        let (x, y) = (self.he(h), self.he(t));
         if x.face == NIL || y.face == NIL {
             return Err(FlipError::Boundary);
         }
@@ -43,8 +43,8 @@ impl<P: Point> Mesh<P> {
             h,
             a: x.origin,
             b: y.origin,
-            c: self.he(x.prev).origin,
-            d: self.he(y.prev).origin,
+            c: self.origin_ix(x.prev),
+            d: self.origin_ix(y.prev),
         })
     }
 
@@ -58,7 +58,7 @@ impl<P: Point> Mesh<P> {
     pub(crate) fn validate_flip(&self, e: u32) -> Result<u32, FlipError> {
         let q = self.flip_quad(e)?;
         // Around c from its half-edge in the quad: no load of c's record.
-        let from_c = self.he(q.h).prev;
+        let from_c = self.prev_ix(q.h);
         if q.c == q.d || self.find_around(from_c, q.d).is_some() {
             return Err(FlipError::WouldDuplicateEdge);
         }
@@ -85,17 +85,17 @@ impl<P: Point> Mesh<P> {
     /// The flip itself, for the half-edge slot of an edge known to be flippable.
     pub(crate) fn flip_unchecked(&mut self, h: u32) {
         let t = h ^ 1;
-        let (x, y) = (*self.he(h), *self.he(t));
+        let (x, y) = (self.he(h), self.he(t));
         let (hn, hp, tn, tp) = (x.next, x.prev, y.next, y.prev);
         let (f0, f1) = (x.face, y.face);
         let (a, b) = (x.origin, y.origin);
-        let c = self.he(hp).origin;
-        let d = self.he(tp).origin;
+        let c = self.origin_ix(hp);
+        let d = self.origin_ix(tp);
         // New faces: f0 = (c, a, d) = hp, tn, h;  f1 = (d, b, c) = tp, hn, t.
         self.link3(hp, tn, h, f0);
         self.link3(tp, hn, t, f1);
-        self.he_mut(h).origin = d;
-        self.he_mut(t).origin = c;
+        self.set_origin(h, d);
+        self.set_origin(t, c);
         self.fs.rec[f0 as usize].he = h;
         self.fs.rec[f1 as usize].he = t;
         if self.out_ix(a) == h {
@@ -110,10 +110,8 @@ impl<P: Point> Mesh<P> {
     #[inline]
     pub(crate) fn link3(&mut self, x: u32, y: u32, z: u32, f: u32) {
         for (p, q, r) in [(x, y, z), (y, z, x), (z, x, y)] {
-            let k = self.he_mut(q);
-            k.prev = p;
-            k.next = r;
-            k.face = f;
+            self.set_prev(q, p);
+            *self.fl_mut(q) = FaceLink { next: r, face: f };
         }
     }
 }

@@ -28,21 +28,21 @@ impl<P: Point> Mesh<P> {
     /// The split's checks on edge slot `e`; the split point when valid.
     pub(crate) fn validate_split(&self, e: u32, at: Option<P>) -> Result<P, SplitError> {
         let h = 2 * e;
-        let (a, b) = (self.he(h).origin, self.tip_ix(h));
+        let (a, b) = (self.origin_ix(h), self.tip_ix(h));
         let p = at.unwrap_or_else(|| P::midpoint(self.pos[a as usize], self.pos[b as usize]));
         if !p.is_finite() {
             return Err(SplitError::NonFinitePoint);
         }
         if let Some(m) = p.as_planar() {
             for g in [h, h ^ 1] {
-                let r = *self.he(g);
+                let r = self.he(g);
                 if r.face == NIL {
                     continue;
                 }
                 // Face (u, w, c) on g's left becomes (u, m, c) and (m, w, c).
                 let u = self.planar(r.origin);
                 let w = self.planar(self.tip_ix(g));
-                let c = self.planar(self.he(r.prev).origin);
+                let c = self.planar(self.origin_ix(r.prev));
                 if orient2d(u, m, c) <= 0.0 || orient2d(m, w, c) <= 0.0 {
                     return Err(SplitError::WouldInvert);
                 }
@@ -69,29 +69,29 @@ impl<P: Point> Mesh<P> {
     pub(crate) fn split_unchecked(&mut self, e: u32, p: P) -> u32 {
         let h = 2 * e; // a -> b, becomes a -> m
         let t = h + 1; // b -> a, becomes m -> a
-        let b = self.he(t).origin;
+        let b = self.origin_ix(t);
         let tag = self.es.rec[e as usize].tag;
         let m = self.add_vertex(p, tag);
         // The other half: h2 = m -> b, t2 = b -> m.
         let e2 = self.add_edge(tag);
         let (h2, t2) = (2 * e2, 2 * e2 + 1);
-        self.he_mut(h2).origin = m;
-        self.he_mut(t2).origin = b;
-        self.he_mut(t).origin = m;
+        self.set_origin(h2, m);
+        self.set_origin(t2, b);
+        self.set_origin(t, m);
         if self.out_ix(b) == t {
             self.set_out(b, t2);
         }
 
         // Side of h: face (a, b, c) = h, hn, hp.
-        let x = *self.he(h);
+        let x = self.he(h);
         if x.face != NIL {
             let f = x.face;
             let (hn, hp) = (x.next, x.prev);
-            let c = self.he(hp).origin;
+            let c = self.origin_ix(hp);
             let e3 = self.add_edge(0);
             let (y, z) = (2 * e3, 2 * e3 + 1); // m -> c, c -> m
-            self.he_mut(y).origin = m;
-            self.he_mut(z).origin = c;
+            self.set_origin(y, m);
+            self.set_origin(z, c);
             let g = self.add_face(h2, self.fs.rec[f as usize].tag);
             self.link3(h, y, hp, f); // (a, m, c)
             self.link3(h2, hn, z, g); // (m, b, c)
@@ -100,18 +100,18 @@ impl<P: Point> Mesh<P> {
             // Boundary: ... -> h -> h2 -> old next -> ...
             self.set_link(h2, x.next);
             self.set_link(h, h2);
-            self.he_mut(h2).face = NIL;
+            self.set_face(h2, NIL);
         }
         // Side of t: face (b, a, d) = t, tn, tp; t now runs m -> a.
-        let x = *self.he(t);
+        let x = self.he(t);
         if x.face != NIL {
             let f = x.face;
             let (tn, tp) = (x.next, x.prev);
-            let d = self.he(tp).origin;
+            let d = self.origin_ix(tp);
             let e4 = self.add_edge(0);
             let (w, z) = (2 * e4, 2 * e4 + 1); // m -> d, d -> m
-            self.he_mut(w).origin = m;
-            self.he_mut(z).origin = d;
+            self.set_origin(w, m);
+            self.set_origin(z, d);
             let g = self.add_face(t2, self.fs.rec[f as usize].tag);
             self.link3(t, tn, z, f); // (m, a, d)
             self.link3(t2, w, tp, g); // (b, m, d)
@@ -120,10 +120,10 @@ impl<P: Point> Mesh<P> {
             // Boundary: old prev -> t2 -> t -> ...
             self.set_link(x.prev, t2);
             self.set_link(t2, t);
-            self.he_mut(t2).face = NIL;
+            self.set_face(t2, NIL);
         }
         // The new vertex's outgoing half-edge: the boundary one if on the boundary.
-        let out = if self.he(t).face == NIL { t } else { h2 };
+        let out = if self.face_ix(t) == NIL { t } else { h2 };
         self.set_out(m, out);
         m
     }
@@ -131,7 +131,7 @@ impl<P: Point> Mesh<P> {
     /// Sets `x.next = y` and `y.prev = x`.
     #[inline]
     pub(crate) fn set_link(&mut self, x: u32, y: u32) {
-        self.he_mut(x).next = y;
-        self.he_mut(y).prev = x;
+        self.set_next(x, y);
+        self.set_prev(y, x);
     }
 }
