@@ -232,26 +232,37 @@ fn measure<P: Point>(
         note: format!("{visits} half-edge visits (neighbour read)"),
     });
 
-    // Same-moment machine baseline: the same traversal over plain u32 arrays
-    // (prev link and tip per half-edge, twins adjacent), as index-based
-    // libraries store it. Its rate shows how loaded the machine is, and the
-    // ratio to it how much the handle-keyed records cost.
+    // Same-moment machine baselines: the same traversal over plain arrays,
+    // outside halfmesh. `FlatRing::traverse` reads u32 `prev` and tip arrays;
+    // `traverse_records` reads 16-byte records (face, tip, next, prev per
+    // half-edge), the layout pmp-library and OpenMesh keep. Their rates show
+    // how loaded the machine is at this moment, and our ratio to the records
+    // baseline compares layouts independently of it.
     let flat = FlatRing::of(&base);
-    let mut t = Vec::new();
-    for _ in 0..reps {
-        let s = Instant::now();
-        let n = flat.traverse();
-        t.push(s.elapsed());
-        assert_eq!(black_box(n), visits);
+    for (name, records) in [
+        ("one-ring, flat u32 baseline", false),
+        ("one-ring, 16-byte records baseline", true),
+    ] {
+        let mut t = Vec::new();
+        for _ in 0..reps {
+            let s = Instant::now();
+            let n = if records {
+                flat.traverse_records()
+            } else {
+                flat.traverse()
+            };
+            t.push(s.elapsed());
+            assert_eq!(black_box(n), visits);
+        }
+        lines.push(Line {
+            name,
+            unit: "visits/s",
+            rate: visits as f64 / median(t.clone()).0.as_secs_f64(),
+            best: visits as f64 / median(t).1.as_secs_f64(),
+            peers: Some([663e6, 471e6, 30e6]),
+            note: "not halfmesh: plain arrays, same run".into(),
+        });
     }
-    lines.push(Line {
-        name: "one-ring, flat u32 baseline",
-        unit: "visits/s",
-        rate: visits as f64 / median(t.clone()).0.as_secs_f64(),
-        best: visits as f64 / median(t).1.as_secs_f64(),
-        peers: Some([663e6, 471e6, 30e6]),
-        note: "not halfmesh: plain arrays, same run".into(),
-    });
 
     let mut t = Vec::new();
     for _ in 0..reps {
@@ -346,6 +357,8 @@ struct FlatRing {
     out: Vec<u32>,
     prev: Vec<u32>,
     tip: Vec<u32>,
+    /// `[face, tip, next, prev]` per half-edge.
+    records: Vec<[u32; 4]>,
 }
 
 impl FlatRing {
@@ -356,21 +369,30 @@ impl FlatRing {
         let dense = |h: halfmesh::HalfedgeId| 2 * erank[&h.edge()] + u32::from(h.side());
         let mut prev = vec![0; 2 * m.n_edges()];
         let mut tip = vec![0; 2 * m.n_edges()];
+        let mut records = vec![[0; 4]; 2 * m.n_edges()];
         for h in m.halfedges() {
             let i = dense(h) as usize;
             prev[i] = dense(m.prev(h).expect("live"));
             tip[i] = vrank[&m.tip(h).expect("live")];
+            let next = dense(m.next(h).expect("live"));
+            records[i] = [m.face(h).map_or(u32::MAX, |_| 0), tip[i], next, prev[i]];
         }
         let out = m
             .vertices()
             .map(|v| m.vertex_halfedge(v).map_or(u32::MAX, dense))
             .collect();
-        FlatRing { out, prev, tip }
+        FlatRing {
+            out,
+            prev,
+            tip,
+            records,
+        }
     }
 
-    /// Visits every vertex's neighbours counter-clockwise; returns the visit count.
-    #[inline(never)]
-    fn traverse(&self) -> usize {
+    /// Visits every vertex's neighbours counter-clockwise; returns the visit
+    /// count. `link(h)` gives the tip and `prev` of half-edge `h`.
+    #[inline(always)]
+    fn sweep(&self, link: impl Fn(u32) -> (u32, u32)) -> usize {
         let mut n = 0;
         let mut selfloops = 0;
         for (v, &s) in self.out.iter().enumerate() {
@@ -379,9 +401,10 @@ impl FlatRing {
             }
             let mut h = s;
             loop {
+                let (tip, prev) = link(h);
                 n += 1;
-                selfloops += usize::from(self.tip[h as usize] as usize == v);
-                h = self.prev[h as usize] ^ 1;
+                selfloops += usize::from(tip as usize == v);
+                h = prev ^ 1;
                 if h == s {
                     break;
                 }
@@ -389,6 +412,21 @@ impl FlatRing {
         }
         assert_eq!(black_box(selfloops), 0);
         n
+    }
+
+    /// The sweep over the u32 arrays.
+    #[inline(never)]
+    fn traverse(&self) -> usize {
+        self.sweep(|h| (self.tip[h as usize], self.prev[h as usize]))
+    }
+
+    /// The sweep over the 16-byte records.
+    #[inline(never)]
+    fn traverse_records(&self) -> usize {
+        self.sweep(|h| {
+            let r = &self.records[h as usize];
+            (r[1], r[3])
+        })
     }
 }
 
