@@ -243,8 +243,11 @@ impl<P: Point> Mesh<P> {
                         halfedge: self.hk(h),
                     });
                 }
+                // prev ∘ next = id on every half-edge makes `next` injective,
+                // so a bijection, and `prev` its inverse: next ∘ prev = id
+                // needs no second lookup.
                 let nx = self.he(r.next);
-                if nx.prev != h || self.next_ix(r.prev) != h {
+                if nx.prev != h {
                     return Err(InvariantError::NextPrevMismatch {
                         halfedge: self.hk(h),
                     });
