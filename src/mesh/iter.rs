@@ -12,6 +12,10 @@ pub(crate) struct Ring<'a> {
     rl: &'a [RingLink],
     start: u32,
     cur: u32,
+    /// Set when the turn is back at `start` (or the vertex has none): a flag
+    /// rather than a sentinel in `cur`, so the inlined loop tests one
+    /// comparison per step.
+    done: bool,
 }
 
 impl<'a> Ring<'a> {
@@ -39,12 +43,13 @@ impl Iterator for Ring<'_> {
     type Item = u32;
     #[inline]
     fn next(&mut self) -> Option<u32> {
-        let h = self.cur;
-        if h == NIL {
+        if self.done {
             return None;
         }
+        let h = self.cur;
         let n = self.rec(h).prev ^ 1;
-        self.cur = if n == self.start { NIL } else { n };
+        self.done = n == self.start;
+        self.cur = n;
         Some(h)
     }
 }
@@ -167,6 +172,7 @@ impl<P: Point> Mesh<P> {
             rl: &self.rl,
             start,
             cur: start,
+            done: start == NIL,
         }
     }
 
@@ -177,6 +183,7 @@ impl<P: Point> Mesh<P> {
             rl: &self.rl,
             start: NIL,
             cur: NIL,
+            done: true,
         }
     }
 
