@@ -172,6 +172,11 @@ impl<P: Point> Mesh<P> {
 
     /// The purely topological part of [`Mesh::check`].
     pub fn check_topology(&self) -> Result<(), InvariantError> {
+        self.check_topology_in(self.fs.len() > PARALLEL_FROM)
+    }
+
+    /// [`Mesh::check_topology`], on two threads or one.
+    fn check_topology_in(&self, parallel: bool) -> Result<(), InvariantError> {
         // Few passes, each a sweep through one record array: the edge pass
         // also gathers degrees, components and boundary half-edges. Every
         // link is validated before the passes that follow links use it; the
@@ -179,29 +184,53 @@ impl<P: Point> Mesh<P> {
         // beside the edge pass, and the vertex pass beside the loop and
         // Euler passes. Errors are reported in pass order either way.
         let mut s = Scratch::new(self);
-        let parallel = self.fs.len() > PARALLEL_FROM;
-        let (edges, faces) = if parallel {
-            rayon::join(|| self.edge_pass(&mut s), || self.face_pass())
+        // The edge checks are the longest pass: on large meshes their two
+        // halves run on two threads, one beside the gathering of degrees and
+        // components, the other beside the face pass.
+        let ne = self.es.slots() as u32;
+        let (first, second, faces) = if parallel {
+            let mid = ne / 2;
+            let ((first, ()), (second, faces)) = rayon::join(
+                || (self.edge_pass(0, mid), self.gather(&mut s)),
+                || (self.edge_pass(mid, ne), self.face_pass()),
+            );
+            (first, second, faces)
         } else {
-            let e = self.edge_pass(&mut s);
-            let f = if e.is_ok() { self.face_pass() } else { Ok(()) };
-            (e, f)
+            let first = self.edge_pass(0, ne);
+            self.gather(&mut s);
+            let faces = if first.is_ok() {
+                self.face_pass()
+            } else {
+                Ok(())
+            };
+            (first, Ok(0), faces)
         };
-        edges?;
+        if first? + second? != self.es.len() {
+            return Err(InvariantError::StoreMismatch { kind: "edge" });
+        }
         faces?;
         let deg = std::mem::take(&mut s.deg);
         let rest = |s: &mut Scratch| {
             let loop_starts = self.loop_pass(s)?;
             self.check_euler(&deg, s, &loop_starts)
         };
-        if parallel {
-            let (vertices, rest) = rayon::join(|| self.vertex_pass(&deg), || rest(&mut s));
-            vertices?;
-            rest
+        let nv = self.vs.slots() as u32;
+        let (first, second, rest) = if parallel {
+            let mid = nv / 2;
+            let (first, (second, rest)) = rayon::join(
+                || self.vertex_pass(0, mid, &deg),
+                || (self.vertex_pass(mid, nv, &deg), rest(&mut s)),
+            );
+            (first, second, rest)
         } else {
-            self.vertex_pass(&deg)?;
-            rest(&mut s)
+            let first = self.vertex_pass(0, nv, &deg);
+            let rest = if first.is_ok() { rest(&mut s) } else { Ok(()) };
+            (first, Ok(0), rest)
+        };
+        if first? + second? != self.vs.len() {
+            return Err(InvariantError::StoreMismatch { kind: "vertex" });
         }
+        rest
     }
 
     /// True when half-edge slot `h` is in range and its edge is live.
@@ -210,11 +239,11 @@ impl<P: Point> Mesh<P> {
         (h as usize) < self.he_slots() && self.es.is_live(h >> 1)
     }
 
-    /// Per-half-edge link checks; fills degrees, components and the list of
-    /// boundary half-edges in `s`.
-    fn edge_pass(&self, s: &mut Scratch) -> Result<(), InvariantError> {
+    /// Per-half-edge link checks of the live edges in slot range `lo..hi`;
+    /// returns their number.
+    fn edge_pass(&self, lo: u32, hi: u32) -> Result<usize, InvariantError> {
         let mut live = 0;
-        for e in self.es.live() {
+        for e in (lo..hi).filter(|&e| self.es.is_live(e)) {
             live += 1;
             let (h0, h1) = (2 * e, 2 * e + 1);
             let (r0, r1) = (self.he(h0), self.he(h1));
@@ -262,19 +291,32 @@ impl<P: Point> Mesh<P> {
                         halfedge: self.hk(h),
                     });
                 }
-                let d = &mut s.deg[r.origin as usize];
+            }
+        }
+        Ok(live)
+    }
+
+    /// Fills degrees, components and the list of boundary half-edges in `s`.
+    /// Reads defensively: it may run beside the edge pass on a mesh that
+    /// fails it (whose error is then reported instead).
+    fn gather(&self, s: &mut Scratch) {
+        let n = s.deg.len();
+        for e in self.es.live() {
+            let (h0, h1) = (2 * e, 2 * e + 1);
+            let (o0, o1) = (self.origin_ix(h0), self.origin_ix(h1));
+            if o0 as usize >= n || o1 as usize >= n {
+                continue;
+            }
+            for (h, o) in [(h0, o0), (h1, o1)] {
+                let d = &mut s.deg[o as usize];
                 d[0] += 1;
-                if r.face == NIL {
+                if self.face_ix(h) == NIL {
                     d[1] += 1;
                     s.boundary.push(h);
                 }
             }
-            s.union(r0.origin, r1.origin);
+            s.union(o0, o1);
         }
-        if live != self.es.len() {
-            return Err(InvariantError::StoreMismatch { kind: "edge" });
-        }
-        Ok(())
     }
 
     /// Every face is a 3-cycle of half-edges naming it, with three corners.
@@ -353,10 +395,10 @@ impl<P: Point> Mesh<P> {
 
     /// Vertex records and fans: one cycle covering all outgoing half-edges,
     /// no repeated neighbour, the boundary half-edge stored for boundary vertices.
-    fn vertex_pass(&self, degrees: &[[u32; 2]]) -> Result<(), InvariantError> {
+    fn vertex_pass(&self, lo: u32, hi: u32, degrees: &[[u32; 2]]) -> Result<usize, InvariantError> {
         let mut stamp = vec![NIL; self.vs.slots()];
         let mut live = 0;
-        for v in self.vs.live() {
+        for v in (lo..hi).filter(|&v| self.vs.is_live(v)) {
             live += 1;
             if !self.pos[v as usize].is_finite() {
                 return Err(InvariantError::NonFinitePosition { vertex: self.vk(v) });
@@ -399,10 +441,7 @@ impl<P: Point> Mesh<P> {
                 return Err(InvariantError::NonManifoldVertex { vertex: self.vk(v) });
             }
         }
-        if live != self.vs.len() {
-            return Err(InvariantError::StoreMismatch { kind: "vertex" });
-        }
-        Ok(())
+        Ok(live)
     }
 
     /// Per connected component, `V − E + F = 2 − 2g − b` must hold for some genus `g ≥ 0`.
@@ -490,6 +529,76 @@ impl Scratch {
 mod tests {
     use super::*;
     use crate::mesh::{EdgeId, Mesh2, Mesh3};
+
+    /// An n×n vertex grid (2(n−1)² faces).
+    fn grid(n: u32) -> Mesh2 {
+        let p: Vec<[f64; 2]> = (0..n * n)
+            .map(|k| [(k % n) as f64, (k / n) as f64])
+            .collect();
+        let mut f = Vec::new();
+        for j in 0..n - 1 {
+            for i in 0..n - 1 {
+                let v = j * n + i;
+                f.push([v, v + 1, v + n + 1]);
+                f.push([v, v + n + 1, v + n]);
+            }
+        }
+        Mesh2::from_indexed(&p, &f).unwrap()
+    }
+
+    #[test]
+    fn two_threads_report_what_one_does() {
+        let m = grid(40);
+        assert_eq!(m.check_topology_in(true), Ok(()));
+        let ne = m.es.slots() as u32;
+        let nv = m.vs.slots() as u32;
+        let (early, late) = (ne / 4, 3 * ne / 4);
+        let mut cases = Vec::new();
+        // An edge error in the second half alone, and behind one in the first.
+        let mut c = m.clone();
+        c.set_next(2 * late, 2 * early);
+        cases.push(c.clone());
+        c.set_face(2 * early + 1, c.face_ix(2 * early));
+        cases.push(c);
+        // A face error with an edge error in the second half: the edge pass wins.
+        let mut c = m.clone();
+        let f = c.face_ix(2 * early);
+        c.fs.rec[f as usize].he = 2 * late;
+        cases.push(c.clone());
+        c.set_next(2 * late + 1, 2 * late + 1);
+        cases.push(c);
+        // Vertex errors in either half, and a vertex slot the store does not know.
+        for v in [nv / 4, 3 * nv / 4] {
+            let mut c = m.clone();
+            let o = c.out_ix(v);
+            c.set_out(v, c.prev_ix(o));
+            cases.push(c);
+        }
+        // Records out of step with the slotmap: an edge and a vertex killed
+        // behind its back.
+        use crate::mesh::store::Versioned;
+        for edge in [true, false] {
+            let mut c = m.clone();
+            if edge {
+                let (a, b) = (c.origin_ix(2 * late), c.tip_ix(2 * late));
+                let e = c.add_edge(0);
+                c.set_origin(2 * e, a);
+                c.set_origin(2 * e + 1, b);
+                let r = &mut c.es.rec[e as usize];
+                r.set_ver(r.ver() + 1);
+            } else {
+                let v = c.add_vertex([0.5, 0.5], 0);
+                let r = &mut c.vs.rec[v as usize];
+                r.set_ver(r.ver() + 1);
+            }
+            cases.push(c);
+        }
+        for c in &cases {
+            let (two, one) = (c.check_topology_in(true), c.check_topology_in(false));
+            assert!(two.is_err(), "{two:?}");
+            assert_eq!(two, one);
+        }
+    }
 
     fn square() -> Mesh2 {
         // 3x3 grid of vertices, 8 triangles.
@@ -697,7 +806,8 @@ mod tests {
         // set, so test the Euler routine on a fabricated one: the disk's loop
         // withheld gives chi = 1 with no boundary, which no genus fits.
         let mut s = Scratch::new(&m);
-        m.edge_pass(&mut s).unwrap();
+        m.edge_pass(0, m.es.slots() as u32).unwrap();
+        m.gather(&mut s);
         let deg = std::mem::take(&mut s.deg);
         let r = m.check_euler(&deg, &mut s, &[]);
         assert_eq!(
