@@ -177,16 +177,15 @@ impl<P: Point> Mesh<P> {
 
     /// [`Mesh::check_topology`], on two threads or one.
     fn check_topology_in(&self, parallel: bool) -> Result<(), InvariantError> {
-        // Few passes, each a sweep through one record array: the edge pass
-        // also gathers degrees, components and boundary half-edges. Every
-        // link is validated before the passes that follow links use it; the
-        // face pass reads links defensively, so on large meshes it runs
-        // beside the edge pass, and the vertex pass beside the loop and
-        // Euler passes. Errors are reported in pass order either way.
+        // Few passes, each a sweep through one record array. Every link is
+        // validated by the edge pass before the passes that follow links use
+        // it; the gathering of degrees, components and boundary half-edges
+        // and the face pass read links defensively. So on large meshes the
+        // edge checks (the longest pass) run as two slot halves, one beside
+        // the gathering and one beside the face pass, and the vertex pass
+        // as two halves, one beside the loop and Euler passes. Errors are
+        // reported in pass order, then slot order, either way.
         let mut s = Scratch::new(self);
-        // The edge checks are the longest pass: on large meshes their two
-        // halves run on two threads, one beside the gathering of degrees and
-        // components, the other beside the face pass.
         let ne = self.es.slots() as u32;
         let (first, second, faces) = if parallel {
             let mid = ne / 2;
@@ -393,8 +392,9 @@ impl<P: Point> Mesh<P> {
         Ok(starts)
     }
 
-    /// Vertex records and fans: one cycle covering all outgoing half-edges,
-    /// no repeated neighbour, the boundary half-edge stored for boundary vertices.
+    /// Vertex records and fans of the live vertices in slot range `lo..hi`:
+    /// one cycle covering all outgoing half-edges, no repeated neighbour, the
+    /// boundary half-edge stored for boundary vertices; returns their number.
     fn vertex_pass(&self, lo: u32, hi: u32, degrees: &[[u32; 2]]) -> Result<usize, InvariantError> {
         let mut stamp = vec![NIL; self.vs.slots()];
         let mut live = 0;
