@@ -600,23 +600,9 @@ mod tests {
         }
     }
 
+    /// The 3×3 vertex grid, 8 triangles.
     fn square() -> Mesh2 {
-        // 3x3 grid of vertices, 8 triangles.
-        let mut p = Vec::new();
-        for j in 0..3 {
-            for i in 0..3 {
-                p.push([i as f64, j as f64]);
-            }
-        }
-        let mut f = Vec::new();
-        for j in 0..2u32 {
-            for i in 0..2u32 {
-                let v = j * 3 + i;
-                f.push([v, v + 1, v + 4]);
-                f.push([v, v + 4, v + 3]);
-            }
-        }
-        Mesh2::from_indexed(&p, &f).unwrap()
+        grid(3)
     }
 
     fn interior_edge(m: &Mesh2) -> EdgeId {
