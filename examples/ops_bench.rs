@@ -15,6 +15,8 @@
 //! are plain indices, so they have no such lookup).
 //! Every repetition starts from a fresh clone (not timed); medians are printed,
 //! with the best repetition beside them (the peers report best of 5).
+//! With `--reserve`, each copy first gets `Mesh::reserve` for the ops (not
+//! timed), so the splits' figure leaves out the growth of the arrays.
 //! Variants: the grid as a surface mesh (z = 0, topological rules only — the
 //! peers' setting) and as a planar mesh (exact-predicate validity on top).
 
@@ -26,6 +28,7 @@ struct Args {
     grid: u32,
     ops: usize,
     reps: usize,
+    reserve: bool,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -33,6 +36,7 @@ fn parse_args() -> Result<Args, String> {
         grid: 708,
         ops: 200_000,
         reps: 3,
+        reserve: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -45,8 +49,9 @@ fn parse_args() -> Result<Args, String> {
             "--grid" => a.grid = value("--grid")? as u32,
             "--ops" => a.ops = value("--ops")?,
             "--reps" => a.reps = value("--reps")?.max(1),
+            "--reserve" => a.reserve = true,
             "-h" | "--help" => {
-                return Err("usage: ops_bench [--grid N] [--ops K] [--reps R]".into());
+                return Err("usage: ops_bench [--grid N] [--ops K] [--reps R] [--reserve]".into());
             }
             other => return Err(format!("unknown argument {other} (try --help)")),
         }
@@ -187,6 +192,7 @@ fn measure<P: Point>(
     faces: &[[u32; 3]],
     ops: &[(u32, u32)],
     reps: usize,
+    reserve: bool,
 ) -> Variant {
     let nf = faces.len() as f64;
     let mut lines = Vec::new();
@@ -294,6 +300,10 @@ fn measure<P: Point>(
         let mut t = Vec::new();
         for _ in 0..reps {
             let mut m = base.clone();
+            if reserve {
+                // A split adds at most 1 vertex, 3 edges and 2 faces.
+                m.reserve(ops.len(), 3 * ops.len(), 2 * ops.len());
+            }
             let s = Instant::now();
             let c = run_op(&mut m, &ops, op);
             t.push(s.elapsed());
@@ -501,12 +511,16 @@ fn main() {
         args.ops,
         args.reps
     );
+    if args.reserve {
+        println!("--reserve: each timed edit pass starts (untimed) with Mesh::reserve for its ops, so no array grows while timed");
+    }
     let topo = measure(
         "topological (Mesh3, z = 0; the peers' setting)",
         &pos3,
         &faces,
         &ops,
         args.reps,
+        args.reserve,
     );
     print_variant(&topo);
     let planar = measure(
@@ -515,6 +529,7 @@ fn main() {
         &faces,
         &ops,
         args.reps,
+        args.reserve,
     );
     print_variant(&planar);
 

@@ -157,6 +157,21 @@ fn split_then_collapse_restores() {
 }
 
 #[test]
+fn reserve_makes_room_for_the_splits() {
+    let mut m = grid(6);
+    let edges: Vec<_> = m.edges().collect();
+    m.reserve(edges.len(), 3 * edges.len(), 2 * edges.len());
+    let bytes = m.memory_bytes();
+    for e in edges {
+        m.split(e, None).unwrap();
+    }
+    m.check().unwrap();
+    // 85 edges (20 on the boundary): each adds a vertex and one face per side.
+    assert_eq!((m.n_vertices(), m.n_faces()), (36 + 85, 50 + 2 * 65 + 20));
+    assert_eq!(m.memory_bytes(), bytes, "no array grew");
+}
+
+#[test]
 fn split_rejections_and_tags() {
     let mut m = grid(3);
     let e = m.edges().find(|&e| m.is_boundary_edge(e)).unwrap();

@@ -279,6 +279,21 @@ impl<P: Point> Mesh<P> {
         }
     }
 
+    /// Makes room for `nv` more vertices, `ne` more edges and `nf` more faces,
+    /// so that edits adding that many allocate nothing (a split adds one
+    /// vertex, at most three edges and two faces). Growing a large mesh's
+    /// arrays copies them all once; reserving first moves that cost out of
+    /// the edit loop.
+    pub fn reserve(&mut self, nv: usize, ne: usize, nf: usize) {
+        self.vs.reserve(nv);
+        self.pos.reserve(nv);
+        self.vtag.reserve(nv);
+        self.es.reserve(ne);
+        self.rl.reserve(2 * ne);
+        self.fl.reserve(2 * ne);
+        self.fs.reserve(nf);
+    }
+
     // ----- internal: slots, keys and records -----
 
     #[inline]

@@ -56,6 +56,12 @@ impl<K: Key, T: Versioned> Store<K, T> {
         }
     }
 
+    /// Room for `n` more elements.
+    pub(crate) fn reserve(&mut self, n: usize) {
+        self.map.reserve(n);
+        self.rec.reserve(n);
+    }
+
     /// Number of live elements.
     #[inline]
     pub(crate) fn len(&self) -> usize {
