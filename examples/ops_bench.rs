@@ -15,6 +15,10 @@
 //! are plain indices, so they have no such lookup).
 //! Every repetition starts from a fresh clone (not timed); medians are printed,
 //! with the best repetition beside them (the peers report best of 5).
+//! Beside ours, the same traversal, flips and splits run on plain arrays in
+//! the peers' layout (16-byte half-edge records, no handles) in the same run,
+//! with the same counts (asserted): the machine's speed changes by up to 2×
+//! within a minute, and our ratio to these baselines does not.
 //! With `--reserve`, each copy first gets `Mesh::reserve` for the ops (not
 //! timed), so the splits' figure leaves out the growth of the arrays.
 //! Variants: the grid as a surface mesh (z = 0, topological rules only — the
@@ -179,6 +183,8 @@ struct Line {
 
 struct Variant {
     title: &'static str,
+    /// Topological rules only, as the baselines (their counts match ours).
+    topological: bool,
     lines: Vec<Line>,
     counts: [Counts; 3],
     mem_per_face: f64,
@@ -327,6 +333,50 @@ fn measure<P: Point>(
         });
     }
 
+    // A same-run baseline for the flips (see `FlatRing::flips`): its counts
+    // must equal ours, and our ratio to it is our distance to the peers'
+    // layout and algorithm measured at the same moment.
+    let dops: Vec<(u32, u32)> = ops
+        .iter()
+        .map(|(a, b)| (flat.vrank[a], flat.vrank[b]))
+        .collect();
+    // Only beside the topological variant: the baselines have no planar rules.
+    let topological = P::default().as_planar().is_none();
+    let baselines = if topological { 2 } else { 0 };
+    for (i, name, peers) in [
+        (0, "flips, 16-byte records baseline", [3.8e6, 1.5e6, 0.77e6]),
+        (
+            1,
+            "splits, 16-byte records baseline",
+            [1.6e6, 1.0e6, 0.68e6],
+        ),
+    ]
+    .into_iter()
+    .take(baselines)
+    {
+        let mut t = Vec::new();
+        let mut c = Counts::default();
+        for _ in 0..reps {
+            let (time, k) = if i == 0 {
+                flat.flips(&dops)
+            } else {
+                flat.splits(&dops, reserve)
+            };
+            t.push(time);
+            assert_eq!(k, counts[i], "the baseline edits what we edit");
+            c = k;
+        }
+        lines.push(Line {
+            name,
+            unit: "done/s",
+            rate: c.done as f64 / median(t.clone()).0.as_secs_f64(),
+            best: c.done as f64 / median(t).1.as_secs_f64(),
+            peers: Some(peers),
+            note: "not halfmesh: the peers' layout and edit on plain arrays, no handles, same run"
+                .into(),
+        });
+    }
+
     let collapsed = collapsed.expect("reps >= 1");
     let mut t = Vec::new();
     let mut compact = None;
@@ -354,11 +404,56 @@ fn measure<P: Point>(
 
     Variant {
         title,
+        topological,
         lines,
         counts,
         mem_per_face: base.memory_bytes() as f64 / base.n_faces() as f64,
         mem_after_collapse: collapsed.memory_bytes() as f64 / collapsed.n_faces() as f64,
         mem_compacted: compact.memory_bytes() as f64 / compact.n_faces() as f64,
+    }
+}
+
+/// "None" in a baseline link.
+const NIL: u32 = u32::MAX;
+/// The fields of a baseline half-edge record `[face, tip, next, prev]`.
+const FACE: usize = 0;
+const TO: usize = 1;
+const NEXT: usize = 2;
+const PREV: usize = 3;
+
+/// The baseline's half-edge a→b, as pmp-library finds it: turning around `a`
+/// by `next` of the twin.
+fn flat_find(rec: &[[u32; 4]], out: &[u32], a: u32, b: u32) -> Option<u32> {
+    let s = out[a as usize];
+    if s == NIL {
+        return None;
+    }
+    let mut h = s;
+    loop {
+        if rec[h as usize][TO] == b {
+            return Some(h);
+        }
+        h = rec[(h ^ 1) as usize][NEXT];
+        if h == s {
+            return None;
+        }
+    }
+}
+
+/// After a baseline's edits (untimed): `prev` inverts `next`, every link's
+/// tip is the origin of the next one, and every face is a 3-cycle naming it.
+fn assert_links(rec: &[[u32; 4]], face_he: &[u32]) {
+    for (h, r) in rec.iter().enumerate() {
+        assert_eq!(rec[r[NEXT] as usize][PREV] as usize, h, "next/prev");
+        assert_eq!(r[TO], rec[r[NEXT] as usize ^ 1][TO], "tip = next's origin");
+    }
+    for (f, &h) in face_he.iter().enumerate() {
+        let mut g = h;
+        for _ in 0..3 {
+            assert_eq!(rec[g as usize][FACE] as usize, f, "face cycle");
+            g = rec[g as usize][NEXT];
+        }
+        assert_eq!(g, h, "faces are triangles");
     }
 }
 
@@ -369,6 +464,12 @@ struct FlatRing {
     tip: Vec<u32>,
     /// `[face, tip, next, prev]` per half-edge.
     records: Vec<[u32; 4]>,
+    /// One half-edge per face.
+    face_he: Vec<u32>,
+    /// Vertex positions, in 3D.
+    pos: Vec<[f64; 3]>,
+    /// Dense index of every vertex handle.
+    vrank: std::collections::HashMap<VertexId, u32>,
 }
 
 impl FlatRing {
@@ -376,6 +477,7 @@ impl FlatRing {
         use std::collections::HashMap;
         let erank: HashMap<_, u32> = m.edges().zip(0..).collect();
         let vrank: HashMap<_, u32> = m.vertices().zip(0..).collect();
+        let frank: HashMap<_, u32> = m.faces().zip(0..).collect();
         let dense = |h: halfmesh::HalfedgeId| 2 * erank[&h.edge()] + u32::from(h.side());
         let mut prev = vec![0; 2 * m.n_edges()];
         let mut tip = vec![0; 2 * m.n_edges()];
@@ -385,17 +487,33 @@ impl FlatRing {
             prev[i] = dense(m.prev(h).expect("live"));
             tip[i] = vrank[&m.tip(h).expect("live")];
             let next = dense(m.next(h).expect("live"));
-            records[i] = [m.face(h).map_or(u32::MAX, |_| 0), tip[i], next, prev[i]];
+            records[i] = [
+                m.face(h).map_or(u32::MAX, |f| frank[&f]),
+                tip[i],
+                next,
+                prev[i],
+            ];
         }
         let out = m
             .vertices()
             .map(|v| m.vertex_halfedge(v).map_or(u32::MAX, dense))
+            .collect();
+        let face_he = m
+            .faces()
+            .map(|f| dense(m.face_halfedge(f).expect("live")))
+            .collect();
+        let pos = m
+            .vertices()
+            .map(|v| m.position(v).expect("live").to_3d())
             .collect();
         FlatRing {
             out,
             prev,
             tip,
             records,
+            face_he,
+            pos,
+            vrank,
         }
     }
 
@@ -428,6 +546,163 @@ impl FlatRing {
     #[inline(never)]
     fn traverse(&self) -> usize {
         self.sweep(|h| (self.tip[h as usize], self.prev[h as usize]))
+    }
+
+    /// The flips of `ops` (dense vertex pairs) on a copy of the records, as
+    /// pmp-library does them: find a→b by turning around a, refuse a boundary
+    /// edge or an existing opposite diagonal, flip. No handles, no versions.
+    fn flips(&self, ops: &[(u32, u32)]) -> (Duration, Counts) {
+        let (mut out, mut rec, mut fhe) =
+            (self.out.clone(), self.records.clone(), self.face_he.clone());
+        let mut c = Counts::default();
+        let start = Instant::now();
+        for &(a, b) in ops {
+            let Some(h) = flat_find(&rec, &out, a, b) else {
+                c.not_found += 1;
+                continue;
+            };
+            let t = h ^ 1;
+            let (x, y) = (rec[h as usize], rec[t as usize]);
+            let (hn, hp, tn, tp) = (x[NEXT], x[PREV], y[NEXT], y[PREV]);
+            let (f0, f1) = (x[FACE], y[FACE]);
+            let (cv, dv) = (rec[hn as usize][TO], rec[tn as usize][TO]);
+            if f0 == NIL || f1 == NIL || cv == dv || flat_find(&rec, &out, cv, dv).is_some() {
+                c.rejected += 1;
+                continue;
+            }
+            // h: a→b becomes d→c in (hp, tn, h); t: b→a becomes c→d in (tp, hn, t).
+            rec[h as usize][TO] = cv;
+            rec[t as usize][TO] = dv;
+            for (p, q, f) in [
+                (hp, tn, f0),
+                (tn, h, f0),
+                (h, hp, f0),
+                (tp, hn, f1),
+                (hn, t, f1),
+                (t, tp, f1),
+            ] {
+                rec[p as usize][NEXT] = q;
+                rec[q as usize][PREV] = p;
+                rec[q as usize][FACE] = f;
+            }
+            fhe[f0 as usize] = h;
+            fhe[f1 as usize] = t;
+            if out[a as usize] == h {
+                out[a as usize] = tn;
+            }
+            if out[b as usize] == t {
+                out[b as usize] = hn;
+            }
+            c.done += 1;
+        }
+        let time = start.elapsed();
+        assert_links(&rec, &fhe);
+        (time, c)
+    }
+
+    /// The midpoint splits of `ops` on a copy of the arrays, as pmp-library
+    /// does them: find a→b, then cut the edge and each face beside it, the
+    /// arrays growing by `push` as a `std::vector` does. The edge is split
+    /// from its side-0 half-edge, as ours is. With `reserve`, the arrays get
+    /// room for the ops first (untimed), as ours do under `--reserve`.
+    fn splits(&self, ops: &[(u32, u32)], reserve: bool) -> (Duration, Counts) {
+        let (mut out, mut rec, mut fhe, mut pos) = (
+            self.out.clone(),
+            self.records.clone(),
+            self.face_he.clone(),
+            self.pos.clone(),
+        );
+        if reserve {
+            let n = ops.len();
+            out.reserve(n);
+            pos.reserve(n);
+            rec.reserve(6 * n);
+            fhe.reserve(2 * n);
+        }
+        let mut c = Counts::default();
+        let start = Instant::now();
+        for &(a, b) in ops {
+            let Some(h) = flat_find(&rec, &out, a, b).map(|h| h & !1) else {
+                c.not_found += 1;
+                continue;
+            };
+            let t = h ^ 1;
+            let (ha, hb) = (rec[t as usize][TO], rec[h as usize][TO]);
+            let (pa, pb) = (pos[ha as usize], pos[hb as usize]);
+            let m = out.len() as u32;
+            pos.push([0, 1, 2].map(|k| 0.5 * (pa[k] + pb[k])));
+            out.push(NIL);
+            let new_edge = |rec: &mut Vec<[u32; 4]>| {
+                let e = rec.len() as u32;
+                rec.push([NIL; 4]);
+                rec.push([NIL; 4]);
+                e
+            };
+            let link = |rec: &mut Vec<[u32; 4]>, x: u32, y: u32, f: u32| {
+                rec[x as usize][NEXT] = y;
+                rec[y as usize][PREV] = x;
+                rec[x as usize][FACE] = f;
+            };
+            // h: a→m, t: m→a, h2: m→b, t2: b→m.
+            let h2 = new_edge(&mut rec);
+            let t2 = h2 + 1;
+            rec[h as usize][TO] = m;
+            rec[h2 as usize][TO] = hb;
+            rec[t2 as usize][TO] = m;
+            if out[hb as usize] == t {
+                out[hb as usize] = t2;
+            }
+            let x = rec[h as usize];
+            if x[FACE] != NIL {
+                let (f, hn, hp) = (x[FACE], x[NEXT], x[PREV]);
+                let cv = rec[hn as usize][TO];
+                let y = new_edge(&mut rec); // m→c, and z = c→m
+                let z = y + 1;
+                rec[y as usize][TO] = cv;
+                rec[z as usize][TO] = m;
+                let g = fhe.len() as u32;
+                fhe.push(h2);
+                for (p, q) in [(h, y), (y, hp), (hp, h)] {
+                    link(&mut rec, p, q, f);
+                }
+                for (p, q) in [(h2, hn), (hn, z), (z, h2)] {
+                    link(&mut rec, p, q, g);
+                }
+                fhe[f as usize] = h;
+            } else {
+                let n = x[NEXT];
+                link(&mut rec, h, h2, NIL);
+                link(&mut rec, h2, n, NIL);
+            }
+            let y = rec[t as usize];
+            if y[FACE] != NIL {
+                let (f, tn, tp) = (y[FACE], y[NEXT], y[PREV]);
+                let dv = rec[tn as usize][TO];
+                let w = new_edge(&mut rec); // m→d, and z = d→m
+                let z = w + 1;
+                rec[w as usize][TO] = dv;
+                rec[z as usize][TO] = m;
+                let g = fhe.len() as u32;
+                fhe.push(t2);
+                for (p, q) in [(t, tn), (tn, z), (z, t)] {
+                    link(&mut rec, p, q, f);
+                }
+                for (p, q) in [(t2, w), (w, tp), (tp, t2)] {
+                    link(&mut rec, p, q, g);
+                }
+                fhe[f as usize] = t;
+            } else {
+                let p = y[PREV];
+                link(&mut rec, p, t2, NIL);
+                link(&mut rec, t2, t, NIL);
+            }
+            out[m as usize] = if rec[t as usize][FACE] == NIL { t } else { h2 };
+            c.done += 1;
+        }
+        let time = start.elapsed();
+        black_box(&pos);
+        assert_links(&rec, &fhe);
+        (time, c)
     }
 
     /// The sweep over the 16-byte records.
@@ -488,6 +763,27 @@ fn print_variant(v: &Variant) {
     println!(
         "| memory | {:.0} | | bytes/face | | | | | | | fresh grid; {:.0} after the collapses, {:.0} compacted |",
         v.mem_per_face, v.mem_after_collapse, v.mem_compacted
+    );
+    if !v.topological {
+        return;
+    }
+    let rate = |name: &str| v.lines.iter().find(|l| l.name == name).map(|l| l.rate);
+    let pairs = [
+        (
+            "one-ring",
+            "one-ring traversal",
+            "one-ring, 16-byte records baseline",
+        ),
+        ("flips", "flips", "flips, 16-byte records baseline"),
+        ("splits", "splits", "splits, 16-byte records baseline"),
+    ];
+    let ratios: Vec<String> = pairs
+        .iter()
+        .filter_map(|&(what, ours, base)| Some(format!("{what} {:.2}", rate(ours)? / rate(base)?)))
+        .collect();
+    println!(
+        "\nOurs / the same-run 16-byte records baseline (medians): {} (1/1.5 = 0.67 is the \"within 1.5×\" line).",
+        ratios.join(", ")
     );
 }
 
