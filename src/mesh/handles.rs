@@ -11,7 +11,7 @@
 //! edge handle is a real handle with its own attributes.
 
 use slotmap::{new_key_type, Key, KeyData};
-use std::num::NonZeroU64;
+use std::num::{NonZeroU32, NonZeroU64};
 
 new_key_type! {
     /// Handle of a vertex.
@@ -106,8 +106,12 @@ impl HalfedgeId {
     /// The half-edge on `side` of the edge in `slot` at version `ver` (odd).
     #[inline]
     pub(crate) fn from_parts(slot: u32, ver: u32, side: u32) -> Self {
-        let x = (u64::from(ver) << 32 | u64::from(slot)) & !SIDE_BIT | u64::from(side & 1) << 32;
-        HalfedgeId(NonZeroU64::new(x).unwrap_or(NonZeroU64::MAX))
+        // Nonzero from the slot alone, then the version OR-ed above it: no
+        // select on the whole word, so once inlined the slot bits stay the
+        // caller's slot and do not wait for the version's (often cold) load.
+        let low = NonZeroU64::from(NonZeroU32::new(slot).unwrap_or(NonZeroU32::MAX));
+        let high = (u64::from(ver) & !1 | u64::from(side & 1)) << 32;
+        HalfedgeId(low | high)
     }
 
     /// The edge's slot, the edge's version (odd) and the side.
@@ -160,6 +164,11 @@ mod tests {
                 assert_eq!(h.twin().edge(), e);
                 assert_eq!(h.twin().side(), 1 - side);
                 assert_eq!(h.twin().twin(), h);
+                // The internal constructor packs the same word.
+                let (slot, ver) = (e.data().as_ffi() as u32, (e.data().as_ffi() >> 32) as u32);
+                let p = HalfedgeId::from_parts(slot, ver, u32::from(side));
+                assert_eq!(p, h);
+                assert_eq!(p.parts(), (slot, ver, u32::from(side)));
             }
         }
         assert!(

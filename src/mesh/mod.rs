@@ -695,7 +695,9 @@ impl<P: Point> Mesh<P> {
     }
 
     /// The half-edge from `a` to `b`, if there is one. O(degree of `a`).
-    #[inline]
+    // Always inlined: the handle's slot then stays the found slot in the
+    // caller, and an edit of it need not wait for the version's load.
+    #[inline(always)]
     pub fn find_halfedge(&self, a: VertexId, b: VertexId) -> Option<HalfedgeId> {
         let (a, b) = (self.vi(a)?, self.vi(b)?);
         self.find_ix(a, b).map(|h| self.hk(h))

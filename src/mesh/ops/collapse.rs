@@ -148,6 +148,8 @@ impl<P: Point> Mesh<P> {
     /// position when `None`). The one or two faces beside the edge disappear,
     /// and each of their other two edges merge into one, which keeps the
     /// handle of the edge at `v` and its tag (or the other's when it had none).
+    // Inline (a handle check and two calls): see `Mesh::find_halfedge`.
+    #[inline]
     pub fn collapse(&mut self, h: HalfedgeId, at: Option<P>) -> Result<VertexId, CollapseError> {
         let h = self.hi(h).ok_or(CollapseError::Stale)?;
         let plan = self.validate_collapse(h, at)?;

@@ -75,6 +75,8 @@ impl<P: Point> Mesh<P> {
     /// Flips the interior edge `e` to join the two opposite corners.
     ///
     /// The edge keeps its handle and tag; both faces keep their handles.
+    // Inline (a handle check and two calls): see `Mesh::find_halfedge`.
+    #[inline]
     pub fn flip(&mut self, e: EdgeId) -> Result<(), FlipError> {
         let e = self.ei(e).ok_or(FlipError::Stale)?;
         let h = self.validate_flip(e)?;

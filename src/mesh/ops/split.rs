@@ -58,6 +58,8 @@ impl<P: Point> Mesh<P> {
     /// the new vertex; the other half is a new edge with the same tag. The new
     /// vertex takes the edge's tag (so a split boundary-group edge stays in its
     /// group); new faces copy the tag of the face they were cut from.
+    // Inline (a handle check and two calls): see `Mesh::find_halfedge`.
+    #[inline]
     pub fn split(&mut self, e: EdgeId, at: Option<P>) -> Result<VertexId, SplitError> {
         let e = self.ei(e).ok_or(SplitError::Stale)?;
         let p = self.validate_split(e, at)?;
