@@ -16,9 +16,10 @@
 //! Every repetition starts from a fresh clone (not timed); medians are printed,
 //! with the best repetition beside them (the peers report best of 5).
 //! Beside ours, the same traversal, flips and splits run on plain arrays in
-//! the peers' layout (16-byte half-edge records, no handles) in the same run,
-//! with the same counts (asserted): the machine's speed changes by up to 2×
-//! within a minute, and our ratio to these baselines does not.
+//! the peers' layout (16-byte half-edge records, no handles), each baseline
+//! repetition right after one of ours, with the same counts (asserted): the
+//! machine's speed changes by up to 2× within a minute, and our ratio to these
+//! baselines much less.
 //! With `--reserve`, each copy first gets `Mesh::reserve` for the ops (not
 //! timed), so the splits' figure leaves out the growth of the arrays.
 //! Variants: the grid as a surface mesh (z = 0, topological rules only — the
@@ -293,8 +294,19 @@ fn measure<P: Point>(
         note: "target > 30M faces/s".into(),
     });
 
+    // Beside the topological variant, the same flips and splits also run on
+    // plain 16-byte records (`FlatRing::flips`, `FlatRing::splits`: the
+    // peers' layout and algorithm, no handles), one baseline repetition right
+    // after each of ours, so both see the machine at the same moment. Their
+    // counts must equal ours.
+    let topological = P::default().as_planar().is_none();
+    let dops: Vec<(u32, u32)> = ops
+        .iter()
+        .map(|(a, b)| (flat.vrank[a], flat.vrank[b]))
+        .collect();
     let mut counts = [Counts::default(); 3];
     let mut collapsed = None;
+    let mut baseline_lines = Vec::new();
     for (i, (op, name, peers)) in [
         (Op::Flip, "flips", [3.8e6, 1.5e6, 0.77e6]),
         (Op::Split, "splits", [1.6e6, 1.0e6, 0.68e6]),
@@ -303,7 +315,12 @@ fn measure<P: Point>(
     .into_iter()
     .enumerate()
     {
-        let mut t = Vec::new();
+        let baseline = match op {
+            Op::Flip if topological => Some("flips, 16-byte records baseline"),
+            Op::Split if topological => Some("splits, 16-byte records baseline"),
+            _ => None,
+        };
+        let (mut t, mut tb) = (Vec::new(), Vec::new());
         for _ in 0..reps {
             let mut m = base.clone();
             if reserve {
@@ -318,6 +335,14 @@ fn measure<P: Point>(
             if let Op::Collapse = op {
                 collapsed = Some(m);
             }
+            if baseline.is_some() {
+                let (time, k) = match op {
+                    Op::Flip => flat.flips(&dops),
+                    _ => flat.splits(&dops, reserve),
+                };
+                tb.push(time);
+                assert_eq!(k, c, "the baseline edits what we edit");
+            }
         }
         let c = counts[i];
         lines.push(Line {
@@ -331,51 +356,18 @@ fn measure<P: Point>(
                 c.done, c.not_found, c.rejected
             ),
         });
-    }
-
-    // A same-run baseline for the flips (see `FlatRing::flips`): its counts
-    // must equal ours, and our ratio to it is our distance to the peers'
-    // layout and algorithm measured at the same moment.
-    let dops: Vec<(u32, u32)> = ops
-        .iter()
-        .map(|(a, b)| (flat.vrank[a], flat.vrank[b]))
-        .collect();
-    // Only beside the topological variant: the baselines have no planar rules.
-    let topological = P::default().as_planar().is_none();
-    let baselines = if topological { 2 } else { 0 };
-    for (i, name, peers) in [
-        (0, "flips, 16-byte records baseline", [3.8e6, 1.5e6, 0.77e6]),
-        (
-            1,
-            "splits, 16-byte records baseline",
-            [1.6e6, 1.0e6, 0.68e6],
-        ),
-    ]
-    .into_iter()
-    .take(baselines)
-    {
-        let mut t = Vec::new();
-        let mut c = Counts::default();
-        for _ in 0..reps {
-            let (time, k) = if i == 0 {
-                flat.flips(&dops)
-            } else {
-                flat.splits(&dops, reserve)
-            };
-            t.push(time);
-            assert_eq!(k, counts[i], "the baseline edits what we edit");
-            c = k;
+        if let Some(name) = baseline {
+            baseline_lines.push(Line {
+                name,
+                unit: "done/s",
+                rate: c.done as f64 / median(tb.clone()).0.as_secs_f64(),
+                best: c.done as f64 / median(tb).1.as_secs_f64(),
+                peers: Some(peers),
+                note: "not halfmesh: the peers' layout and edit on plain arrays, no handles, interleaved with ours".into(),
+            });
         }
-        lines.push(Line {
-            name,
-            unit: "done/s",
-            rate: c.done as f64 / median(t.clone()).0.as_secs_f64(),
-            best: c.done as f64 / median(t).1.as_secs_f64(),
-            peers: Some(peers),
-            note: "not halfmesh: the peers' layout and edit on plain arrays, no handles, same run"
-                .into(),
-        });
     }
+    lines.extend(baseline_lines);
 
     let collapsed = collapsed.expect("reps >= 1");
     let mut t = Vec::new();
