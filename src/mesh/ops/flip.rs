@@ -62,7 +62,9 @@ impl<P: Point> Mesh<P> {
         if q.c == q.d || self.find_around(from_c, q.d).is_some() {
             return Err(FlipError::WouldDuplicateEdge);
         }
-        let pos = |v: u32| self.pos[v as usize].as_planar();
+        // `get`, not indexing: on a surface mesh `as_planar` is None and the
+        // whole test then compiles away, bounds checks included.
+        let pos = |v: u32| self.pos.get(v as usize).and_then(Point::as_planar);
         if let (Some(a), Some(b), Some(c), Some(d)) = (pos(q.a), pos(q.b), pos(q.c), pos(q.d)) {
             // The new faces (c, a, d) and (d, b, c) must both be strictly counter-clockwise.
             if orient2d(c, a, d) <= 0.0 || orient2d(d, b, c) <= 0.0 {
