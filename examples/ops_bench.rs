@@ -432,6 +432,13 @@ fn flat_find(rec: &[[u32; 4]], out: &[u32], a: u32, b: u32) -> Option<u32> {
     }
 }
 
+/// Links baseline half-edge `p` to `q` (`next` and `prev`) and puts `p` in face `f`.
+fn flat_link(rec: &mut [[u32; 4]], p: u32, q: u32, f: u32) {
+    rec[p as usize][NEXT] = q;
+    rec[q as usize][PREV] = p;
+    rec[p as usize][FACE] = f;
+}
+
 /// After a baseline's edits (untimed): `prev` inverts `next`, every link's
 /// tip is the origin of the next one, and every face is a 3-cycle naming it.
 fn assert_links(rec: &[[u32; 4]], face_he: &[u32]) {
@@ -573,9 +580,7 @@ impl FlatRing {
                 (hn, t, f1),
                 (t, tp, f1),
             ] {
-                rec[p as usize][NEXT] = q;
-                rec[q as usize][PREV] = p;
-                rec[q as usize][FACE] = f;
+                flat_link(&mut rec, p, q, f);
             }
             fhe[f0 as usize] = h;
             fhe[f1 as usize] = t;
@@ -630,11 +635,6 @@ impl FlatRing {
                 rec.push([NIL; 4]);
                 e
             };
-            let link = |rec: &mut Vec<[u32; 4]>, x: u32, y: u32, f: u32| {
-                rec[x as usize][NEXT] = y;
-                rec[y as usize][PREV] = x;
-                rec[x as usize][FACE] = f;
-            };
             // h: a→m, t: m→a, h2: m→b, t2: b→m.
             let h2 = new_edge(&mut rec);
             let t2 = h2 + 1;
@@ -655,16 +655,16 @@ impl FlatRing {
                 let g = fhe.len() as u32;
                 fhe.push(h2);
                 for (p, q) in [(h, y), (y, hp), (hp, h)] {
-                    link(&mut rec, p, q, f);
+                    flat_link(&mut rec, p, q, f);
                 }
                 for (p, q) in [(h2, hn), (hn, z), (z, h2)] {
-                    link(&mut rec, p, q, g);
+                    flat_link(&mut rec, p, q, g);
                 }
                 fhe[f as usize] = h;
             } else {
                 let n = x[NEXT];
-                link(&mut rec, h, h2, NIL);
-                link(&mut rec, h2, n, NIL);
+                flat_link(&mut rec, h, h2, NIL);
+                flat_link(&mut rec, h2, n, NIL);
             }
             let y = rec[t as usize];
             if y[FACE] != NIL {
@@ -677,16 +677,16 @@ impl FlatRing {
                 let g = fhe.len() as u32;
                 fhe.push(t2);
                 for (p, q) in [(t, tn), (tn, z), (z, t)] {
-                    link(&mut rec, p, q, f);
+                    flat_link(&mut rec, p, q, f);
                 }
                 for (p, q) in [(t2, w), (w, tp), (tp, t2)] {
-                    link(&mut rec, p, q, g);
+                    flat_link(&mut rec, p, q, g);
                 }
                 fhe[f as usize] = t;
             } else {
                 let p = y[PREV];
-                link(&mut rec, p, t2, NIL);
-                link(&mut rec, t2, t, NIL);
+                flat_link(&mut rec, p, t2, NIL);
+                flat_link(&mut rec, t2, t, NIL);
             }
             out[m as usize] = if rec[t as usize][FACE] == NIL { t } else { h2 };
             c.done += 1;
