@@ -15,8 +15,9 @@
 //! are plain indices, so they have no such lookup).
 //! Every repetition starts from a fresh clone (not timed); medians are printed,
 //! with the best repetition beside them (the peers report best of 5).
-//! Beside ours, the same traversal, flips and splits run on plain arrays in
-//! the peers' layout (16-byte half-edge records, no handles), each baseline
+//! Beside ours, the same traversal, flips, splits and collapses run on plain
+//! arrays in the peers' layout (16-byte half-edge records, no handles) with
+//! pmp-library's algorithms (its collapse test and edit included), each baseline
 //! repetition right after one of ours, with the same counts (asserted): the
 //! machine's speed changes by up to 2× within a minute, and our ratio to these
 //! baselines much less.
@@ -294,11 +295,11 @@ fn measure<P: Point>(
         note: "target > 30M faces/s".into(),
     });
 
-    // Beside the topological variant, the same flips and splits also run on
-    // plain 16-byte records (`FlatRing::flips`, `FlatRing::splits`: the
+    // Beside the topological variant, the same edits also run on plain
+    // 16-byte records (`FlatRing::flips`, `::splits`, `::collapses`: the
     // peers' layout and algorithm, no handles), one baseline repetition right
     // after each of ours, so both see the machine at the same moment. Their
-    // counts must equal ours.
+    // counts (and, for collapses, the faces left) must equal ours.
     let topological = P::default().as_planar().is_none();
     let dops: Vec<(u32, u32)> = ops
         .iter()
@@ -318,6 +319,7 @@ fn measure<P: Point>(
         let baseline = match op {
             Op::Flip if topological => Some("flips, 16-byte records baseline"),
             Op::Split if topological => Some("splits, 16-byte records baseline"),
+            Op::Collapse if topological => Some("collapses, 16-byte records baseline"),
             _ => None,
         };
         let (mut t, mut tb) = (Vec::new(), Vec::new());
@@ -332,13 +334,19 @@ fn measure<P: Point>(
             t.push(s.elapsed());
             m.check().expect("edits keep the mesh valid");
             counts[i] = c;
+            let faces_left = m.n_faces();
             if let Op::Collapse = op {
                 collapsed = Some(m);
             }
             if baseline.is_some() {
                 let (time, k) = match op {
                     Op::Flip => flat.flips(&dops),
-                    _ => flat.splits(&dops, reserve),
+                    Op::Split => flat.splits(&dops, reserve),
+                    Op::Collapse => {
+                        let (time, k, faces) = flat.collapses(&dops);
+                        assert_eq!(faces, faces_left, "the baseline removes what we remove");
+                        (time, k)
+                    }
                 };
                 tb.push(time);
                 assert_eq!(k, c, "the baseline edits what we edit");
@@ -441,12 +449,19 @@ fn flat_link(rec: &mut [[u32; 4]], p: u32, q: u32, f: u32) {
 
 /// After a baseline's edits (untimed): `prev` inverts `next`, every link's
 /// tip is the origin of the next one, and every face is a 3-cycle naming it.
-fn assert_links(rec: &[[u32; 4]], face_he: &[u32]) {
+/// Edges and faces flagged in `dead_e` / `dead_f` (empty: none) are skipped.
+fn assert_links(rec: &[[u32; 4]], face_he: &[u32], dead_e: &[bool], dead_f: &[bool]) {
     for (h, r) in rec.iter().enumerate() {
+        if dead_e.get(h / 2) == Some(&true) {
+            continue;
+        }
         assert_eq!(rec[r[NEXT] as usize][PREV] as usize, h, "next/prev");
         assert_eq!(r[TO], rec[r[NEXT] as usize ^ 1][TO], "tip = next's origin");
     }
     for (f, &h) in face_he.iter().enumerate() {
+        if dead_f.get(f) == Some(&true) {
+            continue;
+        }
         let mut g = h;
         for _ in 0..3 {
             assert_eq!(rec[g as usize][FACE] as usize, f, "face cycle");
@@ -593,7 +608,7 @@ impl FlatRing {
             c.done += 1;
         }
         let time = start.elapsed();
-        assert_links(&rec, &fhe);
+        assert_links(&rec, &fhe, &[], &[]);
         (time, c)
     }
 
@@ -693,8 +708,44 @@ impl FlatRing {
         }
         let time = start.elapsed();
         black_box(&pos);
-        assert_links(&rec, &fhe);
+        assert_links(&rec, &fhe, &[], &[]);
         (time, c)
+    }
+
+    /// The collapses of `ops` (a into b) on a copy of the arrays, as
+    /// pmp-library does them: skip a removed end, find a→b, `is_collapse_ok`,
+    /// `collapse`. Deletion only sets flags, as in pmp.
+    fn collapses(&self, ops: &[(u32, u32)]) -> (Duration, Counts, usize) {
+        let mut m = FlatCollapse {
+            out: self.out.clone(),
+            rec: self.records.clone(),
+            fhe: self.face_he.clone(),
+            vdel: vec![false; self.out.len()],
+            edel: vec![false; self.records.len() / 2],
+            fdel: vec![false; self.face_he.len()],
+        };
+        let mut c = Counts::default();
+        let start = Instant::now();
+        for &(a, b) in ops {
+            if m.vdel[a as usize] || m.vdel[b as usize] {
+                c.not_found += 1;
+                continue;
+            }
+            let Some(h) = flat_find(&m.rec, &m.out, a, b) else {
+                c.not_found += 1;
+                continue;
+            };
+            if !m.collapse_ok(h) {
+                c.rejected += 1;
+                continue;
+            }
+            m.collapse(h);
+            c.done += 1;
+        }
+        let time = start.elapsed();
+        assert_links(&m.rec, &m.fhe, &m.edel, &m.fdel);
+        let faces = m.fdel.iter().filter(|&&d| !d).count();
+        (time, c, faces)
     }
 
     /// The sweep over the 16-byte records.
@@ -704,6 +755,171 @@ impl FlatRing {
             let r = &self.records[h as usize];
             (r[1], r[3])
         })
+    }
+}
+
+/// The collapse baseline's mesh: pmp-library's arrays (16-byte half-edge
+/// records, an outgoing half-edge per vertex, a half-edge per face) and its
+/// deletion flags, with its collapse test and edit.
+struct FlatCollapse {
+    out: Vec<u32>,
+    rec: Vec<[u32; 4]>,
+    fhe: Vec<u32>,
+    vdel: Vec<bool>,
+    edel: Vec<bool>,
+    fdel: Vec<bool>,
+}
+
+impl FlatCollapse {
+    fn next(&self, h: u32) -> u32 {
+        self.rec[h as usize][NEXT]
+    }
+    fn prev(&self, h: u32) -> u32 {
+        self.rec[h as usize][PREV]
+    }
+    fn to(&self, h: u32) -> u32 {
+        self.rec[h as usize][TO]
+    }
+    fn is_boundary(&self, h: u32) -> bool {
+        self.rec[h as usize][FACE] == NIL
+    }
+    /// A vertex is on the boundary when its outgoing half-edge is (or it has none).
+    fn is_boundary_vertex(&self, v: u32) -> bool {
+        let h = self.out[v as usize];
+        h == NIL || self.is_boundary(h)
+    }
+    fn set_next(&mut self, h: u32, n: u32) {
+        self.rec[h as usize][NEXT] = n;
+        self.rec[n as usize][PREV] = h;
+    }
+    /// Makes a boundary vertex store a boundary half-edge (a walk around it).
+    fn adjust_outgoing(&mut self, v: u32) {
+        let s = self.out[v as usize];
+        if s == NIL {
+            return;
+        }
+        let mut h = s;
+        loop {
+            if self.is_boundary(h) {
+                self.out[v as usize] = h;
+                return;
+            }
+            h = self.next(h ^ 1);
+            if h == s {
+                return;
+            }
+        }
+    }
+
+    /// pmp's `is_collapse_ok` for half-edge `h` = v0→v1.
+    fn collapse_ok(&self, h: u32) -> bool {
+        let o = h ^ 1;
+        let (v0, v1) = (self.to(o), self.to(h));
+        let (mut vl, mut vr) = (NIL, NIL);
+        // An ear (both other edges of the face on the boundary) stays.
+        for (g, side) in [(h, &mut vl), (o, &mut vr)] {
+            if !self.is_boundary(g) {
+                let h1 = self.next(g);
+                let h2 = self.next(h1);
+                *side = self.to(h1);
+                if self.is_boundary(h1 ^ 1) && self.is_boundary(h2 ^ 1) {
+                    return false;
+                }
+            }
+        }
+        if vl == vr {
+            return false;
+        }
+        if self.is_boundary_vertex(v0)
+            && self.is_boundary_vertex(v1)
+            && !self.is_boundary(h)
+            && !self.is_boundary(o)
+        {
+            return false;
+        }
+        // No neighbour of v0 but v1, vl and vr may also be one of v1.
+        let s = self.out[v0 as usize];
+        let mut g = s;
+        loop {
+            let w = self.to(g);
+            if w != v1 && w != vl && w != vr && flat_find(&self.rec, &self.out, w, v1).is_some() {
+                return false;
+            }
+            g = self.prev(g) ^ 1;
+            if g == s {
+                return true;
+            }
+        }
+    }
+
+    /// pmp's `collapse`: v0 goes, v1 stays; the faces beside the edge, now
+    /// two-sided loops, are removed.
+    fn collapse(&mut self, h: u32) {
+        let h1 = self.prev(h);
+        let o1 = self.next(h ^ 1);
+        self.remove_edge(h);
+        if self.next(self.next(h1)) == h1 {
+            self.remove_loop(h1);
+        }
+        if self.next(self.next(o1)) == o1 {
+            self.remove_loop(o1);
+        }
+    }
+
+    /// pmp's `remove_edge_helper`.
+    fn remove_edge(&mut self, h: u32) {
+        let o = h ^ 1;
+        let (hn, hp, on, op) = (self.next(h), self.prev(h), self.next(o), self.prev(o));
+        let (fh, fo) = (self.rec[h as usize][FACE], self.rec[o as usize][FACE]);
+        let (vh, vo) = (self.to(h), self.to(o));
+        let s = self.out[vo as usize];
+        let mut g = s;
+        loop {
+            self.rec[(g ^ 1) as usize][TO] = vh;
+            g = self.prev(g) ^ 1;
+            if g == s {
+                break;
+            }
+        }
+        self.set_next(hp, hn);
+        self.set_next(op, on);
+        if fh != NIL {
+            self.fhe[fh as usize] = hn;
+        }
+        if fo != NIL {
+            self.fhe[fo as usize] = on;
+        }
+        if self.out[vh as usize] == o {
+            self.out[vh as usize] = hn;
+        }
+        self.adjust_outgoing(vh);
+        self.out[vo as usize] = NIL;
+        self.vdel[vo as usize] = true;
+        self.edel[(h / 2) as usize] = true;
+    }
+
+    /// pmp's `remove_loop_helper`: the two-sided face of `h` goes, and `h`'s
+    /// next takes the place of `h`'s twin.
+    fn remove_loop(&mut self, h: u32) {
+        let h1 = self.next(h);
+        let (o0, o1) = (h ^ 1, h1 ^ 1);
+        let (v0, v1) = (self.to(h), self.to(h1));
+        let (fh, fo) = (self.rec[h as usize][FACE], self.rec[o0 as usize][FACE]);
+        let (n, p) = (self.next(o0), self.prev(o0));
+        self.set_next(h1, n);
+        self.set_next(p, h1);
+        self.rec[h1 as usize][FACE] = fo;
+        self.out[v0 as usize] = h1;
+        self.adjust_outgoing(v0);
+        self.out[v1 as usize] = o1;
+        self.adjust_outgoing(v1);
+        if fo != NIL && self.fhe[fo as usize] == o0 {
+            self.fhe[fo as usize] = h1;
+        }
+        if fh != NIL {
+            self.fdel[fh as usize] = true;
+        }
+        self.edel[(h / 2) as usize] = true;
     }
 }
 
@@ -768,6 +984,11 @@ fn print_variant(v: &Variant) {
         ),
         ("flips", "flips", "flips, 16-byte records baseline"),
         ("splits", "splits", "splits, 16-byte records baseline"),
+        (
+            "collapses",
+            "collapses",
+            "collapses, 16-byte records baseline",
+        ),
     ];
     let ratios: Vec<String> = pairs
         .iter()
