@@ -165,7 +165,7 @@ mod tests {
                 assert_eq!(h.twin().side(), 1 - side);
                 assert_eq!(h.twin().twin(), h);
                 // The internal constructor packs the same word.
-                let (slot, ver) = (e.data().as_ffi() as u32, (e.data().as_ffi() >> 32) as u32);
+                let (slot, ver) = crate::mesh::store::split_key(e);
                 let p = HalfedgeId::from_parts(slot, ver, u32::from(side));
                 assert_eq!(p, h);
                 assert_eq!(p.parts(), (slot, ver, u32::from(side)));
