@@ -421,16 +421,17 @@ const TO: usize = 1;
 const NEXT: usize = 2;
 const PREV: usize = 3;
 
-/// The baseline's half-edge a→b, as pmp-library finds it: turning around `a`
-/// by `next` of the twin.
-fn flat_find(rec: &[[u32; 4]], out: &[u32], a: u32, b: u32) -> Option<u32> {
-    let s = out[a as usize];
+/// The first outgoing half-edge from `s` (none when `s` is [`NIL`]) that
+/// `hit` accepts, turning around its origin as pmp-library does: by `next`
+/// of the twin.
+#[inline(always)]
+fn flat_search(rec: &[[u32; 4]], s: u32, hit: impl Fn(u32) -> bool) -> Option<u32> {
     if s == NIL {
         return None;
     }
     let mut h = s;
     loop {
-        if rec[h as usize][TO] == b {
+        if hit(h) {
             return Some(h);
         }
         h = rec[(h ^ 1) as usize][NEXT];
@@ -438,6 +439,11 @@ fn flat_find(rec: &[[u32; 4]], out: &[u32], a: u32, b: u32) -> Option<u32> {
             return None;
         }
     }
+}
+
+/// The baseline's half-edge a→b, as pmp-library's `find_halfedge`.
+fn flat_find(rec: &[[u32; 4]], out: &[u32], a: u32, b: u32) -> Option<u32> {
+    flat_search(rec, out[a as usize], |h| rec[h as usize][TO] == b)
 }
 
 /// Links baseline half-edge `p` to `q` (`next` and `prev`) and puts `p` in face `f`.
@@ -794,20 +800,8 @@ impl FlatCollapse {
     }
     /// Makes a boundary vertex store a boundary half-edge (a walk around it).
     fn adjust_outgoing(&mut self, v: u32) {
-        let s = self.out[v as usize];
-        if s == NIL {
-            return;
-        }
-        let mut h = s;
-        loop {
-            if self.is_boundary(h) {
-                self.out[v as usize] = h;
-                return;
-            }
-            h = self.next(h ^ 1);
-            if h == s {
-                return;
-            }
+        if let Some(h) = flat_search(&self.rec, self.out[v as usize], |h| self.is_boundary(h)) {
+            self.out[v as usize] = h;
         }
     }
 
