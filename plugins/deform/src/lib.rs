@@ -19,15 +19,18 @@
 // Small fixed-size matrix code reads best with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
+pub mod adapt;
 pub mod bench;
 pub mod demo;
 pub mod femwarp;
+pub mod frames;
 pub mod kernels;
 pub mod motion;
 pub mod nlcg;
 pub mod output;
 pub mod pipeline;
 pub mod report;
+pub mod sizing;
 pub mod smooth;
 pub mod swap;
 pub mod topology;

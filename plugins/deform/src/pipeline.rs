@@ -268,107 +268,34 @@ pub fn deform_with_progress(
         message =
             format!("{tangled} triangles remain inverted after untangling; steps 3-4 skipped");
     } else {
-        let (swap_on, smooth_on) = (opt.steps[2], opt.steps[3]);
-        let mut swap_time = 0.0;
-        let mut smooth_time = 0.0;
-        let (mut flips, mut smooth_it, mut rounds) = (0usize, 0usize, 0usize);
-        let mut first_swap: Option<QualityStats> = None;
-        let mut changed = vec![true; n];
-        let rounds_max = if swap_on && smooth_on {
-            opt.max_rounds.max(1)
-        } else {
-            1
-        };
-        let mut swapper: Option<DelaunaySwapper> = None;
-        for round in 0..rounds_max {
-            rounds += 1;
-            let mut f_round = 0;
-            if swap_on {
-                let t = Instant::now();
-                // Optionally swap by quality after the first round (the
-                // Delaunay criterion would undo those flips every round).
-                let s = if opt.quality_swaps && round > 0 {
-                    swapper = None;
-                    quality_swaps(&x, &tris)?
-                } else {
-                    if swapper.is_none() {
-                        swapper = Some(DelaunaySwapper::new(&x, &tris)?);
-                    }
-                    match swapper.as_mut() {
-                        Some(sw) => sw.swap(&x)?,
-                        None => delaunay_swaps(&x, &tris)?,
-                    }
-                };
-                changed = changed_vertices(n, &tris, &s.triangles);
-                tris = s.triangles;
-                f_round += s.flips;
-                swap_time += t.elapsed().as_secs_f64();
-                flips += f_round;
-                if first_swap.is_none() {
-                    first_swap = Some(QualityStats::of(&x, &tris));
-                    snap("swap", &x, &tris, &mut snapshots);
-                }
-            }
-            if swap_on && round > 0 && f_round == 0 {
-                break;
-            }
-            if smooth_on {
-                let t = Instant::now();
-                // After the first round only the neighbourhoods of flipped
-                // edges need smoothing again (others were converged).
-                let start = (round > 0 && swap_on).then_some(changed.as_slice());
-                let r = match opt.optimizer {
-                    Optimizer::Default => {
-                        smooth_local_from(&mut x, &tris, &fixed, &opt.smooth, start)
-                    }
-                    Optimizer::Paper => smooth_paper(&mut x, &tris, &fixed, &opt.smooth),
-                };
-                smooth_time += t.elapsed().as_secs_f64();
-                smooth_it += r.iterations;
-            }
+        let r = swap_and_smooth(&mut x, &mut tris, &fixed, initial.max, opt)?;
+        if let Some((p, t)) = &r.first_swap_mesh {
+            snap("swap", p, t, &mut snapshots);
         }
-        if swap_on && smooth_on && opt.optimizer == Optimizer::Default {
-            // Flips that smoothing makes worthwhile, for the triangles worse
-            // than the initial mesh's worst (counted with the swaps).
-            let t = Instant::now();
-            let (f, _) = repair_worst(&mut x, &mut tris, &fixed, initial.max, opt.max_power);
-            flips += f;
-            swap_time += t.elapsed().as_secs_f64();
-        }
-        if smooth_on && opt.optimizer == Optimizer::Default && opt.max_power > opt.smooth.power {
-            // A last pass on Σ q^p with a high p pulls the worst elements down.
-            let t = Instant::now();
-            let hi = SmoothOptions {
-                power: opt.max_power,
-                ..opt.smooth
-            };
-            smooth_it += smooth_local(&mut x, &tris, &fixed, &hi).iterations;
-            smooth_time += t.elapsed().as_secs_f64();
-        }
-        if swap_on {
+        if opt.steps[2] {
             let mut d = serde_json::Map::new();
-            d.insert("rounds".into(), rounds.into());
+            d.insert("rounds".into(), r.rounds.into());
             push(
                 StepReport {
                     step: 3,
                     name: "swap".into(),
-                    seconds: swap_time,
-                    iterations: flips,
-                    quality: first_swap.unwrap_or_else(|| QualityStats::of(&x, &tris)),
+                    seconds: r.swap_seconds,
+                    iterations: r.flips,
+                    quality: r.first_swap.unwrap_or_else(|| QualityStats::of(&x, &tris)),
                     details: d,
                 },
                 &mut steps,
             );
         }
-        if smooth_on {
+        if opt.steps[3] {
             let mut d = serde_json::Map::new();
-            d.insert("rounds".into(), rounds.into());
+            d.insert("rounds".into(), r.rounds.into());
             push(
                 StepReport {
                     step: 4,
                     name: "smooth".into(),
-                    seconds: smooth_time,
-                    iterations: smooth_it,
+                    seconds: r.smooth_seconds,
+                    iterations: r.smooth_iterations,
                     quality: QualityStats::of(&x, &tris),
                     details: d,
                 },
@@ -400,6 +327,121 @@ pub fn deform_with_progress(
         report,
         snapshots,
     })
+}
+
+/// What [`swap_and_smooth`] did.
+pub(crate) struct Improved {
+    /// Flips (Delaunay rounds and the worst-triangle repair).
+    pub flips: usize,
+    /// Swap + smoothing rounds run.
+    pub rounds: usize,
+    /// Smoothing sweeps or iterations.
+    pub smooth_iterations: usize,
+    /// Seconds in swaps (and the repair).
+    pub swap_seconds: f64,
+    /// Seconds in smoothing.
+    pub smooth_seconds: f64,
+    /// Quality right after the first swap round.
+    pub first_swap: Option<QualityStats>,
+    /// The mesh after the first swap round, when snapshots are kept.
+    pub first_swap_mesh: Option<(Vec<[f64; 2]>, Vec<[u32; 3]>)>,
+}
+
+/// Steps 3–4 on an untangled mesh: Delaunay swaps and smoothing alternate
+/// until a round makes no flip (at most [`Options::max_rounds`]); the
+/// default optimizer then repairs the triangles worse than `worst_allowed`
+/// and ends with a `Σ q^max_power` pass.
+pub(crate) fn swap_and_smooth(
+    x: &mut [[f64; 2]],
+    tris: &mut Vec<[u32; 3]>,
+    fixed: &[bool],
+    worst_allowed: f64,
+    opt: &Options,
+) -> Result<Improved, DeformError> {
+    let n = x.len();
+    let (swap_on, smooth_on) = (opt.steps[2], opt.steps[3]);
+    let mut out = Improved {
+        flips: 0,
+        rounds: 0,
+        smooth_iterations: 0,
+        swap_seconds: 0.0,
+        smooth_seconds: 0.0,
+        first_swap: None,
+        first_swap_mesh: None,
+    };
+    let mut changed = vec![true; n];
+    let rounds_max = if swap_on && smooth_on {
+        opt.max_rounds.max(1)
+    } else {
+        1
+    };
+    let mut swapper: Option<DelaunaySwapper> = None;
+    for round in 0..rounds_max {
+        out.rounds += 1;
+        let mut f_round = 0;
+        if swap_on {
+            let t = Instant::now();
+            // Optionally swap by quality after the first round (the
+            // Delaunay criterion would undo those flips every round).
+            let s = if opt.quality_swaps && round > 0 {
+                swapper = None;
+                quality_swaps(x, tris)?
+            } else {
+                if swapper.is_none() {
+                    swapper = Some(DelaunaySwapper::new(x, tris)?);
+                }
+                match swapper.as_mut() {
+                    Some(sw) => sw.swap(x)?,
+                    None => delaunay_swaps(x, tris)?,
+                }
+            };
+            changed = changed_vertices(n, tris, &s.triangles);
+            *tris = s.triangles;
+            f_round += s.flips;
+            out.swap_seconds += t.elapsed().as_secs_f64();
+            out.flips += f_round;
+            if out.first_swap.is_none() {
+                out.first_swap = Some(QualityStats::of(x, tris));
+                if opt.keep_snapshots {
+                    out.first_swap_mesh = Some((x.to_vec(), tris.clone()));
+                }
+            }
+        }
+        if swap_on && round > 0 && f_round == 0 {
+            break;
+        }
+        if smooth_on {
+            let t = Instant::now();
+            // After the first round only the neighbourhoods of flipped
+            // edges need smoothing again (others were converged).
+            let start = (round > 0 && swap_on).then_some(changed.as_slice());
+            let r = match opt.optimizer {
+                Optimizer::Default => smooth_local_from(x, tris, fixed, &opt.smooth, start),
+                Optimizer::Paper => smooth_paper(x, tris, fixed, &opt.smooth),
+            };
+            out.smooth_seconds += t.elapsed().as_secs_f64();
+            out.smooth_iterations += r.iterations;
+        }
+    }
+    if swap_on && smooth_on && opt.optimizer == Optimizer::Default {
+        // Flips that smoothing makes worthwhile, for the triangles worse
+        // than the initial mesh's worst (counted with the swaps).
+        let t = Instant::now();
+        let (f, _) = repair_worst(x, tris, fixed, worst_allowed, opt.max_power);
+        out.flips += f;
+        out.swap_seconds += t.elapsed().as_secs_f64();
+    }
+    if smooth_on && opt.optimizer == Optimizer::Default && opt.max_power > opt.smooth.power {
+        // A last pass on Σ q^p with a high p pulls the worst elements down.
+        let t = Instant::now();
+        let hi = SmoothOptions {
+            power: opt.max_power,
+            ..opt.smooth
+        };
+        out.smooth_iterations += smooth_local(x, tris, fixed, &hi).iterations;
+        out.smooth_seconds += t.elapsed().as_secs_f64();
+    }
+    Ok(out)
 }
 
 /// Vertices of the triangles of `new` whose slot held another vertex set

@@ -1,0 +1,493 @@
+//! Size-preserving adaptation: the mesh density of the initial mesh is held
+//! along a path by collapsing short edges, splitting long ones and flipping
+//! to the constrained Delaunay triangulation, all through halfmesh's
+//! validated operations (exact predicates decide every inversion).
+//!
+//! **Targets.** Every vertex has a target edge length `h` (the frame loop
+//! sets it from [`crate::sizing::SizeField`]); an edge's target is the mean
+//! of its ends'. A vertex made by a split gets the mean of the edge's ends,
+//! the survivor of a collapse at the midpoint the mean of the two. Every
+//! other vertex attribute ([`VertexData`]: the reference position, the
+//! previous frame's position, user fields) follows the same rule, which is
+//! the P1 interpolation at the new point along the edited edge.
+//!
+//! **Rules, with hysteresis** (relative to the edge target `h`):
+//! * an edge shorter than `collapse_below · h` (0.5) collapses, unless an
+//!   edge of the result would be longer than `collapse_limit · h` (1.2) or a
+//!   triangle of the result worse than `worst_imr`;
+//! * an edge longer than `split_above · h` (1.5) is split at its midpoint,
+//!   unless a new edge to an opposite corner would be shorter than
+//!   `split_limit · h` (0.6).
+//!
+//! A split edge leaves halves of at least 0.75 h and a collapse no edge
+//! over 1.2 h, so neither undoes the other in the next frame.
+//!
+//! **The boundary keeps its shape.** Boundary edges are split at their
+//! midpoint (a point of the edge itself, so the polygon is unchanged) and a
+//! boundary vertex is removed only when it lies exactly on the straight
+//! segment between its two boundary neighbours of the same group, in the
+//! reference configuration (exact `orient2d`). Corners and group tags
+//! therefore stay, and a moving group's new vertices have exact reference
+//! positions from which the motion places them.
+
+use halfmesh::geom::{imr, orient2d};
+use halfmesh::improve::delaunay::{make_delaunay_with, DelaunayOptions};
+use halfmesh::{EdgeId, HalfedgeId, Mesh2, VertexId};
+
+/// Thresholds of [`adapt`], as multiples of the local target length.
+#[derive(Clone, Copy, Debug)]
+pub struct SizeRules {
+    /// Collapse edges shorter than this.
+    pub collapse_below: f64,
+    /// …unless an edge of the result would be longer than this.
+    pub collapse_limit: f64,
+    /// Split edges longer than this.
+    pub split_above: f64,
+    /// …unless a new edge would be shorter than this.
+    pub split_limit: f64,
+    /// Refuse a collapse that leaves a triangle with a larger IMR than this
+    /// (smoothing repairs milder ones).
+    pub worst_imr: f64,
+}
+
+impl Default for SizeRules {
+    fn default() -> Self {
+        SizeRules {
+            collapse_below: 0.5,
+            collapse_limit: 1.45,
+            split_above: 1.5,
+            split_limit: 0.6,
+            worst_imr: 20.0,
+        }
+    }
+}
+
+/// Per-vertex values that follow the edits: a fixed number of `f64`
+/// columns per vertex, interpolated as the module docs say.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct VertexData {
+    /// Values per vertex.
+    pub width: usize,
+    /// `width` values for every vertex, vertex after vertex.
+    pub values: Vec<f64>,
+}
+
+impl VertexData {
+    /// Empty data with `width` columns.
+    pub fn new(width: usize) -> Self {
+        VertexData {
+            width,
+            values: Vec::new(),
+        }
+    }
+
+    /// Number of vertices.
+    pub fn len(&self) -> usize {
+        self.values.len().checked_div(self.width).unwrap_or(0)
+    }
+
+    /// True when no vertex has data.
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// The values of vertex `v`.
+    pub fn row(&self, v: usize) -> &[f64] {
+        &self.values[v * self.width..(v + 1) * self.width]
+    }
+
+    /// Appends the mean of the rows `a` and `b`; returns its index.
+    fn push_mean(&mut self, a: usize, b: usize) -> usize {
+        let w = self.width;
+        for k in 0..w {
+            let m = 0.5 * (self.values[a * w + k] + self.values[b * w + k]);
+            self.values.push(m);
+        }
+        self.len() - 1
+    }
+
+    /// Sets row `a` to the mean of rows `a` and `b`.
+    fn set_mean(&mut self, a: usize, b: usize) {
+        let w = self.width;
+        for k in 0..w {
+            self.values[a * w + k] = 0.5 * (self.values[a * w + k] + self.values[b * w + k]);
+        }
+    }
+
+    /// The rows `order` in that order.
+    fn gather(&self, order: &[usize]) -> VertexData {
+        let mut values = Vec::with_capacity(order.len() * self.width);
+        for &v in order {
+            values.extend_from_slice(self.row(v));
+        }
+        VertexData {
+            width: self.width,
+            values,
+        }
+    }
+}
+
+/// A planar mesh with boundary groups and vertex data, as flat arrays.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AdaptMesh {
+    /// Vertex positions.
+    pub positions: Vec<[f64; 2]>,
+    /// Counter-clockwise triangles.
+    pub triangles: Vec<[u32; 3]>,
+    /// A tag per triangle (its 2D group).
+    pub triangle_tags: Vec<u32>,
+    /// Boundary edges with their group tag (0 = none).
+    pub boundary: Vec<([u32; 2], u32)>,
+    /// Target edge length per vertex.
+    pub size: Vec<f64>,
+    /// Reference position of every vertex: where the motion's transforms
+    /// apply (exact for boundary vertices; see the module docs).
+    pub reference: Vec<[f64; 2]>,
+    /// Other values that follow the edits.
+    pub data: VertexData,
+}
+
+/// What [`adapt`] did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct AdaptReport {
+    /// Edges split.
+    pub splits: usize,
+    /// Edges collapsed.
+    pub collapses: usize,
+    /// Delaunay flips.
+    pub flips: usize,
+}
+
+impl AdaptReport {
+    /// True when the connectivity changed.
+    pub fn changed(&self) -> bool {
+        self.splits + self.collapses + self.flips > 0
+    }
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+}
+
+/// The working state: the half-edge mesh, whose vertex tags index the
+/// attribute rows (`size`, `reference`, `data`).
+struct Work<'a> {
+    mesh: Mesh2,
+    size: Vec<f64>,
+    reference: Vec<[f64; 2]>,
+    data: VertexData,
+    rules: &'a SizeRules,
+}
+
+impl Work<'_> {
+    fn row(&self, v: VertexId) -> usize {
+        self.mesh.vertex_tag(v).unwrap_or(0) as usize
+    }
+
+    fn pos(&self, v: VertexId) -> [f64; 2] {
+        self.mesh.position(v).unwrap_or([f64::NAN; 2])
+    }
+
+    fn target(&self, a: VertexId, b: VertexId) -> f64 {
+        0.5 * (self.size[self.row(a)] + self.size[self.row(b)])
+    }
+
+    /// The length of `e` over its target, or `None` for a stale edge.
+    fn ratio(&self, e: EdgeId) -> Option<f64> {
+        let [a, b] = self.mesh.edge_vertices(e)?;
+        Some(dist(self.pos(a), self.pos(b)) / self.target(a, b))
+    }
+
+    /// Tries to collapse `e`; true when done.
+    fn try_collapse(&mut self, e: EdgeId) -> bool {
+        let Some(r) = self.ratio(e) else {
+            return false;
+        };
+        if r >= self.rules.collapse_below {
+            return false;
+        }
+        let Some([a, b]) = self.mesh.edge_vertices(e) else {
+            return false;
+        };
+        let h = e.halfedge(0);
+        let (ba, bb) = (
+            self.mesh.is_boundary_vertex(a),
+            self.mesh.is_boundary_vertex(b),
+        );
+        // (half-edge from the removed vertex, at the midpoint?)
+        let mut options: Vec<(HalfedgeId, bool)> = Vec::with_capacity(2);
+        if self.mesh.is_boundary_edge(e) {
+            for (u, g) in [(a, h), (b, h.twin())] {
+                if self.removable_on_boundary(u) {
+                    options.push((g, false));
+                }
+            }
+        } else {
+            match (ba, bb) {
+                (false, false) => options.push((h, true)),
+                (false, true) => options.push((h, false)),
+                (true, false) => options.push((h.twin(), false)),
+                (true, true) => {}
+            }
+        }
+        for (g, mid) in options {
+            if self.collapse_if_good(g, mid) {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// A boundary vertex lying exactly on the straight segment between its
+    /// two boundary neighbours, all three of one group (reference
+    /// positions, exact).
+    fn removable_on_boundary(&self, u: VertexId) -> bool {
+        let m = &self.mesh;
+        let Some(out) = m.vertex_halfedge(u) else {
+            return false;
+        };
+        // A boundary vertex's stored half-edge is its outgoing boundary one.
+        if !m.is_boundary_halfedge(out) {
+            return false;
+        }
+        let Some(inc) = m.prev(out) else {
+            return false;
+        };
+        let (Some(next), Some(prev)) = (m.tip(out), m.origin(inc)) else {
+            return false;
+        };
+        let (te, ti) = (m.edge_tag(out.edge()), m.edge_tag(inc.edge()));
+        if te != ti {
+            return false;
+        }
+        let p = |v: VertexId| self.reference[self.row(v)];
+        orient2d(p(prev), p(u), p(next)) == 0.0
+    }
+
+    /// Collapses `g` (removed vertex = its origin) at its tip, or at the
+    /// midpoint, when the result passes the size and quality rules.
+    fn collapse_if_good(&mut self, g: HalfedgeId, mid: bool) -> bool {
+        let m = &self.mesh;
+        let (Some(u), Some(v)) = (m.origin(g), m.tip(g)) else {
+            return false;
+        };
+        let (pu, pv) = (self.pos(u), self.pos(v));
+        let at = if mid {
+            [0.5 * (pu[0] + pv[0]), 0.5 * (pu[1] + pv[1])]
+        } else {
+            pv
+        };
+        if m.can_collapse(g, Some(at)).is_err() {
+            return false;
+        }
+        // The merged vertex's target (its attributes after the collapse).
+        let (ru, rv) = (self.row(u), self.row(v));
+        let h_new = if mid {
+            0.5 * (self.size[ru] + self.size[rv])
+        } else {
+            self.size[rv]
+        };
+        // New edges from the merged vertex, and the triangles that change.
+        for w in m.neighbors(u).chain(m.neighbors(v)) {
+            if w == u || w == v {
+                continue;
+            }
+            let lim = self.rules.collapse_limit * 0.5 * (h_new + self.size[self.row(w)]);
+            if dist(at, self.pos(w)) > lim {
+                return false;
+            }
+        }
+        for f in m.vertex_faces(u).chain(m.vertex_faces(v)) {
+            let Some(vs) = m.face_vertices(f) else {
+                continue;
+            };
+            if vs.contains(&u) && vs.contains(&v) {
+                continue; // disappears
+            }
+            let p = vs.map(|x| if x == u || x == v { at } else { self.pos(x) });
+            if imr(p[0], p[1], p[2]) > self.rules.worst_imr {
+                return false;
+            }
+        }
+        if self.mesh.collapse(g, Some(at)).is_err() {
+            return false;
+        }
+        if mid {
+            self.size[rv] = h_new;
+            let r = self.reference[ru];
+            let s = &mut self.reference[rv];
+            *s = [0.5 * (s[0] + r[0]), 0.5 * (s[1] + r[1])];
+            self.data.set_mean(rv, ru);
+        }
+        true
+    }
+
+    /// Tries to split `e` at its midpoint; true when done.
+    fn try_split(&mut self, e: EdgeId) -> bool {
+        let Some(r) = self.ratio(e) else {
+            return false;
+        };
+        if r <= self.rules.split_above {
+            return false;
+        }
+        let m = &self.mesh;
+        let Some([a, b]) = m.edge_vertices(e) else {
+            return false;
+        };
+        let (pa, pb) = (self.pos(a), self.pos(b));
+        let mid = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
+        let (ra, rb) = (self.row(a), self.row(b));
+        let h_new = 0.5 * (self.size[ra] + self.size[rb]);
+        // The corners opposite the edge get an edge to the new vertex.
+        let h = e.halfedge(0);
+        for g in [h, h.twin()] {
+            if m.is_boundary_halfedge(g) {
+                continue;
+            }
+            let Some(c) = m.next(g).and_then(|n| m.tip(n)) else {
+                continue;
+            };
+            let lim = self.rules.split_limit * 0.5 * (h_new + self.size[self.row(c)]);
+            if dist(mid, self.pos(c)) < lim {
+                return false;
+            }
+        }
+        let Ok(nv) = self.mesh.split(e, Some(mid)) else {
+            return false;
+        };
+        let row = self.size.len();
+        self.size.push(h_new);
+        let (qa, qb) = (self.reference[ra], self.reference[rb]);
+        self.reference
+            .push([0.5 * (qa[0] + qb[0]), 0.5 * (qa[1] + qb[1])]);
+        self.data.push_mean(ra, rb);
+        self.mesh.set_vertex_tag(nv, row as u32);
+        true
+    }
+}
+
+/// Errors of [`adapt`].
+#[derive(Debug, thiserror::Error)]
+pub enum AdaptError {
+    /// The arrays do not make a valid half-edge mesh.
+    #[error("cannot build the half-edge mesh: {0}")]
+    Build(#[from] halfmesh::BuildError),
+    /// Attribute arrays and positions disagree in length.
+    #[error("{what} has {got} rows, expected {expected}")]
+    Length {
+        /// Which array.
+        what: &'static str,
+        /// Its rows.
+        got: usize,
+        /// Vertices.
+        expected: usize,
+    },
+}
+
+/// Delaunay flips, one pass of collapses (shortest first), one of splits
+/// (longest first), then Delaunay flips again, on `m` (see the module docs). Every operation is
+/// validated by the core, so the result is a valid mesh whenever `m` was.
+/// Vertices keep their order; removed ones drop out and new ones follow.
+pub fn adapt(m: &AdaptMesh, rules: &SizeRules) -> Result<(AdaptMesh, AdaptReport), AdaptError> {
+    let n = m.positions.len();
+    for (what, got) in [
+        ("size", m.size.len()),
+        ("reference", m.reference.len()),
+        ("data", m.data.len()),
+    ] {
+        if got != n && !(what == "data" && m.data.width == 0) {
+            return Err(AdaptError::Length {
+                what,
+                got,
+                expected: n,
+            });
+        }
+    }
+    let mut mesh = Mesh2::from_indexed(&m.positions, &m.triangles)?;
+    let ix = mesh.to_indexed();
+    // Rows come back in handle order, which from_indexed makes the input order.
+    for (row, &v) in ix.vertex_ids.iter().enumerate() {
+        mesh.set_vertex_tag(v, row as u32);
+    }
+    for (row, &f) in ix.face_ids.iter().enumerate() {
+        mesh.set_face_tag(f, m.triangle_tags.get(row).copied().unwrap_or(0));
+    }
+    for &([a, b], tag) in &m.boundary {
+        if let Some(e) = mesh.find_edge(ix.vertex_ids[a as usize], ix.vertex_ids[b as usize]) {
+            mesh.set_edge_tag(e, tag);
+        }
+    }
+    let mut w = Work {
+        mesh,
+        size: m.size.clone(),
+        reference: m.reference.clone(),
+        data: m.data.clone(),
+        rules,
+    };
+    let mut rep = AdaptReport::default();
+    // Flip first: a flip often fixes a stretched triangle that a split
+    // would only refine.
+    rep.flips = make_delaunay_with(&mut w.mesh, &DelaunayOptions::default()).flips;
+    let mut by_ratio: Vec<(f64, EdgeId)> = w
+        .mesh
+        .edges()
+        .filter_map(|e| w.ratio(e).map(|r| (r, e)))
+        .collect();
+    // Ties by handle keep the run deterministic.
+    by_ratio.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    for &(r, e) in &by_ratio {
+        if r >= rules.collapse_below {
+            break;
+        }
+        if w.try_collapse(e) {
+            rep.collapses += 1;
+        }
+    }
+    let mut long: Vec<(f64, EdgeId)> = w
+        .mesh
+        .edges()
+        .filter_map(|e| w.ratio(e).map(|r| (r, e)))
+        .filter(|&(r, _)| r > rules.split_above)
+        .collect();
+    long.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+    for &(_, e) in &long {
+        if w.try_split(e) {
+            rep.splits += 1;
+        }
+    }
+    rep.flips += make_delaunay_with(&mut w.mesh, &DelaunayOptions::default()).flips;
+
+    let ix = w.mesh.to_indexed();
+    let rows: Vec<usize> = ix.vertex_tags.iter().map(|&t| t as usize).collect();
+    let boundary = boundary_of(&w.mesh, &ix.vertex_ids);
+    let out = AdaptMesh {
+        positions: ix.positions,
+        triangles: ix.faces,
+        triangle_tags: ix.face_tags,
+        boundary,
+        size: rows.iter().map(|&r| w.size[r]).collect(),
+        reference: rows.iter().map(|&r| w.reference[r]).collect(),
+        data: w.data.gather(&rows),
+    };
+    Ok((out, rep))
+}
+
+/// Boundary edges (as vertex rows, in the direction of the boundary loop)
+/// with their tags.
+fn boundary_of(mesh: &Mesh2, rows: &[VertexId]) -> Vec<([u32; 2], u32)> {
+    let mut row_of = std::collections::HashMap::with_capacity(rows.len());
+    for (i, &v) in rows.iter().enumerate() {
+        row_of.insert(v, i as u32);
+    }
+    let mut out = Vec::new();
+    for lp in mesh.boundary_loops() {
+        for h in lp {
+            let (Some(a), Some(b)) = (mesh.origin(h), mesh.tip(h)) else {
+                continue;
+            };
+            let tag = mesh.edge_tag(h.edge()).unwrap_or(0);
+            out.push(([row_of[&a], row_of[&b]], tag));
+        }
+    }
+    out
+}

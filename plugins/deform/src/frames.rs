@@ -1,0 +1,398 @@
+//! Following a motion along its path, frame after frame.
+//!
+//! Every frame runs the whole method from the previous frame's mesh, as the
+//! paper's Figure 1 does once:
+//!
+//! 1. **warp** — anisotropic FEMWARP assembled on the previous frame's mesh,
+//!    boundary at this frame's targets (the symbolic factorization is
+//!    reused while the connectivity stays the same);
+//! 2. **untangle** — only if a triangle is inverted;
+//! 3. **adapt** — collapses, splits and Delaunay flips to the carried size
+//!    field ([`crate::adapt`]);
+//! 4. **smooth** — Delaunay swaps and IMR smoothing rounds, the repair of
+//!    the worst triangles and the high-power pass (as in one-shot runs).
+//!
+//! An increment that cannot be untangled is halved, and each half gets the
+//! whole method, recursively, at most [`PathOptions::max_halvings`] times.
+//! Targets of moving boundary vertices come from their *reference*
+//! positions (where the motion's transforms apply), which splits of the
+//! boundary carry exactly, so a vertex made in frame 10 is placed by the
+//! motion as precisely as one of the input.
+
+use std::time::Instant;
+
+use halfmesh::geom::QualityStats;
+
+use crate::adapt::{adapt, AdaptError, AdaptMesh, AdaptReport, SizeRules};
+use crate::femwarp::{Coefficients, Femwarp, SymbolicFactor};
+use crate::motion::MotionError;
+use crate::pipeline::{swap_and_smooth, CoefficientChoice, DeformError, Options};
+use crate::sizing::SizeField;
+use crate::topology::count_inverted;
+use crate::untangle::LocalUntangler;
+
+/// Where the moving boundary vertices are at a time: given the reference
+/// positions of all vertices, the named groups with their vertices, and the
+/// time, the targets `(vertex, position)` of the moved vertices.
+pub type TargetsAt<'a> = dyn Fn(&[[f64; 2]], &[(String, Vec<u32>)], f64) -> Result<Vec<(u32, [f64; 2])>, MotionError>
+    + 'a;
+
+/// Settings of [`follow_path`].
+#[derive(Clone, Debug)]
+pub struct PathOptions {
+    /// The method's settings (steps, optimizers, coefficients).
+    pub method: Options,
+    /// Size rules of the adaptation.
+    pub rules: SizeRules,
+    /// Hold the mesh density by splits and collapses (swaps always run).
+    pub adapt: bool,
+    /// How often an increment may be halved.
+    pub max_halvings: usize,
+}
+
+impl Default for PathOptions {
+    fn default() -> Self {
+        PathOptions {
+            method: Options::default(),
+            rules: SizeRules::default(),
+            adapt: true,
+            max_halvings: 7,
+        }
+    }
+}
+
+/// What one frame did.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct FrameReport {
+    /// Frame number (1 = the first step of the motion).
+    pub frame: usize,
+    /// Its time.
+    pub time: f64,
+    /// Wall seconds of the frame's method (no output).
+    pub seconds: f64,
+    /// Increments it took (1 unless halved).
+    pub substeps: usize,
+    /// Increments given up and halved.
+    pub failed_substeps: usize,
+    /// Flips (adaptation, swaps and the worst-triangle repair).
+    pub flips: usize,
+    /// Edge splits.
+    pub splits: usize,
+    /// Edge collapses.
+    pub collapses: usize,
+    /// Triangles at the end of the frame.
+    pub triangles: usize,
+    /// Vertices at the end of the frame.
+    pub vertices: usize,
+    /// IMR statistics at the end of the frame.
+    pub quality: QualityStats,
+}
+
+/// A frame as handed to the caller: its report, the mesh, and the time
+/// step since the previous frame.
+pub struct FrameView<'a> {
+    /// The report.
+    pub report: &'a FrameReport,
+    /// The mesh at the end of the frame. Its [`AdaptMesh::data`] starts
+    /// with two columns: every vertex's position at the previous frame (P1
+    /// interpolated for vertices made in this frame).
+    pub mesh: &'a AdaptMesh,
+    /// Time since the previous frame.
+    pub dt: f64,
+}
+
+/// Columns of [`AdaptMesh::data`] that the loop keeps before user fields.
+pub const PREVIOUS_COLUMNS: usize = 2;
+
+/// The result of [`follow_path`].
+#[derive(Clone, Debug)]
+pub struct PathOutcome {
+    /// The mesh after the last frame run.
+    pub mesh: AdaptMesh,
+    /// One report per frame run.
+    pub frames: Vec<FrameReport>,
+    /// True when every frame ended with no inverted triangle.
+    pub success: bool,
+    /// What happened, in a sentence.
+    pub message: String,
+}
+
+/// Why an increment could not be completed.
+struct Stuck {
+    inverted: usize,
+}
+
+/// Per-run state of the loop.
+struct Runner<'a> {
+    names: &'a [(u32, String)],
+    targets_at: &'a TargetsAt<'a>,
+    opt: &'a PathOptions,
+    worst_allowed: f64,
+    symbolic: Option<SymbolicFactor>,
+    field: SizeField,
+    initial_triangles: usize,
+    frame: FrameReport,
+}
+
+/// Follows the motion through `times` (`times[0]` is the start, where
+/// `start` is; one frame per later entry). `names` names the boundary tags
+/// of `start.boundary`; `start.data` must begin with
+/// [`PREVIOUS_COLUMNS`] columns (any values: each frame sets them). After
+/// each frame, `on_frame` gets the frame (to write it); an error it returns
+/// stops the run. Stops early, with `success == false` and the best mesh,
+/// when an increment stays tangled after every halving.
+pub fn follow_path<E: From<DeformError>>(
+    start: AdaptMesh,
+    names: &[(u32, String)],
+    times: &[f64],
+    targets_at: &TargetsAt<'_>,
+    opt: &PathOptions,
+    on_frame: &mut dyn FnMut(&FrameView) -> Result<(), E>,
+) -> Result<PathOutcome, E> {
+    if start.data.width < PREVIOUS_COLUMNS {
+        return Err(DeformError::Input(format!(
+            "vertex data needs at least {PREVIOUS_COLUMNS} columns for the previous positions"
+        ))
+        .into());
+    }
+    let initial = QualityStats::of(&start.positions, &start.triangles);
+    let mut r = Runner {
+        names,
+        targets_at,
+        opt,
+        worst_allowed: initial.max,
+        symbolic: None,
+        field: SizeField::from_mesh(&start.positions, &start.triangles, &start.boundary),
+        initial_triangles: start.triangles.len().max(1),
+        frame: empty_frame(),
+    };
+    let mut state = start;
+    let mut frames = Vec::new();
+    let mut message = String::new();
+    let mut success = true;
+    for (k, w) in times.windows(2).enumerate() {
+        let clock = Instant::now();
+        r.frame = empty_frame();
+        r.frame.frame = k + 1;
+        r.frame.time = w[1];
+        let width = state.data.width;
+        for (v, p) in state.positions.iter().enumerate() {
+            state.data.values[v * width] = p[0];
+            state.data.values[v * width + 1] = p[1];
+        }
+        let outcome = r.advance(&mut state, w[0], w[1], 0).map_err(E::from)?;
+        let f = &mut r.frame;
+        f.seconds = clock.elapsed().as_secs_f64();
+        f.triangles = state.triangles.len();
+        f.vertices = state.positions.len();
+        f.quality = QualityStats::of(&state.positions, &state.triangles);
+        frames.push(r.frame.clone());
+        on_frame(&FrameView {
+            report: &r.frame,
+            mesh: &state,
+            dt: w[1] - w[0],
+        })?;
+        if let Err(s) = outcome {
+            success = false;
+            message = format!(
+                "frame {} (time {}): {} triangles stay inverted after {} halvings; stopped there",
+                k + 1,
+                w[1],
+                s.inverted,
+                opt.max_halvings
+            );
+            break;
+        }
+    }
+    if success {
+        message = format!("no inverted triangle in any of {} frames", frames.len());
+    }
+    Ok(PathOutcome {
+        mesh: state,
+        frames,
+        success,
+        message,
+    })
+}
+
+fn empty_frame() -> FrameReport {
+    FrameReport {
+        frame: 0,
+        time: 0.0,
+        seconds: 0.0,
+        substeps: 0,
+        failed_substeps: 0,
+        flips: 0,
+        splits: 0,
+        collapses: 0,
+        triangles: 0,
+        vertices: 0,
+        quality: QualityStats::of(&[], &[]),
+    }
+}
+
+/// The named groups of `m`: (name, vertices ascending), from its tagged
+/// boundary edges.
+pub fn groups_of(m: &AdaptMesh, names: &[(u32, String)]) -> Vec<(String, Vec<u32>)> {
+    names
+        .iter()
+        .map(|(tag, name)| {
+            let mut v: Vec<u32> = m
+                .boundary
+                .iter()
+                .filter(|e| e.1 == *tag)
+                .flat_map(|e| e.0)
+                .collect();
+            v.sort_unstable();
+            v.dedup();
+            (name.clone(), v)
+        })
+        .collect()
+}
+
+impl Runner<'_> {
+    /// Moves `state` from time `t0` to `t1` with the whole method, halving
+    /// when untangling fails. `Err` leaves the best tangled mesh in `state`.
+    fn advance(
+        &mut self,
+        state: &mut AdaptMesh,
+        t0: f64,
+        t1: f64,
+        depth: usize,
+    ) -> Result<Result<(), Stuck>, DeformError> {
+        let method = &self.opt.method;
+        let n = state.positions.len();
+        let groups = groups_of(state, self.names);
+        let targets = (self.targets_at)(&state.reference, &groups, t1)?;
+        let mut fixed = vec![false; n];
+        for &([a, b], _) in &state.boundary {
+            fixed[a as usize] = true;
+            fixed[b as usize] = true;
+        }
+        let mut moved = state.positions.clone();
+        for &(v, p) in &targets {
+            match moved.get_mut(v as usize) {
+                Some(q) if fixed[v as usize] => *q = p,
+                _ => {
+                    return Err(DeformError::Input(format!(
+                        "target vertex {v} is not a boundary vertex"
+                    )))
+                }
+            }
+        }
+        let coef = match method.coefficients {
+            CoefficientChoice::Auto { floor } => {
+                Coefficients::from_displacements(&state.positions, &targets, floor)
+            }
+            CoefficientChoice::Isotropic => Coefficients::ISOTROPIC,
+            CoefficientChoice::Fixed(c) => c,
+        };
+        let trace = std::env::var_os("HM_TRACE").is_some();
+        let clock = Instant::now();
+        let mut x = if method.steps[0] {
+            let op = Femwarp::with_symbolic(
+                &state.positions,
+                &state.triangles,
+                &fixed,
+                coef,
+                self.symbolic.clone(),
+            )?;
+            self.symbolic = op.symbolic();
+            op.solve(&moved)?
+        } else {
+            moved
+        };
+        if trace {
+            eprintln!("  warp {:.4}", clock.elapsed().as_secs_f64());
+        }
+        let can_halve = depth < self.opt.max_halvings;
+        let mut inverted = count_inverted(&x, &state.triangles);
+        if inverted > 0 && method.steps[1] {
+            let u = LocalUntangler::new(&state.positions, &state.triangles);
+            inverted = u
+                .attempt(&mut x, &fixed, &method.untangle, can_halve)
+                .inverted;
+        }
+        if inverted > 0 {
+            if can_halve {
+                self.frame.failed_substeps += 1;
+                let mid = 0.5 * (t0 + t1);
+                return match self.advance(state, t0, mid, depth + 1)? {
+                    Ok(()) => self.advance(state, mid, t1, depth + 1),
+                    stuck => Ok(stuck),
+                };
+            }
+            state.positions = x;
+            return Ok(Err(Stuck { inverted }));
+        }
+        self.frame.substeps += 1;
+        if trace {
+            eprintln!("  untangle {:.4}", clock.elapsed().as_secs_f64());
+        }
+        state.positions = x;
+        if self.opt.adapt || method.steps[2] {
+            let rules = if self.opt.adapt {
+                self.opt.rules
+            } else {
+                // Swaps only: thresholds no edge meets.
+                SizeRules {
+                    collapse_below: 0.0,
+                    split_above: f64::INFINITY,
+                    ..self.opt.rules
+                }
+            };
+            // Count feedback: triangles go as 1/h², so scaling the targets
+            // by √(count / initial count) pulls the count back wherever the
+            // profiles alone let it drift (shear, a gap that closes).
+            let gain = (state.triangles.len() as f64 / self.initial_triangles as f64).powf(2.0);
+            state.size = self
+                .field
+                .evaluate(&state.positions, &state.triangles, &state.boundary);
+            for h in &mut state.size {
+                *h *= gain;
+            }
+            let (next, rep) = adapt(state, &rules).map_err(adapt_error)?;
+            *state = next;
+            self.count(&rep);
+        }
+        if trace {
+            eprintln!("  adapt {:.4}", clock.elapsed().as_secs_f64());
+        }
+        let mut fixed = vec![false; state.positions.len()];
+        for &([a, b], _) in &state.boundary {
+            fixed[a as usize] = true;
+            fixed[b as usize] = true;
+        }
+        // Flipped triangles keep their slot's tag: tags only differ across
+        // 2D groups, whose shared edges are not worth a constraint here.
+        let imp = swap_and_smooth(
+            &mut state.positions,
+            &mut state.triangles,
+            &fixed,
+            self.worst_allowed,
+            method,
+        )?;
+        self.frame.flips += imp.flips;
+        if trace {
+            eprintln!(
+                "  smooth {:.4} (swap {:.4} smooth {:.4} rounds {} it {})",
+                clock.elapsed().as_secs_f64(),
+                imp.swap_seconds,
+                imp.smooth_seconds,
+                imp.rounds,
+                imp.smooth_iterations
+            );
+        }
+        Ok(Ok(()))
+    }
+
+    fn count(&mut self, r: &AdaptReport) {
+        self.frame.flips += r.flips;
+        self.frame.splits += r.splits;
+        self.frame.collapses += r.collapses;
+    }
+}
+
+fn adapt_error(e: AdaptError) -> DeformError {
+    DeformError::Input(e.to_string())
+}

@@ -1,0 +1,309 @@
+//! The target edge length that the adaptation holds: a size field read
+//! off the initial mesh as a function of the distance to each boundary
+//! group, so that the grading moves with the bodies.
+//!
+//! Meshes for moving-body problems are graded by distance (fine near the
+//! bodies, coarse far away; Gmsh's Distance + Threshold fields make exactly
+//! `h(x) = min_g φ_g(d_g(x))`). A size carried by the vertices smears that
+//! grading along the path (the fine vertices a turning tip leaves behind
+//! stay fine, and the tip meets coarse ones: measured on the stirrer, +45 %
+//! triangles in one turn); a size frozen in space leaves the fine zone
+//! where the body was. So the initial mesh is read as one profile `φ_g` per
+//! group: since `h ≤ φ_g(d_g)` for every group, `φ_g(d)` is an upper
+//! quantile (90 %) of the local edge length over distance bins of `d_g`.
+//! In every frame the target is `min_g φ_g(d_g)` at the vertices' current
+//! distances, scaled once so that the initial mesh's median edge is on
+//! target. A uniform mesh gives constant profiles.
+//!
+//! Distances are found by a multi-source Dijkstra over the mesh's edges that
+//! carries the nearest boundary segment from vertex to neighbour (the exact
+//! distance to that segment at every vertex, an approximation of the
+//! nearest one), stopped where the group's profile has levelled off, so a
+//! group costs only its graded zone.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use crate::topology::{vertex_neighbors, vertex_triangles, Csr};
+
+/// Edge-length profiles per boundary group, read off an initial mesh.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SizeField {
+    /// Per group: its tag, `[(distance, length)]` with distances ascending,
+    /// and the distance from which the profile stays at its far value.
+    profiles: Vec<(u32, Vec<(f64, f64)>, f64)>,
+    /// The length where no profile applies (no tagged boundary).
+    fallback: f64,
+    /// Calibration factor (see the module docs).
+    scale: f64,
+}
+
+/// Distance from every vertex to the boundary edges tagged `tag`
+/// (infinite beyond `limit`); `nb` are the vertex neighbours.
+pub fn distances_to(
+    positions: &[[f64; 2]],
+    nb: &Csr,
+    boundary: &[([u32; 2], u32)],
+    tag: u32,
+    limit: f64,
+) -> Vec<f64> {
+    let n = positions.len();
+    let mut best = vec![(u32::MAX, f64::INFINITY); n];
+    let mut heap = BinaryHeap::new();
+    for (e, &([a, b], t)) in boundary.iter().enumerate() {
+        if t != tag {
+            continue;
+        }
+        for v in [a, b] {
+            if best[v as usize].0 == u32::MAX {
+                best[v as usize] = (e as u32, 0.0);
+                heap.push(Item(0.0, v));
+            }
+        }
+    }
+    while let Some(Item(d, v)) = heap.pop() {
+        let (e, dv) = best[v as usize];
+        if d > dv || d > limit {
+            continue;
+        }
+        let [a, b] = boundary[e as usize].0;
+        let (pa, pb) = (positions[a as usize], positions[b as usize]);
+        for &w in nb.row(v as usize) {
+            let dw = segment_distance(positions[w as usize], pa, pb);
+            if dw < best[w as usize].1 {
+                best[w as usize] = (e, dw);
+                heap.push(Item(dw, w));
+            }
+        }
+    }
+    best.into_iter()
+        .map(|(_, d)| if d <= limit { d } else { f64::INFINITY })
+        .collect()
+}
+
+/// Min-heap entry by distance (ties by vertex, so the order is fixed).
+struct Item(f64, u32);
+
+impl PartialEq for Item {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Item {}
+impl PartialOrd for Item {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Item {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+    }
+}
+
+fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let l2 = dx * dx + dy * dy;
+    let t = if l2 > 0.0 {
+        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (qx, qy) = (a[0] + t * dx, a[1] + t * dy);
+    ((p[0] - qx).powi(2) + (p[1] - qy).powi(2)).sqrt()
+}
+
+/// The mean length of every vertex's edges.
+pub fn vertex_lengths(positions: &[[f64; 2]], triangles: &[[u32; 3]]) -> Vec<f64> {
+    let n = positions.len();
+    let mut sum = vec![0.0; n];
+    let mut count = vec![0u32; n];
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k] as usize, t[(k + 1) % 3] as usize);
+            let (p, q) = (positions[a], positions[b]);
+            let l = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+            // Interior edges count twice, boundary edges once: the weights
+            // differ a little at the boundary, which a median absorbs.
+            sum[a] += l;
+            sum[b] += l;
+            count[a] += 1;
+            count[b] += 1;
+        }
+    }
+    sum.iter()
+        .zip(&count)
+        .map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 })
+        .collect()
+}
+
+impl SizeField {
+    /// Reads the profiles off a mesh (positions, triangles, tagged boundary
+    /// edges).
+    pub fn from_mesh(
+        positions: &[[f64; 2]],
+        triangles: &[[u32; 3]],
+        boundary: &[([u32; 2], u32)],
+    ) -> Self {
+        let n = positions.len();
+        let len = vertex_lengths(positions, triangles);
+        let vt = vertex_triangles(n, triangles);
+        let nb = vertex_neighbors(n, triangles, &vt);
+        let mut tags: Vec<u32> = boundary.iter().map(|e| e.1).collect();
+        tags.sort_unstable();
+        tags.dedup();
+        let mut all = len.clone();
+        let fallback = quantile(&mut all, 0.5);
+        let profiles = tags
+            .into_iter()
+            .map(|tag| {
+                let d = distances_to(positions, &nb, boundary, tag, f64::INFINITY);
+                let mut s: Vec<(f64, f64)> = d
+                    .iter()
+                    .zip(&len)
+                    .filter(|(d, _)| d.is_finite())
+                    .map(|(&d, &l)| (d, l))
+                    .collect();
+                s.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+                // Bins of at least 16 samples, at most 64 bins.
+                let per = (s.len() / 64).max(16);
+                let bins: Vec<(f64, f64)> = s
+                    .chunks(per)
+                    .map(|c| {
+                        let mut d: Vec<f64> = c.iter().map(|x| x.0).collect();
+                        let mut l: Vec<f64> = c.iter().map(|x| x.1).collect();
+                        (quantile(&mut d, 0.5), quantile(&mut l, 0.9))
+                    })
+                    .collect();
+                let far = bins.iter().map(|b| b.1).fold(0.0, f64::max);
+                // Beyond the first bin at 95 % of the far value the profile
+                // is taken as level: no distance is needed there.
+                let level = bins
+                    .iter()
+                    .find(|b| b.1 >= 0.95 * far)
+                    .map_or(f64::INFINITY, |b| b.0);
+                (tag, bins, level)
+            })
+            .collect();
+        let mut f = SizeField {
+            profiles,
+            fallback,
+            scale: 1.0,
+        };
+        let h = f.evaluate(positions, triangles, boundary);
+        let mut ratios: Vec<f64> = Vec::with_capacity(3 * triangles.len());
+        for t in triangles {
+            for k in 0..3 {
+                let (a, b) = (t[k] as usize, t[(k + 1) % 3] as usize);
+                let (p, q) = (positions[a], positions[b]);
+                let l = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+                ratios.push(l / (0.5 * (h[a] + h[b])));
+            }
+        }
+        let c = quantile(&mut ratios, 0.5);
+        if c.is_finite() && c > 0.0 {
+            f.scale = c;
+        }
+        f
+    }
+
+    /// The profile of group `tag` at distance `d` (unscaled).
+    fn profile(&self, g: usize, d: f64) -> f64 {
+        let (_, p, level) = &self.profiles[g];
+        if d >= *level {
+            let far = p.iter().map(|b| b.1).fold(0.0, f64::max);
+            return if far > 0.0 { far } else { self.fallback };
+        }
+        match p.iter().position(|&(x, _)| x >= d) {
+            None => p.last().map_or(self.fallback, |b| b.1),
+            Some(0) => p[0].1,
+            Some(i) => {
+                let ((d0, l0), (d1, l1)) = (p[i - 1], p[i]);
+                if d1 > d0 {
+                    l0 + (l1 - l0) * (d - d0) / (d1 - d0)
+                } else {
+                    l1
+                }
+            }
+        }
+    }
+
+    /// The target length of every vertex of a mesh.
+    pub fn evaluate(
+        &self,
+        positions: &[[f64; 2]],
+        triangles: &[[u32; 3]],
+        boundary: &[([u32; 2], u32)],
+    ) -> Vec<f64> {
+        let n = positions.len();
+        if self.profiles.is_empty() {
+            return vec![self.fallback * self.scale; n];
+        }
+        let vt = vertex_triangles(n, triangles);
+        let nb = vertex_neighbors(n, triangles, &vt);
+        let mut h = vec![f64::INFINITY; n];
+        for (g, (tag, _, level)) in self.profiles.iter().enumerate() {
+            let d = distances_to(positions, &nb, boundary, *tag, *level);
+            for (hv, &dv) in h.iter_mut().zip(&d) {
+                *hv = hv.min(self.profile(g, dv));
+            }
+        }
+        for hv in &mut h {
+            *hv = if hv.is_finite() {
+                *hv * self.scale
+            } else {
+                self.fallback * self.scale
+            };
+        }
+        h
+    }
+}
+
+fn quantile(v: &mut [f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_unstable_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A graded strip: columns at x = 0, 1, 3, 7 (spacing doubling away
+    /// from the left side) — the profile of the left group grows with the
+    /// distance, and evaluating it on the mesh itself gives back lengths
+    /// close to the mesh's.
+    #[test]
+    fn profile_follows_grading() {
+        let xs = [0.0, 1.0, 3.0, 7.0, 15.0];
+        let mut p = Vec::new();
+        for &x in &xs {
+            for j in 0..=16 {
+                p.push([x, j as f64]);
+            }
+        }
+        let id = |i: usize, j: usize| (i * 17 + j) as u32;
+        let mut t = Vec::new();
+        for i in 0..xs.len() - 1 {
+            for j in 0..16 {
+                t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        let b: Vec<([u32; 2], u32)> = (0..16).map(|j| ([id(0, j + 1), id(0, j)], 1)).collect();
+        let f = SizeField::from_mesh(&p, &t, &b);
+        let h = f.evaluate(&p, &t, &b);
+        assert!(h[id(0, 8) as usize] < h[id(2, 8) as usize]);
+        assert!(h[id(2, 8) as usize] < h[id(4, 8) as usize]);
+        let vt = vertex_triangles(p.len(), &t);
+        let nb = vertex_neighbors(p.len(), &t, &vt);
+        let d = distances_to(&p, &nb, &b, 1, f64::INFINITY);
+        assert_eq!(d[id(3, 5) as usize], 7.0);
+        assert_eq!(
+            distances_to(&p, &nb, &b, 1, 2.0)[id(3, 5) as usize],
+            f64::INFINITY
+        );
+    }
+}
