@@ -48,6 +48,9 @@ pub struct SizeRules {
     /// Refuse a collapse that leaves a triangle with a larger IMR than this
     /// (smoothing repairs milder ones).
     pub worst_imr: f64,
+    /// Split and collapse boundary edges too (off when the motion names
+    /// boundary vertices one by one, which new ones would not be).
+    pub boundary: bool,
 }
 
 impl Default for SizeRules {
@@ -58,6 +61,7 @@ impl Default for SizeRules {
             split_above: 1.5,
             split_limit: 0.6,
             worst_imr: 20.0,
+            boundary: true,
         }
     }
 }
@@ -217,6 +221,9 @@ impl Work<'_> {
         // (half-edge from the removed vertex, at the midpoint?)
         let mut options: Vec<(HalfedgeId, bool)> = Vec::with_capacity(2);
         if self.mesh.is_boundary_edge(e) {
+            if !self.rules.boundary {
+                return false;
+            }
             for (u, g) in [(a, h), (b, h.twin())] {
                 if self.removable_on_boundary(u) {
                     options.push((g, false));
@@ -331,6 +338,9 @@ impl Work<'_> {
             return false;
         }
         let m = &self.mesh;
+        if !self.rules.boundary && m.is_boundary_edge(e) {
+            return false;
+        }
         let Some([a, b]) = m.edge_vertices(e) else {
             return false;
         };

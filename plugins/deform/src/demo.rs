@@ -7,6 +7,7 @@
 //! needs no input file. The motion is the bench case's: the bar moves 2.4 up,
 //! closing 80% of its gap to the top wall.
 
+use spade::handles::FixedVertexHandle;
 use spade::{
     AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation,
 };
@@ -30,7 +31,13 @@ pub struct Domain {
 /// The bar's motion in the demo: a translation by this vector.
 pub const BAR_TRANSLATION: [f64; 2] = [0.0, 2.4];
 
-fn polyline(cdt: &mut ConstrainedDelaunayTriangulation<Point2<f64>>, corners: &[[f64; 2]], h: f64) {
+/// Inserts the closed polygon `corners`, each side cut into pieces of at
+/// most `h`, as constraint edges; returns the inserted vertices' handles.
+fn polyline(
+    cdt: &mut ConstrainedDelaunayTriangulation<Point2<f64>>,
+    corners: &[[f64; 2]],
+    h: f64,
+) -> Vec<FixedVertexHandle> {
     let mut handles = Vec::new();
     for (k, a) in corners.iter().enumerate() {
         let b = corners[(k + 1) % corners.len()];
@@ -48,18 +55,33 @@ fn polyline(cdt: &mut ConstrainedDelaunayTriangulation<Point2<f64>>, corners: &[
     for k in 0..handles.len() {
         cdt.add_constraint(handles[k], handles[(k + 1) % handles.len()]);
     }
+    handles
 }
 
-/// Meshes the moving-bar domain.
-///
-/// `bar_spacing` and `box_spacing` set the boundary discretization; the
-/// defaults of [`moving_bar`] give about 7,000 triangles.
-pub fn moving_bar_with(bar_spacing: f64, box_spacing: f64, max_area: f64) -> Domain {
+/// A closed boundary of a domain: its group name, its corners
+/// (counter-clockwise or not) and the spacing of its discretization.
+pub struct Outline {
+    /// Group name.
+    pub name: String,
+    /// Polygon corners.
+    pub corners: Vec<[f64; 2]>,
+    /// Longest boundary edge.
+    pub spacing: f64,
+}
+
+/// Meshes the region inside the first outline and outside the others by a
+/// constrained Delaunay triangulation refined (Ruppert/Chew, 25° minimum
+/// angle, triangles of at most `max_area`): fine where the outlines are
+/// fine, graded towards coarse. Boundary edges are tagged by outline
+/// (tag `k + 1` for outline `k`).
+pub fn mesh_outlines(outlines: &[Outline], max_area: f64) -> Domain {
     let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
-    let outer = [[0.0, 0.0], [10.0, 0.0], [10.0, 5.0], [0.0, 5.0]];
-    let bar = [[3.0, 1.5], [7.0, 1.5], [7.0, 2.0], [3.0, 2.0]];
-    polyline(&mut cdt, &outer, box_spacing);
-    polyline(&mut cdt, &bar, bar_spacing);
+    let mut group_of = std::collections::HashMap::new();
+    for (k, o) in outlines.iter().enumerate() {
+        for v in polyline(&mut cdt, &o.corners, o.spacing) {
+            group_of.insert(v, k as u32 + 1);
+        }
+    }
     let result = cdt.refine(
         RefinementParameters::<f64>::new()
             .exclude_outer_faces(true)
@@ -70,6 +92,7 @@ pub fn moving_bar_with(bar_spacing: f64, box_spacing: f64, max_area: f64) -> Dom
     let excluded: HashSet<_> = result.excluded_faces.iter().copied().collect();
 
     let mut index = vec![u32::MAX; cdt.num_vertices()];
+    let mut handle_of = Vec::new();
     let mut positions = Vec::new();
     let mut triangles = Vec::new();
     for f in cdt.inner_faces() {
@@ -83,6 +106,7 @@ pub fn moving_bar_with(bar_spacing: f64, box_spacing: f64, max_area: f64) -> Dom
                 index[i] = positions.len() as u32;
                 let p = v.position();
                 positions.push([p.x, p.y]);
+                handle_of.push(v.fix());
             }
             t[k] = index[i];
         }
@@ -100,14 +124,15 @@ pub fn moving_bar_with(bar_spacing: f64, box_spacing: f64, max_area: f64) -> Dom
             directed.insert((t[k], t[(k + 1) % 3]));
         }
     }
-    let on_bar = |p: [f64; 2]| (3.0..=7.0).contains(&p[0]) && (1.5..=2.0).contains(&p[1]);
     let mut vertex_tags = vec![0u32; positions.len()];
     let mut boundary_edges = Vec::new();
     for t in &triangles {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
             if !directed.contains(&(b, a)) {
-                let tag = if on_bar(positions[a as usize]) { 2 } else { 1 };
+                // Constraint edges are kept whole, so both ends are
+                // outline vertices of one outline.
+                let tag = group_of.get(&handle_of[a as usize]).copied().unwrap_or(1);
                 vertex_tags[a as usize] = tag;
                 vertex_tags[b as usize] = tag;
                 boundary_edges.push(([a, b], tag));
@@ -118,11 +143,65 @@ pub fn moving_bar_with(bar_spacing: f64, box_spacing: f64, max_area: f64) -> Dom
     Domain {
         positions,
         triangles,
-        groups: vec!["outer".into(), "bar".into()],
+        groups: outlines.iter().map(|o| o.name.clone()).collect(),
         vertex_tags,
         boundary_edges,
     }
 }
+
+/// Meshes the moving-bar domain.
+///
+/// `bar_spacing` and `box_spacing` set the boundary discretization; the
+/// defaults of [`moving_bar`] give about 7,000 triangles.
+pub fn moving_bar_with(bar_spacing: f64, box_spacing: f64, max_area: f64) -> Domain {
+    mesh_outlines(
+        &[
+            Outline {
+                name: "outer".into(),
+                corners: vec![[0.0, 0.0], [10.0, 0.0], [10.0, 5.0], [0.0, 5.0]],
+                spacing: box_spacing,
+            },
+            Outline {
+                name: "bar".into(),
+                corners: vec![[3.0, 1.5], [7.0, 1.5], [7.0, 2.0], [3.0, 2.0]],
+                spacing: bar_spacing,
+            },
+        ],
+        max_area,
+    )
+}
+
+/// The stirrer: an ellipse with semi-axes 1 and 0.25 (a 96-gon) centred in
+/// the box `[-1.5, 1.5]²`, about 8,000 triangles. [`STIRRER_TURN`] turns it.
+pub fn stirrer() -> Domain {
+    let ellipse = (0..96)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 96.0;
+            [a.cos(), 0.25 * a.sin()]
+        })
+        .collect();
+    mesh_outlines(
+        &[
+            Outline {
+                name: "outer".into(),
+                corners: vec![[-1.5, -1.5], [1.5, -1.5], [1.5, 1.5], [-1.5, 1.5]],
+                spacing: 0.1,
+            },
+            Outline {
+                name: "stirrer".into(),
+                corners: ellipse,
+                spacing: 1.0,
+            },
+        ],
+        STIRRER_MAX_AREA,
+    )
+}
+
+/// Largest triangle of the stirrer demo's mesh.
+const STIRRER_MAX_AREA: f64 = 0.0025;
+
+/// The stirrer demo's motion: degrees and frames (two full turns).
+pub const STIRRER_TURN: (f64, usize) = (720.0, 144);
 
 impl Domain {
     /// The domain as a format-neutral mesh: boundary edges become line
@@ -193,5 +272,20 @@ mod tests {
             })
             .sum();
         assert!((area - 48.0).abs() < 1e-9, "area {area}");
+    }
+
+    #[test]
+    fn stirrer_domain_has_its_two_groups() {
+        let d = stirrer();
+        let m = halfmesh::Mesh2::from_indexed(&d.positions, &d.triangles).unwrap();
+        m.check().unwrap();
+        assert_eq!(m.boundary_loops().len(), 2);
+        let on_ellipse = d.vertex_tags.iter().filter(|&&t| t == 2).count();
+        assert_eq!(on_ellipse, 96);
+        assert!(
+            (5_000..=12_000).contains(&d.triangles.len()),
+            "{} triangles",
+            d.triangles.len()
+        );
     }
 }
