@@ -1,126 +1,53 @@
-//! Boundary motions: `motion.json` (translate / rotate / scale named
-//! boundary groups; unlisted boundaries stay fixed) and explicit per-vertex
-//! targets (CSV `vertex,x,y`), resolved to per-vertex targets and checked:
-//! unknown groups, vertices moved inconsistently by two groups, and a
-//! boundary that self-intersects after the move (exact segment tests,
-//! grid-bucketed so it is not quadratic) are errors.
+//! Boundary motions: `motion.json` (named boundary groups translated,
+//! rotated or scaled, steadily or through keyframes; unlisted boundaries
+//! stay fixed) and explicit per-vertex targets (CSV `vertex,x,y`).
+//!
+//! A motion is a path in time. [`Motion::frame_count`] frames are spread
+//! evenly over [`Motion::time_span`]; at time `t` a steady move applies the
+//! fraction `(t − start) / (end − start)` of its translation, angle and
+//! change of scale (a rotation with a translation turns about the
+//! translated centre, and 360° is a full turn, seen by the frames between),
+//! and a keyframed move interpolates its poses linearly, held before the
+//! first keyframe and after the last. Targets are always computed from the
+//! initial positions.
+//!
+//! Rejected, each with an error naming the place: unknown keys anywhere,
+//! keyframe times that do not increase, `frames` that is not a whole number
+//! from 1 to [`MAX_FRAMES`], unknown groups, vertices moved inconsistently
+//! by two groups, and ([`Motion::check_path`]) a boundary that at some frame
+//! self-intersects, a body that leaves the domain or enters another body.
+
+mod check;
+mod csv;
+mod error;
+mod grid;
+mod parse;
+mod path;
 
 use std::collections::HashMap;
 
-use halfmesh::geom::orient2d;
-use serde::Deserialize;
-use thiserror::Error;
-
-/// Why a motion was rejected.
-#[derive(Debug, Error, PartialEq)]
-pub enum MotionError {
-    /// The JSON does not follow the schema.
-    #[error("motion file, line {line}: {message}")]
-    Json {
-        /// 1-based line.
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// A move is neither translate, rotate nor scale, or has two of them.
-    #[error(
-        "move {index} (boundary {boundary:?}) must have exactly one of translate, rotate, scale"
-    )]
-    BadMove {
-        /// Index in `moves`.
-        index: usize,
-        /// Its group.
-        boundary: String,
-    },
-    /// A number in the motion is not finite.
-    #[error("move {index} (boundary {boundary:?}) has a non-finite number")]
-    NonFinite {
-        /// Index in `moves`.
-        index: usize,
-        /// Its group.
-        boundary: String,
-    },
-    /// The group named by a move does not exist.
-    #[error("unknown boundary group {name:?} (known: {known})")]
-    UnknownGroup {
-        /// The name.
-        name: String,
-        /// Known names, comma-separated.
-        known: String,
-    },
-    /// A vertex of two groups gets two different targets.
-    #[error("vertex {vertex} is in groups {first:?} and {second:?}, which move it differently")]
-    Inconsistent {
-        /// The vertex.
-        vertex: u32,
-        /// First group moving it.
-        first: String,
-        /// Second group moving it.
-        second: String,
-    },
-    /// A CSV line is malformed.
-    #[error("targets CSV, line {line}: {message}")]
-    Csv {
-        /// 1-based line.
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// Two boundary edges intersect after the move.
-    #[error("the moved boundary self-intersects: edge {a:?} crosses edge {b:?}")]
-    SelfIntersection {
-        /// First edge (vertex pair).
-        a: [u32; 2],
-        /// Second edge.
-        b: [u32; 2],
-    },
-}
-
-/// One rigid or scaling move of a group.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Transform {
-    /// `new = old + d`.
-    Translate([f64; 2]),
-    /// `new = c + R(degrees)(old − c)`, counter-clockwise for positive angles.
-    Rotate {
-        /// Centre.
-        center: [f64; 2],
-        /// Angle in degrees.
-        degrees: f64,
-    },
-    /// `new = c + factor (old − c)`.
-    Scale {
-        /// Centre.
-        center: [f64; 2],
-        /// Factor.
-        factor: f64,
-    },
-}
-
-impl Transform {
-    /// The image of `p`.
-    pub fn apply(&self, p: [f64; 2]) -> [f64; 2] {
-        match *self {
-            Transform::Translate(d) => [p[0] + d[0], p[1] + d[1]],
-            Transform::Rotate { center: c, degrees } => {
-                let (s, co) = degrees.to_radians().sin_cos();
-                let (x, y) = (p[0] - c[0], p[1] - c[1]);
-                [c[0] + co * x - s * y, c[1] + s * x + co * y]
-            }
-            Transform::Scale { center: c, factor } => {
-                [c[0] + factor * (p[0] - c[0]), c[1] + factor * (p[1] - c[1])]
-            }
-        }
-    }
-}
+pub use csv::targets_from_csv;
+pub use error::MotionError;
+pub use grid::check_boundary;
+pub use parse::MAX_FRAMES;
+pub use path::{Keyframe, MovePath, Pose, Transform};
 
 /// A group move.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroupMove {
     /// Group name (a physical curve group).
     pub boundary: String,
-    /// The move.
-    pub transform: Transform,
+    /// How it moves in time.
+    pub path: MovePath,
+}
+
+/// The paper's FEMWARP coefficients `(α, β)` of a bench case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PaperCoefficients {
+    /// Coefficient of `−u_xx`.
+    pub alpha: f64,
+    /// Coefficient of `−u_yy`.
+    pub beta: f64,
 }
 
 /// A parsed `motion.json`.
@@ -128,94 +55,88 @@ pub struct GroupMove {
 pub struct Motion {
     /// The moves, in file order.
     pub moves: Vec<GroupMove>,
-}
-
-#[derive(Deserialize)]
-struct RawCentered {
-    center: [f64; 2],
-    #[serde(default)]
-    degrees: Option<f64>,
-    #[serde(default)]
-    factor: Option<f64>,
-}
-
-#[derive(Deserialize)]
-struct RawMove {
-    boundary: String,
-    #[serde(default)]
-    translate: Option<[f64; 2]>,
-    #[serde(default)]
-    rotate: Option<RawCentered>,
-    #[serde(default)]
-    scale: Option<RawCentered>,
-}
-
-#[derive(Deserialize)]
-struct RawMotion {
-    moves: Vec<RawMove>,
+    /// Top-level `"frames"`: follow the motion in this many equal steps
+    /// (`None` when not given).
+    pub frames: Option<usize>,
+    /// `"case"`: the case's name.
+    pub case: Option<String>,
+    /// `"description"`: free text.
+    pub description: Option<String>,
+    /// `"paper_coefficients"`: the paper's `(α, β)` for this case.
+    pub paper_coefficients: Option<PaperCoefficients>,
 }
 
 impl Motion {
     /// Parses the JSON text of a motion file.
     pub fn from_json(text: &str) -> Result<Motion, MotionError> {
-        let raw: RawMotion = serde_json::from_str(text).map_err(|e| MotionError::Json {
-            line: e.line(),
-            message: e.to_string(),
-        })?;
-        let mut moves = Vec::with_capacity(raw.moves.len());
-        for (index, m) in raw.moves.into_iter().enumerate() {
-            let bad = || MotionError::BadMove {
-                index,
-                boundary: m.boundary.clone(),
-            };
-            let transform = match (&m.translate, &m.rotate, &m.scale) {
-                (Some(d), None, None) => Transform::Translate(*d),
-                (None, Some(r), None) => Transform::Rotate {
-                    center: r.center,
-                    degrees: r.degrees.ok_or_else(bad)?,
-                },
-                (None, None, Some(s)) => Transform::Scale {
-                    center: s.center,
-                    factor: s.factor.ok_or_else(bad)?,
-                },
-                _ => return Err(bad()),
-            };
-            let finite = match transform {
-                Transform::Translate(d) => d.iter().all(|x| x.is_finite()),
-                Transform::Rotate { center, degrees } => {
-                    center.iter().all(|x| x.is_finite()) && degrees.is_finite()
-                }
-                Transform::Scale { center, factor } => {
-                    center.iter().all(|x| x.is_finite()) && factor.is_finite()
-                }
-            };
-            if !finite {
-                return Err(MotionError::NonFinite {
-                    index,
-                    boundary: m.boundary,
-                });
-            }
-            moves.push(GroupMove {
-                boundary: m.boundary,
-                transform,
-            });
-        }
-        Ok(Motion { moves })
+        parse::motion_from_json(text)
     }
 
-    /// Per-vertex targets `(vertex, target)` of the moved groups; `groups`
-    /// are the named boundary groups with their vertices. Vertices of
-    /// unlisted groups do not appear (they stay where they are).
-    pub fn resolve(
+    /// Frames to follow: `frames` if given, else the largest number of
+    /// keyframe intervals of any move, else 1.
+    pub fn frame_count(&self) -> usize {
+        self.frames
+            .or_else(|| {
+                self.moves
+                    .iter()
+                    .map(|m| m.path.keyframes().len().saturating_sub(1))
+                    .max()
+            })
+            .filter(|&n| n > 0)
+            .unwrap_or(1)
+    }
+
+    /// `(start, end)` time: the first and last keyframe times over all
+    /// moves; `(0, 1)` without keyframes, and `(s, s + 1)` when every
+    /// keyframe is at the one time `s` (so steady moves still take a unit
+    /// of time and the span is never empty).
+    pub fn time_span(&self) -> (f64, f64) {
+        let times = self
+            .moves
+            .iter()
+            .flat_map(|m| m.path.keyframes())
+            .map(|k| k.time);
+        let (lo, hi) = times.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| {
+            (lo.min(t), hi.max(t))
+        });
+        if lo > hi {
+            (0.0, 1.0)
+        } else if lo == hi {
+            (lo, lo + 1.0)
+        } else {
+            (lo, hi)
+        }
+    }
+
+    /// Time of frame `k` of `n` (`k = 0..=n`), spread evenly over
+    /// [`Motion::time_span`]; frame `n` is exactly the end (and `n = 0`
+    /// means the end too: no path).
+    pub fn frame_time(&self, k: usize, n: usize) -> f64 {
+        let (start, end) = self.time_span();
+        if k >= n {
+            return end;
+        }
+        path::lerp(start, end, k as f64 / n as f64)
+    }
+
+    /// Per-vertex targets `(vertex, target)` at time `t` for the vertices
+    /// of the moved groups, computed from the initial `positions`, sorted by
+    /// vertex; `groups` are the named boundary groups with their vertices.
+    /// Vertices of unlisted groups do not appear (they stay where they
+    /// are). Errors: a move naming an unknown group, a vertex two groups
+    /// move to different places, a target that is not finite.
+    pub fn resolve_at(
         &self,
         positions: &[[f64; 2]],
         groups: &[(String, Vec<u32>)],
+        t: f64,
     ) -> Result<Vec<(u32, [f64; 2])>, MotionError> {
         let by_name: HashMap<&str, &Vec<u32>> =
             groups.iter().map(|(n, v)| (n.as_str(), v)).collect();
         // Vertex → (target, index of the move that set it).
         let mut set: HashMap<u32, ([f64; 2], usize)> = HashMap::new();
         let scale = bbox_diagonal(positions).max(f64::MIN_POSITIVE);
+        let span = self.time_span();
         for (mi, m) in self.moves.iter().enumerate() {
             let verts = by_name.get(m.boundary.as_str()).ok_or_else(|| {
                 let mut known: Vec<&str> = groups.iter().map(|g| g.0.as_str()).collect();
@@ -225,13 +146,20 @@ impl Motion {
                     known: known.join(", "),
                 }
             })?;
+            let transform = m.path.at(t, span);
             for &v in verts.iter() {
                 let Some(&p) = positions.get(v as usize) else {
                     continue;
                 };
-                let t = m.transform.apply(p);
+                let target = transform.apply(p);
+                if !target.iter().all(|x| x.is_finite()) {
+                    return Err(MotionError::NonFiniteTarget {
+                        vertex: v,
+                        boundary: m.boundary.clone(),
+                    });
+                }
                 if let Some(&(old, oi)) = set.get(&v) {
-                    let d = (old[0] - t[0]).abs().max((old[1] - t[1]).abs());
+                    let d = (old[0] - target[0]).abs().max((old[1] - target[1]).abs());
                     if d > 1e-12 * scale {
                         return Err(MotionError::Inconsistent {
                             vertex: v,
@@ -240,13 +168,22 @@ impl Motion {
                         });
                     }
                 } else {
-                    set.insert(v, (t, mi));
+                    set.insert(v, (target, mi));
                 }
             }
         }
         let mut out: Vec<(u32, [f64; 2])> = set.into_iter().map(|(v, (t, _))| (v, t)).collect();
         out.sort_unstable_by_key(|e| e.0);
         Ok(out)
+    }
+
+    /// The targets at the end of the motion: `resolve_at(time_span().1)`.
+    pub fn resolve(
+        &self,
+        positions: &[[f64; 2]],
+        groups: &[(String, Vec<u32>)],
+    ) -> Result<Vec<(u32, [f64; 2])>, MotionError> {
+        self.resolve_at(positions, groups, self.time_span().1)
     }
 }
 
@@ -287,146 +224,6 @@ fn bbox_diagonal(p: &[[f64; 2]]) -> f64 {
         return 0.0;
     }
     ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2)).sqrt()
-}
-
-/// Parses `vertex,x,y` lines (a header line and `#` comments are skipped).
-pub fn targets_from_csv(
-    text: &str,
-    n_vertices: usize,
-) -> Result<Vec<(u32, [f64; 2])>, MotionError> {
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let l = line.trim();
-        if l.is_empty() || l.starts_with('#') {
-            continue;
-        }
-        let f: Vec<&str> = l.split(',').map(str::trim).collect();
-        let err = |message: String| MotionError::Csv {
-            line: i + 1,
-            message,
-        };
-        if f.len() != 3 {
-            return Err(err(format!(
-                "expected 3 fields vertex,x,y, found {}",
-                f.len()
-            )));
-        }
-        let Ok(v) = f[0].parse::<usize>() else {
-            if out.is_empty() && f[0].parse::<f64>().is_err() {
-                continue; // header
-            }
-            return Err(err(format!("bad vertex index {:?}", f[0])));
-        };
-        if v >= n_vertices {
-            return Err(err(format!(
-                "vertex {v} does not exist ({n_vertices} vertices)"
-            )));
-        }
-        let coord = |s: &str| {
-            s.parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| err(format!("bad coordinate {s:?}")))
-        };
-        out.push((v as u32, [coord(f[1])?, coord(f[2])?]));
-    }
-    Ok(out)
-}
-
-/// Exact test: do the closed segments `ab` and `cd` share a point?
-fn segments_intersect(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
-    let o1 = orient2d(a, b, c);
-    let o2 = orient2d(a, b, d);
-    let o3 = orient2d(c, d, a);
-    let o4 = orient2d(c, d, b);
-    let opposite = |x: f64, y: f64| (x > 0.0 && y < 0.0) || (x < 0.0 && y > 0.0);
-    if opposite(o1, o2) && opposite(o3, o4) {
-        return true;
-    }
-    let on = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
-        // r collinear with pq: inside the bounding box means on the segment.
-        r[0] >= p[0].min(q[0])
-            && r[0] <= p[0].max(q[0])
-            && r[1] >= p[1].min(q[1])
-            && r[1] <= p[1].max(q[1])
-    };
-    (o1 == 0.0 && on(a, b, c))
-        || (o2 == 0.0 && on(a, b, d))
-        || (o3 == 0.0 && on(c, d, a))
-        || (o4 == 0.0 && on(c, d, b))
-}
-
-/// Checks that no two boundary edges intersect at `positions` (edges
-/// sharing a vertex may only meet there). Edges are bucketed on a uniform
-/// grid of about one edge length, so the cost is near linear.
-pub fn check_boundary(positions: &[[f64; 2]], edges: &[[u32; 2]]) -> Result<(), MotionError> {
-    let ne = edges.len();
-    if ne < 2 {
-        return Ok(());
-    }
-    let p = |v: u32| positions[v as usize];
-    let mut lo = [f64::INFINITY; 2];
-    let mut hi = [f64::NEG_INFINITY; 2];
-    let mut total = 0.0;
-    for e in edges {
-        for v in e {
-            for k in 0..2 {
-                lo[k] = lo[k].min(p(*v)[k]);
-                hi[k] = hi[k].max(p(*v)[k]);
-            }
-        }
-        let (a, b) = (p(e[0]), p(e[1]));
-        total += ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
-    }
-    let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(f64::MIN_POSITIVE);
-    // About one edge per cell, at most 2048 cells a side.
-    let cell = (total / ne as f64)
-        .max(span / 2048.0)
-        .max(f64::MIN_POSITIVE);
-    let nx = (((hi[0] - lo[0]) / cell) as usize + 1).min(2048);
-    let ny = (((hi[1] - lo[1]) / cell) as usize + 1).min(2048);
-    let idx = |x: f64, k: usize, n: usize| (((x - lo[k]) / cell) as usize).min(n - 1);
-    let mut cells: HashMap<(usize, usize), Vec<u32>> = HashMap::new();
-    for (i, e) in edges.iter().enumerate() {
-        let (a, b) = (p(e[0]), p(e[1]));
-        let (x0, x1) = (idx(a[0].min(b[0]), 0, nx), idx(a[0].max(b[0]), 0, nx));
-        let (y0, y1) = (idx(a[1].min(b[1]), 1, ny), idx(a[1].max(b[1]), 1, ny));
-        for cx in x0..=x1 {
-            for cy in y0..=y1 {
-                cells.entry((cx, cy)).or_default().push(i as u32);
-            }
-        }
-    }
-    let mut keys: Vec<&(usize, usize)> = cells.keys().collect();
-    keys.sort_unstable();
-    for key in keys {
-        let list = &cells[key];
-        for (k, &i) in list.iter().enumerate() {
-            for &j in &list[k + 1..] {
-                let (e, f) = (edges[i as usize], edges[j as usize]);
-                let shared: Vec<u32> = e.iter().filter(|v| f.contains(v)).copied().collect();
-                let hit = match shared.len() {
-                    0 => segments_intersect(p(e[0]), p(e[1]), p(f[0]), p(f[1])),
-                    1 => {
-                        // Meeting at the shared vertex is fine; folding back
-                        // along each other is not.
-                        let s = shared[0];
-                        let eo = if e[0] == s { e[1] } else { e[0] };
-                        let fo = if f[0] == s { f[1] } else { f[0] };
-                        let (ps, pe, pf) = (p(s), p(eo), p(fo));
-                        orient2d(ps, pe, pf) == 0.0
-                            && (pe[0] - ps[0]) * (pf[0] - ps[0]) + (pe[1] - ps[1]) * (pf[1] - ps[1])
-                                > 0.0
-                    }
-                    _ => true, // a duplicated edge
-                };
-                if hit {
-                    return Err(MotionError::SelfIntersection { a: e, b: f });
-                }
-            }
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -474,24 +271,6 @@ mod tests {
             Motion::from_json(r#"{"moves": [{"boundary": "a"}]}"#),
             Err(MotionError::BadMove { index: 0, .. })
         ));
-        assert!(matches!(
-            Motion::from_json("{\"moves\": [\n{\"boundary\": 3}]}"),
-            Err(MotionError::Json { line: 2, .. })
-        ));
-    }
-
-    #[test]
-    fn csv_targets() {
-        let t = targets_from_csv("vertex,x,y\n0, 1.5, 2\n# c\n2,3,4\n", 3).unwrap();
-        assert_eq!(t, vec![(0, [1.5, 2.0]), (2, [3.0, 4.0])]);
-        assert!(matches!(
-            targets_from_csv("0,1,2\n7,1,2\n", 3),
-            Err(MotionError::Csv { line: 2, .. })
-        ));
-        assert!(matches!(
-            targets_from_csv("0,1\n", 3),
-            Err(MotionError::Csv { line: 1, .. })
-        ));
     }
 
     #[test]
@@ -523,5 +302,134 @@ mod tests {
             q[0] -= 0.5;
         }
         assert!(check_boundary(&p, &edges).is_err());
+    }
+
+    fn bar_keys(frames: &str) -> Motion {
+        Motion::from_json(&format!(
+            r#"{{"moves": [{{"boundary": "bar", "keyframes": [
+                {{"time": 0, "translate": [0, 0]}},
+                {{"time": 1, "translate": [0, 2.85]}},
+                {{"time": 2, "translate": [0, 0]}}]}}]{frames}}}"#
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn frames_and_times_of_a_keyframed_path() {
+        let m = bar_keys("");
+        assert_eq!(m.frame_count(), 2, "one frame per keyframe interval");
+        assert_eq!(m.time_span(), (0.0, 2.0));
+        let m = bar_keys(r#", "frames": 40"#);
+        assert_eq!(m.frame_count(), 40);
+        assert_eq!(m.frame_time(0, 40), 0.0);
+        assert_eq!(m.frame_time(20, 40), 1.0);
+        assert_eq!(m.frame_time(10, 40), 0.5);
+        assert_eq!(m.frame_time(40, 40), 2.0);
+        let p = [[3.0, 2.0], [9.0, 9.0]];
+        let groups = vec![("bar".to_string(), vec![0]), ("outer".to_string(), vec![1])];
+        let y = |k: usize| {
+            let t = m.resolve_at(&p, &groups, m.frame_time(k, 40)).unwrap();
+            assert_eq!(t.len(), 1);
+            assert_eq!(t[0].0, 0);
+            assert_eq!(t[0].1[0], 3.0);
+            t[0].1[1] - 2.0
+        };
+        assert_eq!(y(0), 0.0);
+        assert!((y(10) - 1.425).abs() < 1e-12);
+        assert!((y(20) - 2.85).abs() < 1e-12, "the top at time 1");
+        assert!((y(30) - 1.425).abs() < 1e-12);
+        assert_eq!(y(40), 0.0, "back where it started");
+        assert_eq!(m.resolve(&p, &groups).unwrap(), vec![(0, [3.0, 2.0])]);
+    }
+
+    #[test]
+    fn a_sampled_sine_pitch_is_linear_between_samples() {
+        // An airfoil pitching ±25° about its quarter chord, 16 samples a period.
+        let keys: Vec<String> = (0..=16)
+            .map(|i| {
+                let t = i as f64 / 16.0;
+                let d = 25.0 * (2.0 * std::f64::consts::PI * t).sin();
+                format!(r#"{{"time": {t}, "rotate": {{"center": [0.25, 0], "degrees": {d}}}}}"#)
+            })
+            .collect();
+        let m = Motion::from_json(&format!(
+            r#"{{"moves": [{{"boundary": "wing", "keyframes": [{}]}}], "frames": 64}}"#,
+            keys.join(",")
+        ))
+        .unwrap();
+        assert_eq!(m.frame_count(), 64);
+        let p = [[1.25, 0.0]]; // one chord behind the centre
+        let groups = vec![("wing".to_string(), vec![0])];
+        let angle = |t: f64| {
+            let q = m.resolve_at(&p, &groups, t).unwrap()[0].1;
+            (q[1]).atan2(q[0] - 0.25).to_degrees()
+        };
+        for k in 0..=64 {
+            let t = m.frame_time(k, 64);
+            let sample = |i: usize| 25.0 * (2.0 * std::f64::consts::PI * i as f64 / 16.0).sin();
+            let (i, w) = ((t * 16.0).floor() as usize, (t * 16.0).fract());
+            let expect = if i >= 16 {
+                sample(16)
+            } else {
+                (1.0 - w) * sample(i) + w * sample(i + 1)
+            };
+            assert!(
+                (angle(t) - expect).abs() < 1e-9,
+                "frame {k}: {} vs {expect}",
+                angle(t)
+            );
+        }
+        assert!((angle(0.25) - 25.0).abs() < 1e-9);
+        assert!((angle(0.75) + 25.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_steady_translation_and_rotation_share_the_fraction() {
+        let m = Motion::from_json(
+            r#"{"moves": [{"boundary": "a", "translate": [4, 0],
+                "rotate": {"center": [1, 0], "degrees": 180}}], "frames": 2}"#,
+        )
+        .unwrap();
+        assert_eq!(m.frame_count(), 2);
+        assert_eq!(m.time_span(), (0.0, 1.0));
+        let p = [[2.0, 0.0]];
+        let groups = vec![("a".to_string(), vec![0])];
+        // Half way: the centre moved to (3, 0), the point turned 90° about it.
+        let half = m.resolve_at(&p, &groups, m.frame_time(1, 2)).unwrap()[0].1;
+        assert_eq!(half, [3.0, 1.0]);
+        let end = m.resolve(&p, &groups).unwrap()[0].1;
+        assert_eq!(end, [4.0, 0.0]);
+    }
+
+    #[test]
+    fn frame_count_and_span_without_paths() {
+        let m = Motion::from_json(JSON).unwrap();
+        assert_eq!((m.frame_count(), m.time_span()), (1, (0.0, 1.0)));
+        assert_eq!((m.frame_time(0, 1), m.frame_time(1, 1)), (0.0, 1.0));
+        assert_eq!(m.frame_time(0, 0), 1.0);
+        // A single keyframe holds its pose; the span still has length.
+        let one = Motion::from_json(
+            r#"{"moves": [{"boundary": "a", "keyframes": [{"time": 3, "translate": [1, 0]}]}]}"#,
+        )
+        .unwrap();
+        assert_eq!((one.frame_count(), one.time_span()), (1, (3.0, 4.0)));
+    }
+
+    #[test]
+    fn huge_moves_are_refused_at_the_vertex() {
+        let m = Motion::from_json(
+            r#"{"moves": [{"boundary": "a", "scale": {"center": [0, 0], "factor": 1e300}}]}"#,
+        )
+        .unwrap();
+        let e = m
+            .resolve(&[[1e10, 0.0]], &[("a".into(), vec![0])])
+            .unwrap_err();
+        assert_eq!(
+            e,
+            MotionError::NonFiniteTarget {
+                vertex: 0,
+                boundary: "a".into()
+            }
+        );
     }
 }
