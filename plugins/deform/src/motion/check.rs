@@ -200,3 +200,159 @@ impl Motion {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 20 × 10 box ("outer") with a 4 × 4 body ("body") at [2, 6] × [3, 7]
+    /// and a unit square ("small") at [12, 13] × [4.5, 5.5].
+    fn domain() -> (Vec<[f64; 2]>, Vec<[u32; 2]>, Vec<(String, Vec<u32>)>) {
+        let mut p = Vec::new();
+        let mut edges = Vec::new();
+        let mut groups = Vec::new();
+        for (name, lo, hi) in [
+            ("outer", [0.0, 0.0], [20.0, 10.0]),
+            ("body", [2.0, 3.0], [6.0, 7.0]),
+            ("small", [12.0, 4.5], [13.0, 5.5]),
+        ] {
+            let base = p.len() as u32;
+            p.extend([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]]);
+            edges.extend((0..4).map(|k| [base + k, base + (k + 1) % 4]));
+            groups.push((name.to_string(), (base..base + 4).collect()));
+        }
+        (p, edges, groups)
+    }
+
+    fn check(json: &str, n: Option<usize>) -> Result<(), MotionError> {
+        let m = Motion::from_json(json).unwrap();
+        let (p, e, g) = domain();
+        m.check_path(&p, &e, &g, n.unwrap_or(m.frame_count()))
+    }
+
+    #[test]
+    fn a_motion_inside_the_domain_passes() {
+        let ok = [
+            r#"{"moves": [{"boundary": "body", "translate": [0, 2.5]}]}"#,
+            r#"{"moves": [{"boundary": "body", "translate": [4, 0]},
+                          {"boundary": "small", "rotate": {"center": [12.5, 5], "degrees": 720}}],
+                "frames": 16}"#,
+        ];
+        for json in ok {
+            assert_eq!(check(json, None), Ok(()), "{json}");
+        }
+    }
+
+    #[test]
+    fn a_body_jumping_out_of_the_domain_is_refused() {
+        // Frame 1 has the body at y 13..17, wholly outside: no edge crosses.
+        let e = check(
+            r#"{"moves": [{"boundary": "body", "translate": [0, 10]}]}"#,
+            None,
+        );
+        match e {
+            Err(MotionError::LeavesDomain {
+                frame,
+                time,
+                body,
+                container,
+                ..
+            }) => {
+                assert_eq!((frame, time), (1, 1.0));
+                assert_eq!((body.as_str(), container.as_str()), ("body", "outer"));
+            }
+            e => panic!("{e:?}"),
+        }
+        // In ten frames it touches the top wall first, at frame 3 (y 6..10).
+        match check(
+            r#"{"moves": [{"boundary": "body", "translate": [0, 10]}]}"#,
+            Some(10),
+        ) {
+            Err(e @ MotionError::Crossing { frame: 3, .. }) => {
+                let text = e.to_string();
+                assert!(
+                    text.contains("frame 3") && text.contains("time 0.3"),
+                    "{text}"
+                );
+                assert!(text.contains("body") && text.contains("outer"), "{text}");
+            }
+            e => panic!("{e:?}"),
+        }
+    }
+
+    #[test]
+    fn a_body_swallowing_another_is_refused() {
+        // In one frame the body lands around the small square.
+        let json = r#"{"moves": [{"boundary": "body", "translate": [8.5, -0.5]}]}"#;
+        match check(json, None) {
+            Err(MotionError::Overlap {
+                frame: 1,
+                body,
+                other,
+                ..
+            }) => assert_eq!((body.as_str(), other.as_str()), ("small", "body")),
+            e => panic!("{e:?}"),
+        }
+        // Frame by frame it touches the small square on the way.
+        assert!(matches!(
+            check(json, Some(17)),
+            Err(MotionError::Crossing { .. })
+        ));
+    }
+
+    #[test]
+    fn the_path_is_checked_not_only_its_end() {
+        // Out through the top wall and back: the end is the start.
+        let json = r#"{"moves": [{"boundary": "body", "keyframes": [
+            {"time": 0, "translate": [0, 0]},
+            {"time": 1, "translate": [0, 10]},
+            {"time": 2, "translate": [0, 0]}]}]}"#;
+        match check(json, None) {
+            Err(MotionError::LeavesDomain { frame: 1, time, .. }) => assert_eq!(time, 1.0),
+            e => panic!("{e:?}"),
+        }
+        // A full turn of a 12-long bar in the 10-high box: the end is the
+        // start, but upright (frame 1 of 4) it crosses both long walls.
+        let (mut p, e, g) = domain();
+        p[4..8].copy_from_slice(&[[4.0, 4.5], [16.0, 4.5], [16.0, 5.5], [4.0, 5.5]]);
+        p[8..12].copy_from_slice(&[[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]]);
+        let m = Motion::from_json(
+            r#"{"moves": [{"boundary": "body", "rotate": {"center": [10, 5], "degrees": 360}}]}"#,
+        )
+        .unwrap();
+        assert_eq!(m.check_path(&p, &e, &g, 1), Ok(()));
+        match m.check_path(&p, &e, &g, 4) {
+            Err(MotionError::Crossing {
+                frame: 1,
+                a_body,
+                b_body,
+                ..
+            }) => {
+                let mut bodies = [a_body, b_body];
+                bodies.sort();
+                assert_eq!(bodies, ["body".to_string(), "outer".to_string()]);
+            }
+            r => panic!("{r:?}"),
+        }
+    }
+
+    #[test]
+    fn bad_groups_and_edges_are_errors_not_panics() {
+        let (p, mut e, g) = domain();
+        let m =
+            Motion::from_json(r#"{"moves": [{"boundary": "nope", "translate": [0, 1]}]}"#).unwrap();
+        match m.check_path(&p, &e, &g, 3) {
+            Err(MotionError::AtFrame {
+                frame: 0, source, ..
+            }) => {
+                assert!(matches!(*source, MotionError::UnknownGroup { .. }))
+            }
+            r => panic!("{r:?}"),
+        }
+        e.push([0, 99]);
+        assert!(matches!(
+            m.check_path(&p, &e, &g, 3),
+            Err(MotionError::EdgeOutOfRange { edge: [0, 99], .. })
+        ));
+    }
+}

@@ -249,3 +249,39 @@ pub fn check_boundary(positions: &[[f64; 2]], edges: &[[u32; 2]]) -> Result<(), 
         None => Ok(()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn boundary_self_intersection() {
+        // Outer square 0..3 and an inner square 4..7.
+        let mut p = vec![[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]];
+        p.extend([[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]]);
+        let edges = [
+            [0, 1],
+            [1, 2],
+            [2, 3],
+            [3, 0],
+            [4, 7],
+            [7, 6],
+            [6, 5],
+            [5, 4],
+        ];
+        assert_eq!(check_boundary(&p, &edges), Ok(()));
+        // Move the inner square through the right wall.
+        for q in &mut p[4..] {
+            q[0] += 2.5;
+        }
+        assert!(matches!(
+            check_boundary(&p, &edges),
+            Err(MotionError::SelfIntersection { .. })
+        ));
+        // Touching exactly also counts.
+        for q in &mut p[4..] {
+            q[0] -= 0.5;
+        }
+        assert!(check_boundary(&p, &edges).is_err());
+    }
+}
