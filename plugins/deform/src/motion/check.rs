@@ -1,0 +1,358 @@
+//! The path checked frame by frame before any work: at every frame the
+//! boundary does not self-intersect (exact segment tests), and every
+//! boundary loop keeps the nesting it had in the initial mesh (a body stays
+//! inside the domain's outer loop and outside every other body), tested by
+//! exact ray crossing counts from one vertex of each loop. Without
+//! crossings a loop lies wholly inside or outside another, so one vertex
+//! decides for the whole loop.
+
+use super::grid::{check_edges, EdgeGrid};
+use super::{Motion, MotionError};
+
+/// The boundary loops (connected components of the boundary edges).
+struct Loops {
+    /// Loop of every edge.
+    of_edge: Vec<u32>,
+    /// One vertex per loop, whose position decides its nesting.
+    probe: Vec<u32>,
+    /// Per loop: its group names (`bar`, `outer`) or `loop N`.
+    names: Vec<String>,
+}
+
+impl Loops {
+    fn new(n_vertices: usize, edges: &[[u32; 2]], groups: &[(String, Vec<u32>)]) -> Self {
+        let mut parent: Vec<u32> = (0..n_vertices as u32).collect();
+        fn root(parent: &mut [u32], mut v: u32) -> u32 {
+            while parent[v as usize] != v {
+                let up = parent[parent[v as usize] as usize];
+                parent[v as usize] = up;
+                v = up;
+            }
+            v
+        }
+        for e in edges {
+            let (a, b) = (root(&mut parent, e[0]), root(&mut parent, e[1]));
+            parent[a.max(b) as usize] = a.min(b);
+        }
+        // Loops numbered in order of their first edge.
+        let mut id_of_root: Vec<u32> = vec![u32::MAX; n_vertices];
+        let (mut of_edge, mut probe) = (Vec::with_capacity(edges.len()), Vec::new());
+        for e in edges {
+            let r = root(&mut parent, e[0]) as usize;
+            if id_of_root[r] == u32::MAX {
+                id_of_root[r] = probe.len() as u32;
+                probe.push(e[0]);
+            }
+            of_edge.push(id_of_root[r]);
+        }
+        let mut names: Vec<Vec<&str>> = vec![Vec::new(); probe.len()];
+        for (name, verts) in groups {
+            let mut loops: Vec<u32> = verts
+                .iter()
+                .filter(|&&v| (v as usize) < n_vertices)
+                .map(|&v| id_of_root[root(&mut parent, v) as usize])
+                .filter(|&l| l != u32::MAX)
+                .collect();
+            loops.sort_unstable();
+            loops.dedup();
+            for l in loops {
+                names[l as usize].push(name);
+            }
+        }
+        let names = names
+            .into_iter()
+            .enumerate()
+            .map(|(l, n)| {
+                if n.is_empty() {
+                    format!("loop {l}")
+                } else {
+                    n.join("+")
+                }
+            })
+            .collect();
+        Loops {
+            of_edge,
+            probe,
+            names,
+        }
+    }
+
+    /// Per loop, the other loops around its probe vertex at `positions`
+    /// (ascending). Valid once the boundary is known not to self-intersect.
+    fn nesting(
+        &self,
+        grid: &mut EdgeGrid,
+        positions: &[[f64; 2]],
+        edges: &[[u32; 2]],
+    ) -> Vec<Vec<u32>> {
+        let mut parity = vec![false; self.probe.len()];
+        (0..self.probe.len())
+            .map(|l| {
+                parity.fill(false);
+                let q = positions[self.probe[l] as usize];
+                grid.ray(positions, edges, q, |e| {
+                    let m = self.of_edge[e] as usize;
+                    parity[m] = !parity[m];
+                });
+                parity[l] = false;
+                (0..parity.len() as u32)
+                    .filter(|&m| parity[m as usize])
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+impl Motion {
+    /// Checks the path frame by frame, `k = 0..=n` at
+    /// [`Motion::frame_time`]`(k, n)`: at the targets of every frame the
+    /// boundary does not self-intersect (exact segment tests), and every
+    /// boundary loop keeps the nesting of the initial mesh: a moved body (a
+    /// boundary loop containing a moved vertex) stays strictly inside the
+    /// domain's outer loop and outside every other body (exact
+    /// point-in-polygon by `orient2d` ray crossings). `boundary_edges` are
+    /// the mesh's boundary edges (vertex pairs, as
+    /// [`crate::topology::boundary_edges`] gives them). The error names the
+    /// frame, its time and the edges or groups involved. Near linear per
+    /// frame: edges are bucketed on a grid, and only pairs with a moved
+    /// edge are retested after frame 0.
+    pub fn check_path(
+        &self,
+        positions: &[[f64; 2]],
+        boundary_edges: &[[u32; 2]],
+        groups: &[(String, Vec<u32>)],
+        n: usize,
+    ) -> Result<(), MotionError> {
+        let edges = boundary_edges;
+        check_edges(positions.len(), edges)?;
+        let loops = Loops::new(positions.len(), edges, groups);
+        let mut grid = EdgeGrid::new(positions, edges);
+        grid.fill(positions, edges);
+        let initial = loops.nesting(&mut grid, positions, edges);
+        let mut moved_vertex = vec![false; positions.len()];
+        for m in &self.moves {
+            if let Some((_, verts)) = groups.iter().find(|g| g.0 == m.boundary) {
+                for &v in verts {
+                    if let Some(f) = moved_vertex.get_mut(v as usize) {
+                        *f = true;
+                    }
+                }
+            }
+        }
+        let moved_edge: Vec<bool> = edges
+            .iter()
+            .map(|e| moved_vertex[e[0] as usize] || moved_vertex[e[1] as usize])
+            .collect();
+        let mut x = positions.to_vec();
+        for frame in 0..=n {
+            let time = self.frame_time(frame, n);
+            let at_frame = |source| MotionError::AtFrame {
+                frame,
+                time,
+                source: Box::new(source),
+            };
+            let targets = self.resolve_at(positions, groups, time).map_err(at_frame)?;
+            for &(v, p) in &targets {
+                x[v as usize] = p;
+            }
+            grid.fill(&x, edges);
+            // Two fixed edges keep their relation: frame 0 checks every
+            // pair once, later frames only those with a moved edge.
+            let skip = |i: usize, j: usize| frame > 0 && !moved_edge[i] && !moved_edge[j];
+            if let Some((i, j)) = grid.find_crossing(&x, edges, skip) {
+                let body = |e: usize| loops.names[loops.of_edge[e] as usize].clone();
+                return Err(MotionError::Crossing {
+                    frame,
+                    time,
+                    a: edges[i],
+                    a_body: body(i),
+                    b: edges[j],
+                    b_body: body(j),
+                });
+            }
+            let now = loops.nesting(&mut grid, &x, edges);
+            for (l, (was, is)) in initial.iter().zip(&now).enumerate() {
+                if was == is {
+                    continue;
+                }
+                let vertex = loops.probe[l];
+                let name = |m: u32| loops.names[m as usize].clone();
+                if let Some(&left) = was.iter().find(|m| !is.contains(m)) {
+                    return Err(MotionError::LeavesDomain {
+                        frame,
+                        time,
+                        body: name(l as u32),
+                        vertex,
+                        container: name(left),
+                    });
+                }
+                if let Some(&entered) = is.iter().find(|m| !was.contains(m)) {
+                    return Err(MotionError::Overlap {
+                        frame,
+                        time,
+                        body: name(l as u32),
+                        other: name(entered),
+                        vertex,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 20 × 10 box ("outer") with a 4 × 4 body ("body") at [2, 6] × [3, 7]
+    /// and a unit square ("small") at [12, 13] × [4.5, 5.5].
+    fn domain() -> (Vec<[f64; 2]>, Vec<[u32; 2]>, Vec<(String, Vec<u32>)>) {
+        let mut p = Vec::new();
+        let mut edges = Vec::new();
+        let mut groups = Vec::new();
+        for (name, lo, hi) in [
+            ("outer", [0.0, 0.0], [20.0, 10.0]),
+            ("body", [2.0, 3.0], [6.0, 7.0]),
+            ("small", [12.0, 4.5], [13.0, 5.5]),
+        ] {
+            let base = p.len() as u32;
+            p.extend([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]]);
+            edges.extend((0..4).map(|k| [base + k, base + (k + 1) % 4]));
+            groups.push((name.to_string(), (base..base + 4).collect()));
+        }
+        (p, edges, groups)
+    }
+
+    fn check(json: &str, n: Option<usize>) -> Result<(), MotionError> {
+        let m = Motion::from_json(json).unwrap();
+        let (p, e, g) = domain();
+        m.check_path(&p, &e, &g, n.unwrap_or(m.frame_count()))
+    }
+
+    #[test]
+    fn a_motion_inside_the_domain_passes() {
+        let ok = [
+            r#"{"moves": [{"boundary": "body", "translate": [0, 2.5]}]}"#,
+            r#"{"moves": [{"boundary": "body", "translate": [4, 0]},
+                          {"boundary": "small", "rotate": {"center": [12.5, 5], "degrees": 720}}],
+                "frames": 16}"#,
+        ];
+        for json in ok {
+            assert_eq!(check(json, None), Ok(()), "{json}");
+        }
+    }
+
+    #[test]
+    fn a_body_jumping_out_of_the_domain_is_refused() {
+        // Frame 1 has the body at y 13..17, wholly outside: no edge crosses.
+        let e = check(
+            r#"{"moves": [{"boundary": "body", "translate": [0, 10]}]}"#,
+            None,
+        );
+        match e {
+            Err(MotionError::LeavesDomain {
+                frame,
+                time,
+                body,
+                container,
+                ..
+            }) => {
+                assert_eq!((frame, time), (1, 1.0));
+                assert_eq!((body.as_str(), container.as_str()), ("body", "outer"));
+            }
+            e => panic!("{e:?}"),
+        }
+        // In ten frames it touches the top wall first, at frame 3 (y 6..10).
+        match check(
+            r#"{"moves": [{"boundary": "body", "translate": [0, 10]}]}"#,
+            Some(10),
+        ) {
+            Err(e @ MotionError::Crossing { frame: 3, .. }) => {
+                let text = e.to_string();
+                assert!(
+                    text.contains("frame 3") && text.contains("time 0.3"),
+                    "{text}"
+                );
+                assert!(text.contains("body") && text.contains("outer"), "{text}");
+            }
+            e => panic!("{e:?}"),
+        }
+    }
+
+    #[test]
+    fn a_body_swallowing_another_is_refused() {
+        // In one frame the body lands around the small square.
+        let json = r#"{"moves": [{"boundary": "body", "translate": [8.5, -0.5]}]}"#;
+        match check(json, None) {
+            Err(MotionError::Overlap {
+                frame: 1,
+                body,
+                other,
+                ..
+            }) => assert_eq!((body.as_str(), other.as_str()), ("small", "body")),
+            e => panic!("{e:?}"),
+        }
+        // Frame by frame it touches the small square on the way.
+        assert!(matches!(
+            check(json, Some(17)),
+            Err(MotionError::Crossing { .. })
+        ));
+    }
+
+    #[test]
+    fn the_path_is_checked_not_only_its_end() {
+        // Out through the top wall and back: the end is the start.
+        let json = r#"{"moves": [{"boundary": "body", "keyframes": [
+            {"time": 0, "translate": [0, 0]},
+            {"time": 1, "translate": [0, 10]},
+            {"time": 2, "translate": [0, 0]}]}]}"#;
+        match check(json, None) {
+            Err(MotionError::LeavesDomain { frame: 1, time, .. }) => assert_eq!(time, 1.0),
+            e => panic!("{e:?}"),
+        }
+        // A full turn of a 12-long bar in the 10-high box: the end is the
+        // start, but upright (frame 1 of 4) it crosses both long walls.
+        let (mut p, e, g) = domain();
+        p[4..8].copy_from_slice(&[[4.0, 4.5], [16.0, 4.5], [16.0, 5.5], [4.0, 5.5]]);
+        p[8..12].copy_from_slice(&[[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]]);
+        let m = Motion::from_json(
+            r#"{"moves": [{"boundary": "body", "rotate": {"center": [10, 5], "degrees": 360}}]}"#,
+        )
+        .unwrap();
+        assert_eq!(m.check_path(&p, &e, &g, 1), Ok(()));
+        match m.check_path(&p, &e, &g, 4) {
+            Err(MotionError::Crossing {
+                frame: 1,
+                a_body,
+                b_body,
+                ..
+            }) => {
+                let mut bodies = [a_body, b_body];
+                bodies.sort();
+                assert_eq!(bodies, ["body".to_string(), "outer".to_string()]);
+            }
+            r => panic!("{r:?}"),
+        }
+    }
+
+    #[test]
+    fn bad_groups_and_edges_are_errors_not_panics() {
+        let (p, mut e, g) = domain();
+        let m =
+            Motion::from_json(r#"{"moves": [{"boundary": "nope", "translate": [0, 1]}]}"#).unwrap();
+        match m.check_path(&p, &e, &g, 3) {
+            Err(MotionError::AtFrame {
+                frame: 0, source, ..
+            }) => {
+                assert!(matches!(*source, MotionError::UnknownGroup { .. }))
+            }
+            r => panic!("{r:?}"),
+        }
+        e.push([0, 99]);
+        assert!(matches!(
+            m.check_path(&p, &e, &g, 3),
+            Err(MotionError::EdgeOutOfRange { edge: [0, 99], .. })
+        ));
+    }
+}
