@@ -62,7 +62,7 @@ impl Default for PathOptions {
 }
 
 /// What one frame did.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct FrameReport {
     /// Frame number (1 = the first step of the motion).
     pub frame: usize,
@@ -287,8 +287,6 @@ impl Runner<'_> {
             CoefficientChoice::Isotropic => Coefficients::ISOTROPIC,
             CoefficientChoice::Fixed(c) => c,
         };
-        let trace = std::env::var_os("HM_TRACE").is_some();
-        let clock = Instant::now();
         let mut x = if method.steps[0] {
             let op = Femwarp::with_symbolic(
                 &state.positions,
@@ -302,9 +300,6 @@ impl Runner<'_> {
         } else {
             moved
         };
-        if trace {
-            eprintln!("  warp {:.4}", clock.elapsed().as_secs_f64());
-        }
         let can_halve = depth < self.opt.max_halvings;
         let mut inverted = count_inverted(&x, &state.triangles);
         if inverted > 0 && method.steps[1] {
@@ -326,9 +321,6 @@ impl Runner<'_> {
             return Ok(Err(Stuck { inverted }));
         }
         self.frame.substeps += 1;
-        if trace {
-            eprintln!("  untangle {:.4}", clock.elapsed().as_secs_f64());
-        }
         state.positions = x;
         if self.opt.adapt || method.steps[2] {
             let rules = if self.opt.adapt {
@@ -355,9 +347,6 @@ impl Runner<'_> {
             *state = next;
             self.count(&rep);
         }
-        if trace {
-            eprintln!("  adapt {:.4}", clock.elapsed().as_secs_f64());
-        }
         let mut fixed = vec![false; state.positions.len()];
         for &([a, b], _) in &state.boundary {
             fixed[a as usize] = true;
@@ -373,16 +362,6 @@ impl Runner<'_> {
             method,
         )?;
         self.frame.flips += imp.flips;
-        if trace {
-            eprintln!(
-                "  smooth {:.4} (swap {:.4} smooth {:.4} rounds {} it {})",
-                clock.elapsed().as_secs_f64(),
-                imp.swap_seconds,
-                imp.smooth_seconds,
-                imp.rounds,
-                imp.smooth_iterations
-            );
-        }
         Ok(Ok(()))
     }
 

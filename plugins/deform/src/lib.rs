@@ -28,6 +28,7 @@ pub mod kernels;
 pub mod motion;
 pub mod nlcg;
 pub mod output;
+pub mod path;
 pub mod pipeline;
 pub mod report;
 pub mod sizing;

@@ -318,6 +318,7 @@ pub fn deform_with_progress(
         },
         initial,
         steps,
+        frames: Vec::new(),
         success,
         message,
     };

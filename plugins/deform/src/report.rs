@@ -5,6 +5,8 @@
 use halfmesh::geom::QualityStats;
 use serde::Serialize;
 
+use crate::frames::FrameReport;
+
 /// Mesh size.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct MeshSize {
@@ -39,8 +41,12 @@ pub struct Report {
     pub mesh: MeshSize,
     /// Quality of the input mesh.
     pub initial: QualityStats,
-    /// The steps run, in order.
+    /// The steps run, in order (a one-shot run, or the one-shot attempt
+    /// before a path fallback).
     pub steps: Vec<StepReport>,
+    /// One entry per frame when the motion was followed along its path.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub frames: Vec<FrameReport>,
     /// `true` only when the final mesh has no inverted triangle.
     pub success: bool,
     /// Human-readable outcome (why it failed, when it did).
@@ -53,7 +59,19 @@ impl Report {
         serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
     }
 
-    /// An aligned table, one row per step, like the paper's tables.
+    /// The frame with the most inverted triangles, then the largest IMR.
+    pub fn worst_frame(&self) -> Option<&FrameReport> {
+        self.frames.iter().max_by(|a, b| {
+            (a.quality.inverted, a.quality.max)
+                .partial_cmp(&(b.quality.inverted, b.quality.max))
+                .unwrap_or(std::cmp::Ordering::Equal)
+                .then(b.frame.cmp(&a.frame))
+        })
+    }
+
+    /// An aligned table, one row per step, like the paper's tables; path
+    /// runs add the worst frame (time of that frame) and the final frame
+    /// (time of all frames).
     pub fn table(&self) -> String {
         let mut rows: Vec<[String; 9]> = vec![[
             "step".into(),
@@ -95,6 +113,23 @@ impl Report {
                 s.iterations.to_string(),
             );
         }
+        if let Some(w) = self.worst_frame() {
+            let seconds: f64 = self.frames.iter().map(|f| f.seconds).sum();
+            row(
+                format!("worst frame {}", w.frame),
+                &w.quality,
+                format!("{:.4}", w.seconds),
+                format!("{} substeps", w.substeps),
+            );
+            if let Some(l) = self.frames.last() {
+                row(
+                    format!("final frame {}", l.frame),
+                    &l.quality,
+                    format!("{seconds:.4}"),
+                    format!("{} frames", self.frames.len()),
+                );
+            }
+        }
         let mut w = [0usize; 9];
         for r in &rows {
             for (k, c) in r.iter().enumerate() {
@@ -135,6 +170,7 @@ mod tests {
                 quality: q,
                 details: Default::default(),
             }],
+            frames: Vec::new(),
             success: true,
             message: String::new(),
         };

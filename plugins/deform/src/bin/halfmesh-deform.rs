@@ -6,12 +6,19 @@
 //! triangles stay inverted).
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use halfmesh::geom::QualityStats;
+use halfmesh::io::vtk::VtkExtras;
 use halfmesh::io::{self, MeshData};
+use halfmesh_deform::adapt::AdaptMesh;
 use halfmesh_deform::femwarp::Coefficients;
-use halfmesh_deform::motion::{targets_from_csv, Motion};
+use halfmesh_deform::frames::{follow_path, FrameView, PathOptions, TargetsAt};
+use halfmesh_deform::motion::{targets_from_csv, Motion, MAX_FRAMES};
 use halfmesh_deform::output::{write_snapshots, zoom_window, OutputOptions, Snapshot};
+use halfmesh_deform::path::{
+    displacement, explicit_targets, fields_of, motion_targets, to_mesh_data, velocity, Field,
+};
 use halfmesh_deform::pipeline::{deform_with_progress, CoefficientChoice, Options};
-use halfmesh_deform::report::StepReport;
+use halfmesh_deform::report::{MeshSize, Report, StepReport};
 use halfmesh_deform::{demo, Deformed};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -46,8 +53,13 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Mesh the paper's moving-bar domain, move the bar and run all four steps.
+    /// Mesh a built-in domain and move it: `bar` (default), the paper's
+    /// moving bar, 80% of its gap up in one step; `stirrer`, an ellipse in a
+    /// box turned 720° in 144 frames.
     Demo {
+        /// Which demo.
+        #[arg(value_enum, default_value_t = DemoCase::Bar)]
+        case: DemoCase,
         /// Output folder.
         #[arg(short, long, default_value = "halfmesh-demo")]
         output: PathBuf,
@@ -90,6 +102,21 @@ struct Common {
     /// Write no pictures (VTK, report and mesh only).
     #[arg(long)]
     no_pictures: bool,
+    /// Follow the motion along its path in this many frames (overrides the
+    /// motion file's "frames"; 1 = one step, with a path fallback).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=MAX_FRAMES as u64))]
+    frames: Option<u64>,
+    /// Along a path, keep the vertex set: no splits or collapses (swaps only).
+    #[arg(long)]
+    no_adapt: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum DemoCase {
+    /// The moving bar (one step).
+    Bar,
+    /// The turning stirrer (144 frames).
+    Stirrer,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -106,6 +133,12 @@ struct Failure {
     message: String,
 }
 
+impl From<halfmesh_deform::DeformError> for Failure {
+    fn from(e: halfmesh_deform::DeformError) -> Self {
+        invalid(e)
+    }
+}
+
 fn invalid(message: impl std::fmt::Display) -> Failure {
     Failure {
         code: 1,
@@ -117,7 +150,22 @@ fn main() -> ExitCode {
     halfmesh::io::silence_contained_parser_panics();
     let cli = Cli::parse();
     let result = match (cli.command, cli.mesh, cli.motion, cli.output) {
-        (Some(Command::Demo { output, common }), ..) => run_demo(&output, &common),
+        (
+            Some(Command::Demo {
+                case: DemoCase::Bar,
+                output,
+                common,
+            }),
+            ..,
+        ) => run_demo(&output, &common),
+        (
+            Some(Command::Demo {
+                case: DemoCase::Stirrer,
+                output,
+                common,
+            }),
+            ..,
+        ) => run_stirrer(&output, &common),
         (None, Some(mesh), Some(motion), Some(output)) => run_files(&RunArgs {
             mesh,
             motion,
@@ -191,9 +239,17 @@ fn groups_of(mesh: &MeshData) -> Vec<(String, Vec<u32>)> {
         .collect()
 }
 
+/// Where the boundary goes, along the path.
+enum Source {
+    /// A motion file.
+    Motion(Box<Motion>),
+    /// Explicit targets (CSV or a target mesh), reached in a straight line.
+    Targets(Vec<(u32, [f64; 2])>),
+}
+
 fn run_files(run: &RunArgs) -> Result<u8, Failure> {
     let opt = options(&run.common)?;
-    let mesh = io::read(&run.mesh, None).map_err(invalid)?;
+    let (mesh, fields) = read_mesh(&run.mesh)?;
     if !mesh.is_planar() {
         return Err(invalid(format!(
             "{}: the mesh is not planar (some z is not 0)",
@@ -212,17 +268,13 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         |p: &Path| std::fs::read_to_string(p).map_err(|e| invalid(format!("{}: {e}", p.display())));
     let with_path =
         |e: halfmesh_deform::motion::MotionError| invalid(format!("{}: {e}", run.motion.display()));
-    let (targets, moving) = match ext.as_str() {
-        "json" => {
-            let motion = Motion::from_json(&read_text(&run.motion)?).map_err(with_path)?;
-            let t = motion.resolve(&positions, &groups).map_err(with_path)?;
-            (t, motion.moves.iter().map(|m| m.boundary.clone()).collect())
-        }
-        "csv" => {
-            let t =
-                targets_from_csv(&read_text(&run.motion)?, positions.len()).map_err(with_path)?;
-            (t, Vec::new())
-        }
+    let source = match ext.as_str() {
+        "json" => Source::Motion(Box::new(
+            Motion::from_json(&read_text(&run.motion)?).map_err(with_path)?,
+        )),
+        "csv" => Source::Targets(
+            targets_from_csv(&read_text(&run.motion)?, positions.len()).map_err(with_path)?,
+        ),
         _ => {
             let other = io::read(&run.motion, None).map_err(invalid)?;
             if other.positions.len() != positions.len() || other.triangles != mesh.triangles {
@@ -234,12 +286,40 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
             }
             let boundary =
                 halfmesh_deform::topology::boundary_vertices(positions.len(), &mesh.triangles);
-            let t: Vec<(u32, [f64; 2])> = (0..positions.len())
-                .filter(|&v| boundary[v])
-                .map(|v| (v as u32, [other.positions[v][0], other.positions[v][1]]))
-                .filter(|&(v, p)| p != positions[v as usize])
-                .collect();
-            (t, Vec::new())
+            Source::Targets(
+                (0..positions.len())
+                    .filter(|&v| boundary[v])
+                    .map(|v| (v as u32, [other.positions[v][0], other.positions[v][1]]))
+                    .filter(|&(v, p)| p != positions[v as usize])
+                    .collect(),
+            )
+        }
+    };
+    let frames = match (&source, run.common.frames) {
+        (_, Some(n)) => n as usize,
+        (Source::Motion(m), None) => m.frame_count(),
+        (Source::Targets(_), None) => 1,
+    };
+    let (targets, moving) = match &source {
+        Source::Motion(m) => {
+            // The whole path is checked before any work.
+            let edges = halfmesh_deform::topology::boundary_edges(&mesh.triangles);
+            m.check_path(&positions, &edges, &groups, frames)
+                .map_err(with_path)?;
+            let t = m.resolve(&positions, &groups).map_err(with_path)?;
+            (t, m.moves.iter().map(|m| m.boundary.clone()).collect())
+        }
+        Source::Targets(t) => {
+            let mut moved = positions.clone();
+            for &(v, p) in t {
+                moved[v as usize] = p;
+            }
+            halfmesh_deform::motion::check_boundary(
+                &moved,
+                &halfmesh_deform::topology::boundary_edges(&mesh.triangles),
+            )
+            .map_err(with_path)?;
+            (t.clone(), Vec::<String>::new())
         }
     };
     let moving_vertices: Vec<u32> = if moving.is_empty() {
@@ -257,7 +337,38 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         .and_then(|e| e.to_str())
         .map(|e| format!("deformed.{e}"));
     let inputs = vec![run.mesh.clone(), run.motion.clone()];
-    execute(
+    let path = |prior: Option<Report>| {
+        let (times, along): (Vec<f64>, Box<TargetsAt<'_>>) = match &source {
+            Source::Motion(m) => (
+                (0..=frames).map(|k| m.frame_time(k, frames)).collect(),
+                motion_targets(m),
+            ),
+            Source::Targets(t) => (
+                (0..=frames).map(|k| k as f64 / frames as f64).collect(),
+                explicit_targets(&positions, t),
+            ),
+        };
+        let p = PathRun {
+            mesh: &mesh,
+            fields: &fields,
+            times,
+            targets: along,
+            boundary_adapt: matches!(source, Source::Motion(_)),
+        };
+        run_path(
+            &p,
+            &opt,
+            &run.common,
+            &run.output,
+            final_name.clone(),
+            &inputs,
+            prior,
+        )
+    };
+    if frames > 1 {
+        return path(None);
+    }
+    let one_shot = execute(
         &mesh,
         &positions,
         &targets,
@@ -265,8 +376,241 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         &opt,
         &run.common,
         &run.output,
-        final_name,
-        inputs,
+        final_name.clone(),
+        inputs.clone(),
+    )?;
+    match one_shot {
+        Ok(code) => Ok(code),
+        Err(report) => {
+            if !run.common.json {
+                println!("one step left inverted triangles: following the motion in increments");
+            }
+            path(Some(report))
+        }
+    }
+}
+
+/// The input mesh, and the vertex fields it carries (VTK point data).
+fn read_mesh(path: &Path) -> Result<(MeshData, Vec<Field>), Failure> {
+    let is_vtk = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("vtk"));
+    if !is_vtk {
+        return Ok((io::read(path, None).map_err(invalid)?, Vec::new()));
+    }
+    let (mesh, extras) = io::vtk::read_vtk(path).map_err(invalid)?;
+    let mut fields = Vec::new();
+    for (name, v) in &extras.point_scalars {
+        fields.push(Field {
+            name: name.clone(),
+            components: 1,
+            values: v.clone(),
+        });
+    }
+    for (name, v) in &extras.point_vectors {
+        fields.push(Field {
+            name: name.clone(),
+            components: 3,
+            values: v.iter().flatten().copied().collect(),
+        });
+    }
+    // Arrays the run writes itself are not carried.
+    fields.retain(|f| !matches!(f.name.as_str(), "displacement" | "velocity"));
+    Ok((mesh, fields))
+}
+
+/// A run along a path.
+struct PathRun<'a> {
+    mesh: &'a MeshData,
+    fields: &'a [Field],
+    times: Vec<f64>,
+    targets: Box<TargetsAt<'a>>,
+    boundary_adapt: bool,
+}
+
+/// Runs the frame loop, writing every frame as it comes (VTK), then the
+/// time series, the final mesh and the report. `prior` is the report of a
+/// one-shot attempt that failed, kept in the new report's steps.
+fn run_path(
+    run: &PathRun,
+    opt: &Options,
+    common: &Common,
+    out: &Path,
+    final_name: Option<String>,
+    inputs: &[PathBuf],
+    prior: Option<Report>,
+) -> Result<u8, Failure> {
+    let start = halfmesh_deform::path::start(run.mesh, run.fields).map_err(invalid)?;
+    let hm = halfmesh::Mesh2::from_indexed(&start.state.positions, &start.state.triangles)
+        .map_err(invalid)?;
+    hm.check()
+        .map_err(|e| invalid(format!("the input mesh is invalid: {e}")))?;
+    let frames_dir = out.join("frames");
+    std::fs::create_dir_all(&frames_dir)
+        .map_err(|e| invalid(format!("{}: {e}", frames_dir.display())))?;
+    let refs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    let frame_path = |k: usize| frames_dir.join(format!("frame_{k:04}.vtk"));
+    let write_frame = |k: usize, m: &AdaptMesh, velocity: Vec<[f64; 3]>| -> Result<(), Failure> {
+        let data = to_mesh_data(m, run.mesh);
+        let mut extras = VtkExtras::default();
+        extras
+            .point_vectors
+            .push(("displacement".into(), displacement(m)));
+        extras.point_vectors.push(("velocity".into(), velocity));
+        for f in fields_of(m, &start.fields) {
+            if f.components == 1 {
+                extras.point_scalars.push((f.name, f.values));
+            } else {
+                let c = f.components;
+                let v = f
+                    .values
+                    .chunks(c)
+                    .map(|x| {
+                        [
+                            x[0],
+                            x.get(1).copied().unwrap_or(0.0),
+                            x.get(2).copied().unwrap_or(0.0),
+                        ]
+                    })
+                    .collect();
+                extras.point_vectors.push((f.name, v));
+            }
+        }
+        io::vtk::write_vtk(&frame_path(k), &data, &extras, &refs).map_err(invalid)
+    };
+    let n_frames = run.times.len().saturating_sub(1);
+    write_frame(0, &start.state, vec![[0.0; 3]; start.state.positions.len()])?;
+    let bar = frame_bar(n_frames as u64);
+    let mut popt = PathOptions {
+        method: opt.clone(),
+        adapt: !common.no_adapt,
+        ..PathOptions::default()
+    };
+    popt.method.keep_snapshots = false;
+    popt.rules.boundary = run.boundary_adapt;
+    let mut on_frame = |f: &FrameView| -> Result<(), Failure> {
+        write_frame(f.report.frame, f.mesh, velocity(f))?;
+        if let Some(b) = &bar {
+            b.set_position(f.report.frame as u64);
+            b.set_message(format!(
+                "{} triangles, IMR max {:.3}, {} inverted",
+                f.report.triangles, f.report.quality.max, f.report.quality.inverted
+            ));
+        }
+        Ok(())
+    };
+    let initial = QualityStats::of(&start.state.positions, &start.state.triangles);
+    let outcome = follow_path(
+        start.state.clone(),
+        &start.names,
+        &run.times,
+        run.targets.as_ref(),
+        &popt,
+        &mut on_frame,
+    )?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let pvd = out.join("frames.pvd");
+    let mut text = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n",
+    );
+    for k in 0..=outcome.frames.len() {
+        text.push_str(&format!(
+            "    <DataSet timestep=\"{}\" part=\"0\" file=\"frames/frame_{k:04}.vtk\"/>\n",
+            run.times[k]
+        ));
+    }
+    text.push_str("  </Collection>\n</VTKFile>\n");
+    io::write_atomic(&pvd, &refs, |w| w.write_all(text.as_bytes())).map_err(invalid)?;
+    let final_mesh = to_mesh_data(&outcome.mesh, run.mesh);
+    let mut written = outcome.frames.len() + 3;
+    if let Some(name) = &final_name {
+        io::write_guarded(&out.join(name), &final_mesh, None, &refs).map_err(invalid)?;
+        written += 1;
+    }
+    let report = Report {
+        mesh: MeshSize {
+            triangles: outcome.mesh.triangles.len(),
+            vertices: outcome.mesh.positions.len(),
+        },
+        initial,
+        steps: prior.map(|r| r.steps).unwrap_or_default(),
+        frames: outcome.frames,
+        success: outcome.success,
+        message: outcome.message,
+    };
+    finish(&report, out, &refs, common, written)
+}
+
+/// Writes the report, prints the table, and gives the exit code.
+fn finish(
+    report: &Report,
+    out: &Path,
+    refs: &[&Path],
+    common: &Common,
+    written: usize,
+) -> Result<u8, Failure> {
+    let json = report.to_json();
+    io::write_atomic(&out.join("report.json"), refs, |w| {
+        w.write_all(json.as_bytes())
+    })
+    .map_err(invalid)?;
+    if common.json {
+        println!("{json}");
+    } else {
+        println!("{}", report.table());
+        println!("{}", report.message);
+        println!(
+            "wrote {} files into {} (report.json, VTK with quality, pictures)",
+            written + 1,
+            out.display()
+        );
+    }
+    if report.success {
+        Ok(0)
+    } else {
+        eprintln!(
+            "halfmesh-deform: the mesh still has inverted triangles ({}); the best mesh was written",
+            report.message
+        );
+        Ok(3)
+    }
+}
+
+fn run_stirrer(out: &Path, common: &Common) -> Result<u8, Failure> {
+    let opt = options(common)?;
+    let d = demo::stirrer();
+    let mesh = d.to_mesh_data();
+    let (degrees, default_frames) = demo::STIRRER_TURN;
+    let frames = common.frames.map_or(default_frames, |f| f as usize);
+    if !common.json {
+        println!(
+            "demo: stirrer, {} triangles, {} vertices; the ellipse turns {degrees}° in {frames} frames",
+            d.triangles.len(),
+            d.positions.len(),
+        );
+    }
+    let motion = Motion::from_json(&format!(
+        r#"{{"case": "stirrer", "frames": {frames}, "moves": [{{"boundary": "stirrer", "rotate": {{"center": [0, 0], "degrees": {degrees}}}}}]}}"#
+    ))
+    .map_err(invalid)?;
+    let run = PathRun {
+        mesh: &mesh,
+        fields: &[],
+        times: (0..=frames).map(|k| motion.frame_time(k, frames)).collect(),
+        targets: motion_targets(&motion),
+        boundary_adapt: true,
+    };
+    run_path(
+        &run,
+        &opt,
+        common,
+        out,
+        Some("deformed.msh".into()),
+        &[],
+        None,
     )
 }
 
@@ -305,6 +649,7 @@ fn run_demo(out: &Path, common: &Common) -> Result<u8, Failure> {
         Some("deformed.msh".into()),
         Vec::new(),
     )
+    .map(|r| r.unwrap_or(3))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -318,7 +663,9 @@ fn execute(
     out: &Path,
     final_name: Option<String>,
     inputs: Vec<PathBuf>,
-) -> Result<u8, Failure> {
+) -> Result<Result<u8, Report>, Failure> {
+    // A failed one-shot run of a file falls back to a path (the demo's does not fail).
+    let allow_fallback = !inputs.is_empty();
     // The input must be a valid, positively oriented planar mesh.
     let hm = halfmesh::Mesh2::from_indexed(positions, &mesh.triangles).map_err(invalid)?;
     hm.check()
@@ -401,31 +748,26 @@ fn execute(
     } else {
         write_snapshots(out, mesh, positions, &snapshots, &oo).map_err(invalid)?
     };
-    let report_path = out.join("report.json");
-    let json = report.to_json();
+    if !report.success && allow_fallback {
+        // The caller follows the motion in increments instead.
+        return Ok(Err(report));
+    }
     let refs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
-    io::write_atomic(&report_path, &refs, |w| w.write_all(json.as_bytes())).map_err(invalid)?;
+    finish(&report, out, &refs, common, written.len()).map(Ok)
+}
 
-    if common.json {
-        println!("{json}");
-    } else {
-        println!("{}", report.table());
-        println!("{}", report.message);
-        println!(
-            "wrote {} files into {} (report.json, VTK with quality, pictures)",
-            written.len() + 1,
-            out.display()
-        );
+/// A per-frame progress bar on a terminal.
+fn frame_bar(n: u64) -> Option<ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
     }
-    if report.success {
-        Ok(0)
-    } else {
-        eprintln!(
-            "halfmesh-deform: the mesh still has inverted triangles ({}); the best mesh was written",
-            report.message
-        );
-        Ok(3)
-    }
+    let b = ProgressBar::new(n);
+    b.set_style(
+        ProgressStyle::with_template("{elapsed} [{bar:30}] frame {pos}/{len} {msg}")
+            .ok()?
+            .progress_chars("=> "),
+    );
+    Some(b)
 }
 
 fn progress_bar() -> Option<ProgressBar> {

@@ -1,0 +1,155 @@
+//! The frame loop on real and random cases: every frame valid (the
+//! invariant checker and the exact inverted count), the boundary at its
+//! targets, the triangle count held.
+
+use std::path::Path;
+
+use halfmesh::geom::orient2d;
+use halfmesh::io::MeshData;
+use halfmesh_deform::demo::{mesh_outlines, Outline};
+use halfmesh_deform::frames::{follow_path, FrameView, PathOptions};
+use halfmesh_deform::motion::Motion;
+use halfmesh_deform::path::{motion_targets, start, to_mesh_data};
+use halfmesh_deform::DeformError;
+use quickcheck::{QuickCheck, TestResult};
+
+fn bench(case: &str) -> (MeshData, Motion) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench");
+    let mesh = halfmesh::io::read(&dir.join(case).join("mesh.msh"), None).unwrap();
+    let text = std::fs::read_to_string(dir.join(case).join("motion.json")).unwrap();
+    (mesh, Motion::from_json(&text).unwrap())
+}
+
+/// Runs `motion` on `mesh` in `frames` frames, checking every frame.
+/// Returns (success, final triangles, final mesh).
+fn run_checked(mesh: &MeshData, motion: &Motion, frames: usize) -> (bool, usize, MeshData) {
+    let s = start(mesh, &[]).unwrap();
+    let times: Vec<f64> = (0..=frames).map(|k| motion.frame_time(k, frames)).collect();
+    let targets = motion_targets(motion);
+    let mut on_frame = |f: &FrameView| -> Result<(), DeformError> {
+        let m = halfmesh::Mesh2::from_indexed(&f.mesh.positions, &f.mesh.triangles)
+            .expect("a frame builds as a half-edge mesh");
+        m.check().expect("every invariant holds after the frame");
+        assert_eq!(m.inverted_count(), f.report.quality.inverted);
+        // The moving boundary sits at the motion's targets at this time.
+        let groups = halfmesh_deform::frames::groups_of(f.mesh, &s.names);
+        let want = motion
+            .resolve_at(&f.mesh.reference, &groups, f.report.time)
+            .unwrap();
+        for (v, p) in want {
+            assert_eq!(f.mesh.positions[v as usize], p, "vertex {v} off its target");
+        }
+        Ok(())
+    };
+    let out = follow_path(
+        s.state.clone(),
+        &s.names,
+        &times,
+        targets.as_ref(),
+        &PathOptions::default(),
+        &mut on_frame,
+    )
+    .unwrap();
+    let data = to_mesh_data(&out.mesh, mesh);
+    if out.success {
+        for f in &out.frames {
+            assert_eq!(f.quality.inverted, 0, "frame {}", f.frame);
+        }
+    }
+    (out.success, out.mesh.triangles.len(), data)
+}
+
+#[test]
+fn stirrer_full_turn_every_frame_valid_and_count_held() {
+    let (mesh, motion) = bench("stirrer");
+    assert_eq!(motion.frame_count(), 72);
+    let (ok, n, out) = run_checked(&mesh, &motion, 72);
+    assert!(ok, "the stirrer's turn must stay untangled");
+    let n0 = mesh.triangles.len() as f64;
+    assert!(
+        (n as f64 - n0).abs() <= 0.1 * n0,
+        "{n} triangles after the turn, {n0} at the start"
+    );
+    // The groups survive: the written mesh still has the stirrer's lines.
+    let tag = mesh.group_tag(1, "stirrer").unwrap();
+    assert!(out.line_tags.iter().filter(|&&t| t == tag).count() >= 96);
+}
+
+#[test]
+fn bar_up_and_back_in_forty_frames() {
+    let (mesh, _) = bench("bar");
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/motions/bar_up_and_back.json"),
+    )
+    .unwrap();
+    let motion = Motion::from_json(&text).unwrap();
+    let frames = motion.frame_count();
+    assert_eq!(frames, 40);
+    let (ok, n, _) = run_checked(&mesh, &motion, frames);
+    assert!(ok, "the bar at 95% of its gap and back must stay untangled");
+    let n0 = mesh.triangles.len() as f64;
+    assert!((n as f64 - n0).abs() <= 0.1 * n0, "{n} triangles");
+}
+
+/// A random rigid path of a random polygonal body in a box: meshed, moved
+/// in a few frames, every frame checked. Success means a valid mesh with
+/// the boundary at its targets (asserted inside); failure must be
+/// reported, never a panic.
+#[test]
+fn random_bodies_on_random_rigid_paths() {
+    fn prop(sides: u8, radius: u8, dx: i8, dy: i8, turn: i16, frames: u8) -> TestResult {
+        let sides = 3 + (sides % 6) as usize;
+        let r = 0.3 + (radius % 5) as f64 * 0.1;
+        let (dx, dy) = (dx as f64 / 200.0, dy as f64 / 200.0);
+        let degrees = (turn % 360) as f64;
+        let frames = 1 + (frames % 6) as usize;
+        let body: Vec<[f64; 2]> = (0..sides)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / sides as f64 + 0.3;
+                [2.0 + r * a.cos(), 2.0 + r * a.sin()]
+            })
+            .collect();
+        let d = mesh_outlines(
+            &[
+                Outline {
+                    name: "outer".into(),
+                    corners: vec![[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]],
+                    spacing: 0.4,
+                },
+                Outline {
+                    name: "body".into(),
+                    corners: body,
+                    spacing: 0.12,
+                },
+            ],
+            0.05,
+        );
+        let mesh = d.to_mesh_data();
+        let motion = Motion::from_json(&format!(
+            r#"{{"frames": {frames}, "moves": [{{"boundary": "body", "translate": [{dx}, {dy}], "rotate": {{"center": [2, 2], "degrees": {degrees}}}}}]}}"#
+        ))
+        .unwrap();
+        let groups = halfmesh_deform::motion::boundary_groups(&mesh);
+        let edges = halfmesh_deform::topology::boundary_edges(&mesh.triangles);
+        if motion
+            .check_path(&mesh.positions_2d(), &edges, &groups, frames)
+            .is_err()
+        {
+            return TestResult::discard();
+        }
+        let (ok, _, out) = run_checked(&mesh, &motion, frames);
+        if ok {
+            // Every triangle of the result is strictly counter-clockwise.
+            let p = out.positions_2d();
+            for t in &out.triangles {
+                let [a, b, c] = t.map(|v| p[v as usize]);
+                assert!(orient2d(a, b, c) > 0.0);
+            }
+        }
+        TestResult::passed()
+    }
+    QuickCheck::new()
+        .tests(12)
+        .max_tests(60)
+        .quickcheck(prop as fn(u8, u8, i8, i8, i16, u8) -> TestResult);
+}
