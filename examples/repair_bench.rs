@@ -1,6 +1,8 @@
-//! Repair benchmark: a ~1M-triangle soup of a closed sphere, each step timed.
+//! Repair benchmark: a ~1M-triangle soup of a closed sphere, each step timed,
+//! then a real range scan made watertight.
 //!
-//! Run with `cargo run --release --example repair_bench [-- N]`, where the
+//! Run with `cargo run --release --example repair_bench [-- N] [--scan FILE]
+//! [--meshfix PYTHON]`, where the
 //! sphere is a cube with `N × N` quads per side projected outward
 //! (12 N² triangles; default N = 289, 1,002,252 triangles). The soup has
 //! every triangle with its own three vertices, faces shuffled, about half of
@@ -8,6 +10,13 @@
 //! shows the median of 3 runs, wall-clock and CPU seconds (all threads; the
 //! parallel passes use rayon's pool). The baseline row is the textbook alternative
 //! to hashing for exact welding: sorting the vertex keys (same run, same data).
+//!
+//! The scan (`--scan`, default `../shared/realworld/StanfordBunny.ply`) is
+//! repaired with hole filling and self-intersection removal, median of 5
+//! runs. With `--meshfix PYTHON` (a Python with `pymeshfix` installed) MeshFix
+//! repairs the same triangles in the same run (median of 3, file reading not
+//! timed), and the table shows holes, non-manifold edges and
+//! self-intersections before and after for both.
 
 use halfmesh::repair::{
     bowtie, compact, degenerate, duplicate, nonmanifold, orient, repair, weld, NonOrientablePolicy,
@@ -138,11 +147,166 @@ fn sort_weld(p: &[[f64; 3]]) -> usize {
     distinct
 }
 
+/// Boundary edges, boundary loops (when every vertex starts at most one
+/// boundary edge), edges with three or more faces, and self-intersecting pairs.
+fn defects(p: &[[f64; 3]], t: &[[u32; 3]]) -> (usize, String, usize, usize) {
+    let mut count: std::collections::HashMap<(u32, u32), usize> = Default::default();
+    for f in t {
+        for k in 0..3 {
+            let (a, b) = (f[k], f[(k + 1) % 3]);
+            *count.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    let boundary = count.values().filter(|&&c| c == 1).count();
+    let nonmanifold = count.values().filter(|&&c| c >= 3).count();
+    let loops = if nonmanifold == 0 {
+        halfmesh::repair::holes::loops::boundary_loops(p.len(), t)
+            .len()
+            .to_string()
+    } else {
+        "-".into()
+    };
+    let pairs = halfmesh::repair::self_intersections(p, t).len();
+    (boundary, loops, nonmanifold, pairs)
+}
+
+/// The MeshFix run: writes the scan as OBJ, lets pymeshfix repair it three
+/// times, and reads back its median time and its result.
+fn meshfix(
+    python: &str,
+    p: &[[f64; 3]],
+    t: &[[u32; 3]],
+) -> Option<(f64, Vec<[f64; 3]>, Vec<[u32; 3]>)> {
+    let dir = std::env::temp_dir().join(format!("repair-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).ok()?;
+    let (input, output) = (dir.join("in.obj"), dir.join("out.obj"));
+    let data = halfmesh::io::MeshData {
+        positions: p.to_vec(),
+        triangles: t.to_vec(),
+        ..Default::default()
+    };
+    halfmesh::io::write(&input, &data, None).ok()?;
+    let script = r#"
+import sys, time, numpy as np, pymeshfix
+v, f = [], []
+for line in open(sys.argv[1]):
+    w = line.split()
+    if w and w[0] == 'v': v.append([float(x) for x in w[1:4]])
+    elif w and w[0] == 'f': f.append([int(x.split('/')[0]) - 1 for x in w[1:4]])
+v, f = np.array(v, dtype=float), np.array(f, dtype=np.int32)
+times = []
+for _ in range(3):
+    mf = pymeshfix.MeshFix(v, f)
+    t0 = time.perf_counter(); mf.repair(); times.append(time.perf_counter() - t0)
+with open(sys.argv[2], 'w') as o:
+    o.write(''.join('v %r %r %r\n' % tuple(x) for x in mf.points.tolist()))
+    o.write(''.join('f %d %d %d\n' % (a + 1, b + 1, c + 1) for a, b, c in mf.faces.tolist()))
+print(sorted(times)[1])
+"#;
+    let run = std::process::Command::new(python)
+        .args(["-c", script])
+        .arg(&input)
+        .arg(&output)
+        .output()
+        .ok()?;
+    if !run.status.success() {
+        eprintln!("meshfix failed: {}", String::from_utf8_lossy(&run.stderr));
+        return None;
+    }
+    let secs = String::from_utf8_lossy(&run.stdout)
+        .lines()
+        .last()?
+        .trim()
+        .parse()
+        .ok()?;
+    let out = halfmesh::io::read(&output, None).ok()?;
+    let _ = std::fs::remove_dir_all(&dir);
+    Some((secs, out.positions, out.triangles))
+}
+
+/// The scan: our full repair against MeshFix, with the defects before and after.
+fn scan(path: &str, python: Option<&str>) {
+    let data = match halfmesh::io::read(std::path::Path::new(path), None) {
+        Ok(d) => d,
+        Err(e) => {
+            println!("\nscan: cannot read {path}: {e}");
+            return;
+        }
+    };
+    let (p, t) = (&data.positions, &data.triangles);
+    let options = RepairOptions {
+        fill_holes: Some(halfmesh::repair::HoleOptions::default()),
+        remove_self_intersections: Some(halfmesh::repair::untangle::DEFAULT_ROUNDS),
+        ..RepairOptions::default()
+    };
+    let mut times = Vec::new();
+    let mut out = None;
+    for _ in 0..5 {
+        let t0 = Instant::now();
+        out = Some(repair(p, t, &options).expect("the scan is repairable"));
+        times.push(t0.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    let Some(r) = out else { return };
+    println!("\nscan {path}: {} vertices, {} triangles", p.len(), t.len());
+    println!("\n| mesh | s (median) | vertices | triangles | boundary edges | boundary loops | edges with 3+ faces | self-intersecting pairs |");
+    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    let row = |name: &str, secs: Option<f64>, p: &[[f64; 3]], t: &[[u32; 3]]| {
+        let (b, l, nm, si) = defects(p, t);
+        let s = secs.map_or("".into(), |s| format!("{s:.3}"));
+        println!(
+            "| {name} | {s} | {} | {} | {b} | {l} | {nm} | {si} |",
+            p.len(),
+            t.len()
+        );
+    };
+    row("input", None, p, t);
+    row(
+        "**halfmesh repair**",
+        Some(times[2]),
+        &r.positions,
+        &r.triangles,
+    );
+    if let Some(py) = python {
+        match meshfix(py, p, t) {
+            Some((secs, mp, mt)) => {
+                row("MeshFix (pymeshfix)", Some(secs), &mp, &mt);
+                println!("MeshFix / halfmesh (time): {:.2}", secs / times[2]);
+            }
+            None => println!("MeshFix could not be run with {py}"),
+        }
+    }
+    let m =
+        halfmesh::Mesh3::from_indexed(&r.positions, &r.triangles).expect("repair output builds");
+    println!(
+        "halfmesh result: Euler characteristic {}, {} boundary loops, invariants {}",
+        m.euler_characteristic(),
+        m.boundary_loops().len(),
+        if m.check().is_ok() { "ok" } else { "VIOLATED" }
+    );
+    println!("\n{}", r.report);
+}
+
 fn main() {
-    let n: u32 = std::env::args()
-        .nth(1)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(289);
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let value = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1).cloned())
+    };
+    let n: u32 = args.first().and_then(|a| a.parse().ok()).unwrap_or(289);
+    let scan_path = value("--scan").unwrap_or_else(|| {
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../shared/realworld/StanfordBunny.ply"
+        )
+        .to_string()
+    });
+    let python = value("--meshfix");
+    if args.iter().any(|a| a == "--scan-only") {
+        scan(&scan_path, python.as_deref());
+        return;
+    }
     println!("rayon threads: {}", rayon::current_num_threads());
     let t0 = Instant::now();
     let (p, t) = sphere_soup(n);
@@ -256,4 +420,5 @@ fn main() {
         );
         println!("\n{}", r.report);
     }
+    scan(&scan_path, python.as_deref());
 }

@@ -10,7 +10,7 @@
 //! them into one fan.
 
 use super::mesh_tables::{corner_of, for_each_bowtie, Incidence};
-use super::{StepReport, Work};
+use super::{RemovalReason, StepReport, Work};
 
 /// What [`split_bowties`] did.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -60,6 +60,47 @@ pub(crate) fn split_with(work: &mut Work, inc: &Incidence) -> BowtieOutcome {
         }
     }
     out
+}
+
+/// Rounds of [`remove_small_fans`]: each removal can pinch a neighbour.
+const FAN_ROUNDS: usize = 8;
+
+/// Removes, at every bowtie vertex, the faces of all fans but the largest
+/// (the first on a tie), so the holes that touch there merge into one loop
+/// that hole filling can close; repeated while removals make new bowties
+/// (at most a few rounds; [`split_bowties`] handles any left). Returns the
+/// faces removed (ids: input faces).
+pub fn remove_small_fans(work: &mut Work) -> StepReport {
+    let mut removed = StepReport::default();
+    for _ in 0..FAN_ROUNDS {
+        let inc = Incidence::new(work.positions.len(), &work.triangles);
+        let mut dead: Vec<Option<RemovalReason>> = vec![None; work.triangles.len()];
+        let mut any = false;
+        let source = &work.vertex_source;
+        for_each_bowtie(&inc, |v, row, labels, n_fans| {
+            let mut size = vec![0usize; n_fans as usize];
+            for &l in labels {
+                size[l as usize] += 1;
+            }
+            let keep = (0..n_fans as usize)
+                .rev()
+                .max_by_key(|&l| size[l])
+                .unwrap_or(0) as u32;
+            for (c, &l) in row.iter().zip(labels) {
+                if l != keep {
+                    dead[c.face() as usize] = Some(RemovalReason::BowtieFan {
+                        vertex: source[v as usize],
+                    });
+                    any = true;
+                }
+            }
+        });
+        if !any {
+            break;
+        }
+        work.remove_faces(&dead, |_, src| removed.push(src));
+    }
+    removed
 }
 
 #[cfg(test)]

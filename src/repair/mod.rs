@@ -12,10 +12,15 @@
 //! 4. [`nonmanifold`]: remove faces so that no edge has three or more;
 //! 5. [`orient`]: make neighbours agree, closed components face outward,
 //!    planar meshes counter-clockwise;
-//! 6. [`bowtie`]: give every separate fan around a vertex its own copy;
+//! 6. [`bowtie`]: give every separate fan around a vertex its own copy (when
+//!    filling holes, first remove the faces of its smaller fans instead, so
+//!    the holes that touch there merge and are filled as one);
 //! 7. optionally [`sliver`]: collapse zero-area faces with the mesh's validated
 //!    collapse (instead of step 2 deleting them);
-//! 8. [`compact`]: drop unreferenced vertices.
+//! 8. optionally [`holes`]: fill the boundary loops (Liepa's method);
+//! 9. optionally [`untangle`]: delete the faces of self-intersections
+//!    ([`intersect`]) and fill again, for a few rounds;
+//! 10. [`compact`]: drop unreferenced vertices.
 //!
 //! Face removals come first because each can only simplify what the later
 //! steps see; orientation runs after the non-manifold edges are gone (it needs
@@ -55,17 +60,23 @@ pub mod compact;
 pub mod degenerate;
 pub mod duplicate;
 mod hash;
+pub mod holes;
+pub mod intersect;
 mod mesh_tables;
 pub mod nonmanifold;
 pub mod orient;
 pub mod sliver;
+pub mod untangle;
 pub mod validate;
 pub mod weld;
 
+pub use holes::{fill_holes, HoleOptions, HoleReport};
+pub use intersect::self_intersections;
 use mesh_tables::{neighbours, Incidence};
 pub use nonmanifold::EdgeReport;
 pub use orient::{NonOrientablePolicy, OrientReport};
 pub use sliver::SliverReport;
+pub use untangle::{remove_self_intersections, UntangleReport};
 pub use validate::{validate, Defect};
 pub use weld::WeldTolerance;
 
@@ -154,6 +165,15 @@ pub enum RemovalReason {
     ZeroAreaCollapsed,
     /// The neighbour across the edge collapsed to remove a zero-area face.
     CollapsedNeighbour,
+    /// Part of a smaller fan at a bowtie vertex, removed so that hole filling
+    /// can close the merged hole.
+    BowtieFan {
+        /// The bowtie vertex (input index; `u32::MAX` for a fill vertex).
+        vertex: u32,
+    },
+    /// Intersected another face (or lay next to one that did) and was
+    /// removed so that the hole could be filled again.
+    SelfIntersection,
 }
 
 /// One face that repair removed.
@@ -189,6 +209,13 @@ impl StepReport {
     /// True when the step changed nothing.
     pub fn is_empty(&self) -> bool {
         self.count == 0
+    }
+
+    /// Adds the elements of `other` (its first ids while there is room).
+    pub fn absorb(&mut self, other: &StepReport) {
+        let room = FIRST_IDS.saturating_sub(self.first.len());
+        self.first.extend(other.first.iter().take(room));
+        self.count += other.count;
     }
 }
 
@@ -227,6 +254,15 @@ pub struct RepairReport {
     pub unreferenced: StepReport,
     /// Zero-area faces collapsed (only with [`RepairOptions::collapse_slivers`]).
     pub slivers: Option<SliverReport>,
+    /// Faces of smaller fans removed at bowties so that the holes merge
+    /// (only when filling holes; ids: input faces).
+    pub bowtie_fan_faces: StepReport,
+    /// Every boundary loop and what was done with it (only with
+    /// [`RepairOptions::fill_holes`]).
+    pub holes: Option<HoleReport>,
+    /// Self-intersections removed (only with
+    /// [`RepairOptions::remove_self_intersections`]).
+    pub self_intersections: Option<UntangleReport>,
 }
 
 impl RepairReport {
@@ -241,6 +277,11 @@ impl RepairReport {
                 .slivers
                 .as_ref()
                 .map_or(0, |s| s.collapsed.count + s.neighbours_removed.count)
+            + self.bowtie_fan_faces.count
+            + self
+                .self_intersections
+                .as_ref()
+                .map_or(0, |s| s.removed.count)
     }
 
     /// True when repair changed nothing at all.
@@ -254,6 +295,11 @@ impl RepairReport {
                 .slivers
                 .as_ref()
                 .is_none_or(|s| s.collapsed.is_empty() && s.kept.is_empty())
+            && self.holes.as_ref().is_none_or(|h| h.filled == 0)
+            && self
+                .self_intersections
+                .as_ref()
+                .is_none_or(|s| s.pairs_before == 0)
     }
 
     /// The report as pretty-printed JSON.
@@ -330,12 +376,44 @@ impl fmt::Display for RepairReport {
                 writeln!(f, "  {:>8}  {what}{}", s.count, ids(s))?;
             }
         }
+        if self.holes.is_some() {
+            writeln!(
+                f,
+                "  {:>8}  faces of smaller bowtie fans removed{}",
+                self.bowtie_fan_faces.count,
+                ids(&self.bowtie_fan_faces)
+            )?;
+        }
         writeln!(
             f,
             "  {:>8}  unreferenced vertices removed{}",
             self.unreferenced.count,
             ids(&self.unreferenced)
         )?;
+        if let Some(h) = &self.holes {
+            writeln!(f, "  {h}")?;
+        }
+        if let Some(s) = &self.self_intersections {
+            writeln!(
+                f,
+                "  self-intersections: {} pairs before, {} after, {} rounds, {} input faces removed",
+                s.pairs_before,
+                s.pairs_after,
+                s.rounds.len(),
+                s.removed.count
+            )?;
+            for (i, r) in s.rounds.iter().enumerate() {
+                writeln!(
+                    f,
+                    "    round {}: {} pairs, {} faces removed, {} holes refilled, {} left open",
+                    i + 1,
+                    r.pairs,
+                    r.faces_removed,
+                    r.holes_filled,
+                    r.holes_left_open
+                )?;
+            }
+        }
         write!(
             f,
             "  components: {} ({} closed, {} reversed to face outward{})",
@@ -365,6 +443,14 @@ pub struct RepairOptions {
     /// Collapse zero-area faces with the validated edge collapse instead of
     /// deleting them (default: false). Keeps closed surfaces closed.
     pub collapse_slivers: bool,
+    /// Fill boundary loops (default: `None`, no filling). When set, the
+    /// smaller fans at bowtie vertices are removed rather than split, so the
+    /// holes touching there are filled as one.
+    pub fill_holes: Option<HoleOptions>,
+    /// Remove self-intersections by deleting and refilling, for at most this
+    /// many rounds (default: `None`). Fills holes with
+    /// [`RepairOptions::fill_holes`], or the default [`HoleOptions`].
+    pub remove_self_intersections: Option<usize>,
 }
 
 impl Default for RepairOptions {
@@ -374,6 +460,8 @@ impl Default for RepairOptions {
             non_orientable: NonOrientablePolicy::RemoveFaces,
             orient_outward: true,
             collapse_slivers: false,
+            fill_holes: None,
+            remove_self_intersections: None,
         }
     }
 }
@@ -444,6 +532,10 @@ fn check_input(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), Rep
 
 /// Marks a removed vertex in [`Work::vertex_map`].
 pub const REMOVED: u32 = u32::MAX;
+
+/// The source of a vertex or face that repair made (hole filling): it has
+/// no input counterpart.
+pub const SYNTHETIC: u32 = u32::MAX;
 
 impl Work {
     /// Checks the input (finite coordinates, indices in range, counts within
@@ -527,8 +619,11 @@ impl Work {
         for (r, d) in dead.iter().enumerate().take(self.triangles.len()) {
             let src = self.face_source[r];
             if let Some(reason) = *d {
-                report(&reason, src);
-                self.removed.push(RemovedFace { face: src, reason });
+                // A face that repair made itself is not an input face to list.
+                if src != SYNTHETIC {
+                    report(&reason, src);
+                    self.removed.push(RemovedFace { face: src, reason });
+                }
             } else {
                 self.triangles[w] = self.triangles[r];
                 self.face_source[w] = src;
@@ -551,9 +646,11 @@ pub struct Repaired {
     /// dropped (unreferenced). A split bowtie vertex maps to the copy kept by
     /// its first fan; the other copies are found through `vertex_source`.
     pub vertex_map: Vec<Option<u32>>,
-    /// For each output vertex, the input vertex it came from.
+    /// For each output vertex, the input vertex it came from ([`SYNTHETIC`]
+    /// for a vertex made by hole filling).
     pub vertex_source: Vec<u32>,
-    /// For each output triangle, the input face it came from (so tags follow).
+    /// For each output triangle, the input face it came from, so tags follow
+    /// ([`SYNTHETIC`] for a fill triangle).
     pub face_source: Vec<u32>,
     /// Every removed input face with the reason, in the order removed.
     pub removed: Vec<RemovedFace>,
@@ -571,11 +668,12 @@ impl Repaired {
                 got: input_tags.len(),
             });
         }
-        // face_source holds input face indices, all < input_faces.
+        // face_source holds input face indices, all < input_faces, or
+        // SYNTHETIC for fill faces, which take tag 0.
         Ok(self
             .face_source
             .iter()
-            .map(|&f| input_tags[f as usize])
+            .map(|&f| input_tags.get(f as usize).copied().unwrap_or(0))
             .collect())
     }
 
@@ -660,10 +758,27 @@ pub fn repair(
         inc = Incidence::new(work.positions.len(), &work.triangles);
     }
     report.orientation = o;
-    let b = bowtie::split_with(&mut work, &inc);
-    drop(inc);
+    let hole_options = options.fill_holes.or(options
+        .remove_self_intersections
+        .map(|_| HoleOptions::default()));
+    let b = if hole_options.is_some() {
+        drop(inc);
+        report.bowtie_fan_faces = bowtie::remove_small_fans(&mut work);
+        bowtie::split_bowties(&mut work)
+    } else {
+        let b = bowtie::split_with(&mut work, &inc);
+        drop(inc);
+        b
+    };
     if options.collapse_slivers {
         report.slivers = Some(sliver::collapse_slivers(&mut work)?);
+    }
+    if let Some(h) = &hole_options {
+        report.holes = Some(holes::fill_holes(&mut work, h));
+    }
+    if let (Some(rounds), Some(h)) = (options.remove_self_intersections, &hole_options) {
+        let u = untangle::remove_self_intersections(&mut work, h, rounds);
+        report.self_intersections = Some(u);
     }
     report.bowtie_vertices = b.vertices;
     report.bowtie_copies = b.copies;

@@ -206,3 +206,27 @@ pub fn face_set<P: halfmesh::Point>(m: &halfmesh::Mesh<P>) -> Vec<[halfmesh::Ver
     out.sort();
     out
 }
+
+/// Vertices and outward counter-clockwise faces of a torus with `n` × `m`
+/// quads (major radius 2, minor radius 0.7), each cut into two triangles.
+pub fn torus_arrays(n: u32, m: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let mut p = Vec::with_capacity((n * m) as usize);
+    for i in 0..n {
+        let u = std::f64::consts::TAU * i as f64 / n as f64;
+        for j in 0..m {
+            let v = std::f64::consts::TAU * j as f64 / m as f64;
+            let r = 2.0 + 0.7 * v.cos();
+            p.push([r * u.cos(), r * u.sin(), 0.7 * v.sin()]);
+        }
+    }
+    let id = |i: u32, j: u32| (i % n) * m + (j % m);
+    let mut f = Vec::with_capacity(2 * (n * m) as usize);
+    for i in 0..n {
+        for j in 0..m {
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            f.push([a, b, c]);
+            f.push([a, c, d]);
+        }
+    }
+    (p, f)
+}

@@ -28,7 +28,7 @@ pub enum Command {
     /// genus, and quality statistics for planar meshes.
     Info(Report),
     /// Build the half-edge mesh and check every invariant; prints OK or the error.
-    Check(Report),
+    Check(CheckArgs),
     /// Turn a triangle soup or damaged mesh into a valid oriented manifold.
     Repair(RepairArgs),
     /// Convert between mesh formats (the mesh must be valid; see `repair`).
@@ -50,6 +50,18 @@ pub struct Report {
     /// Format of the input, overriding its extension.
     #[arg(long, short = 'f', value_name = "F")]
     pub format: Option<Format>,
+}
+
+/// Arguments of `check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The mesh file and its format.
+    #[command(flatten)]
+    pub report: Report,
+    /// Also look for pairs of triangles that intersect (other than in the vertices
+    /// and edges they share), decided with exact predicates; any pair fails the check.
+    #[arg(long)]
+    pub self_intersections: bool,
 }
 
 /// Where the result goes, for commands that write a mesh.
@@ -108,6 +120,26 @@ pub struct RepairArgs {
     /// faces to cut it open.
     #[arg(long)]
     pub fail_on_non_orientable: bool,
+    /// Fill the holes (boundary loops up to --max-hole-edges; never the outer boundary
+    /// of a planar mesh) with Liepa's minimum-weight triangulation, refined to the
+    /// surrounding edge length. Smaller fans at bowtie vertices are removed so that the
+    /// holes meeting there are filled as one.
+    #[arg(long)]
+    pub fill_holes: bool,
+    /// Fill only loops of at most N edges (implies --fill-holes).
+    #[arg(long, value_name = "N")]
+    pub max_hole_edges: Option<usize>,
+    /// Smooth the filled patches (umbrella smoothing of their new vertices; implies
+    /// --fill-holes).
+    #[arg(long)]
+    pub fair: bool,
+    /// Delete the faces around self-intersections and fill the holes again, for at
+    /// most --rounds rounds (implies --fill-holes).
+    #[arg(long)]
+    pub remove_self_intersections: bool,
+    /// Rounds of --remove-self-intersections.
+    #[arg(long, value_name = "N", default_value_t = halfmesh::repair::untangle::DEFAULT_ROUNDS)]
+    pub rounds: usize,
 }
 
 /// Arguments of `render`.

@@ -1,10 +1,20 @@
 //! `halfmesh check IN`: build the half-edge mesh and verify every invariant.
 
 use super::{print_json, read_input};
-use crate::args::Report;
+use crate::args::CheckArgs;
 use crate::error::{CliError, CliResult};
 use crate::meshconv::{build, AnyMesh};
+use halfmesh::repair::{intersect::self_intersections, FIRST_IDS};
 use serde::Serialize;
+
+/// The self-intersection search's findings.
+#[derive(Debug, Serialize)]
+struct IntersectionReport {
+    /// Pairs of faces that intersect beyond their shared vertices and edges.
+    count: usize,
+    /// The first pairs, as face indices in file order.
+    first: Vec<[u32; 2]>,
+}
 
 /// The `check` report.
 #[derive(Debug, Serialize)]
@@ -17,11 +27,15 @@ struct CheckReport {
     kind: Option<&'static str>,
     /// The first problem found (`None` when ok).
     error: Option<String>,
+    /// With `--self-intersections`, once the invariants hold.
+    self_intersections: Option<IntersectionReport>,
 }
 
 /// Runs `check`: prints `OK` and exits 0, or the build / invariant error and exits 1.
-pub fn run(a: &Report, json: bool) -> CliResult {
+pub fn run(args: &CheckArgs, json: bool) -> CliResult {
+    let a = &args.report;
     let file = a.input.display().to_string();
+    let mut found = None;
     let outcome = read_input(&a.input, a.format).and_then(|data| {
         let built = build(&data, &a.input)?;
         let (kind, checked) = match &built.mesh {
@@ -32,9 +46,33 @@ pub fn run(a: &Report, json: bool) -> CliResult {
             AnyMesh::Planar(m) => (m.n_vertices(), m.n_edges(), m.n_faces()),
             AnyMesh::Surface(m) => (m.n_vertices(), m.n_edges(), m.n_faces()),
         };
-        checked
-            .map(|()| (kind, counts))
-            .map_err(|e| CliError::input(&a.input, format!("invariant violated: {e}")))
+        checked.map_err(|e| CliError::input(&a.input, format!("invariant violated: {e}")))?;
+        if args.self_intersections {
+            let pairs = self_intersections(&data.positions, &data.triangles);
+            let r = IntersectionReport {
+                count: pairs.len(),
+                first: pairs.iter().take(FIRST_IDS).copied().collect(),
+            };
+            let first = pairs.first().copied();
+            found = Some(r);
+            if let Some([f, g]) = first {
+                let list: Vec<String> = pairs
+                    .iter()
+                    .take(FIRST_IDS)
+                    .map(|p| format!("{}-{}", p[0], p[1]))
+                    .collect();
+                return Err(CliError::input(
+                    &a.input,
+                    format!(
+                        "{} pairs of faces intersect: faces {f} and {g} first (pairs: {}{})",
+                        pairs.len(),
+                        list.join(", "),
+                        if pairs.len() > FIRST_IDS { ", …" } else { "" }
+                    ),
+                ));
+            }
+        }
+        Ok((kind, counts))
     });
     match outcome {
         Ok((kind, (v, e, f))) => {
@@ -44,9 +82,15 @@ pub fn run(a: &Report, json: bool) -> CliResult {
                     ok: true,
                     kind: Some(kind),
                     error: None,
+                    self_intersections: found,
                 });
             } else {
-                outln!("OK: {file}: {kind} mesh, {v} vertices, {e} edges, {f} triangles");
+                let extra = if found.is_some() {
+                    ", no self-intersection"
+                } else {
+                    ""
+                };
+                outln!("OK: {file}: {kind} mesh, {v} vertices, {e} edges, {f} triangles{extra}");
             }
             Ok(())
         }
@@ -57,6 +101,7 @@ pub fn run(a: &Report, json: bool) -> CliResult {
                     ok: false,
                     kind: None,
                     error: Some(err.to_string()),
+                    self_intersections: found,
                 });
             }
             Err(err)

@@ -7,7 +7,9 @@ use crate::meshconv::{build, AnyMesh};
 use crate::progress::with_spinner;
 use crate::topology::topology;
 use halfmesh::io::{self, MeshData};
-use halfmesh::repair::{repair, NonOrientablePolicy, RepairOptions, RepairReport, Repaired};
+use halfmesh::repair::{
+    repair, HoleOptions, NonOrientablePolicy, RepairOptions, RepairReport, Repaired,
+};
 use serde::Serialize;
 use std::collections::HashSet;
 use std::path::Path;
@@ -137,6 +139,16 @@ pub fn run(a: &RepairArgs, json: bool) -> CliResult {
         } else {
             NonOrientablePolicy::RemoveFaces
         },
+        fill_holes: (a.fill_holes
+            || a.fair
+            || a.max_hole_edges.is_some()
+            || a.remove_self_intersections)
+            .then(|| HoleOptions {
+                max_edges: a.max_hole_edges.unwrap_or(HoleOptions::default().max_edges),
+                fair: a.fair,
+                ..HoleOptions::default()
+            }),
+        remove_self_intersections: a.remove_self_intersections.then_some(a.rounds),
         ..RepairOptions::default()
     };
     let rep = with_spinner("repairing", || {
