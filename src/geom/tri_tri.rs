@@ -153,10 +153,17 @@ fn enters_wedge(a: P3, d: P3, e: P3, b: P3) -> bool {
 /// Indices must be in range.
 pub fn faces_intersect(positions: &[P3], t: [u32; 3], u: [u32; 3]) -> bool {
     let p = |v: u32| positions[v as usize];
-    let (tp, up) = (t.map(p), u.map(p));
-    if is_degenerate(tp) || is_degenerate(up) {
+    if is_degenerate(t.map(p)) || is_degenerate(u.map(p)) {
         return false;
     }
+    proper_faces_intersect(positions, t, u)
+}
+
+/// [`faces_intersect`] for triangles already known to be proper (not
+/// degenerate), which a search over many pairs checks once per triangle.
+pub fn proper_faces_intersect(positions: &[P3], t: [u32; 3], u: [u32; 3]) -> bool {
+    let p = |v: u32| positions[v as usize];
+    let (tp, up) = (t.map(p), u.map(p));
     // Corners of t found in u, as (corner of t, corner of u).
     let mut shared = [(0usize, 0usize); 3];
     let mut n = 0;
@@ -172,6 +179,14 @@ pub fn faces_intersect(positions: &[P3], t: [u32; 3], u: [u32; 3]) -> bool {
             let (i, j) = shared[0];
             let (a, b, c) = (tp[i], tp[(i + 1) % 3], tp[(i + 2) % 3]);
             let (d, e) = (up[(j + 1) % 3], up[(j + 2) % 3]);
+            // The usual case on a surface: one triangle's free corners lie
+            // strictly on one side of the other's plane, so the two meet only at `a`.
+            let apart = |x: &[P3; 3], q: P3, r: P3| {
+                sign(orient3d(x[0], x[1], x[2], q)) * sign(orient3d(x[0], x[1], x[2], r)) > 0
+            };
+            if apart(&tp, d, e) || apart(&up, b, c) {
+                return false;
+            }
             segment_meets_triangle(b, c, up)
                 || segment_meets_triangle(d, e, tp)
                 || enters_wedge(a, d, e, b)

@@ -11,6 +11,7 @@
 //! any number of threads.
 
 use crate::geom::faces_intersect;
+use crate::geom::tri_tri::{is_degenerate, proper_faces_intersect};
 use rayon::prelude::*;
 
 type Aabb = ([f64; 3], [f64; 3]);
@@ -81,6 +82,11 @@ impl Grid {
 /// Indices must be in range (as [`Work`](super::Work) guarantees).
 pub fn self_intersections(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
     let boxes: Vec<Aabb> = triangles.par_iter().map(|&t| aabb(positions, t)).collect();
+    // Degenerate triangles never count (see `faces_intersect`): decided once each.
+    let proper: Vec<bool> = triangles
+        .par_iter()
+        .map(|t| !is_degenerate(t.map(|v| positions[v as usize])))
+        .collect();
     let grid = Grid::new(&boxes);
     // (cell key, face), sorted: the faces of each cell become one run.
     let mut entries: Vec<(u64, u32)> = boxes
@@ -114,7 +120,13 @@ pub fn self_intersections(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec
             let key = run[0].0;
             let mut found = Vec::new();
             for (i, &(_, f)) in run.iter().enumerate() {
+                if !proper[f as usize] {
+                    continue;
+                }
                 for &(_, g) in &run[i + 1..] {
+                    if !proper[g as usize] {
+                        continue;
+                    }
                     let (bf, bg) = (&boxes[f as usize], &boxes[g as usize]);
                     if !overlap(bf, bg) {
                         continue;
@@ -123,7 +135,8 @@ pub fn self_intersections(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec
                     if grid.key(corner) != key {
                         continue;
                     }
-                    if faces_intersect(positions, triangles[f as usize], triangles[g as usize]) {
+                    let (t, u) = (triangles[f as usize], triangles[g as usize]);
+                    if proper_faces_intersect(positions, t, u) {
                         found.push([f.min(g), f.max(g)]);
                     }
                 }

@@ -347,11 +347,15 @@ fn refine_into<P: refine::FromXyz>(
         // (it accepts every oriented manifold, so this is a defect guard).
         return;
     };
-    let faces: Vec<_> = mesh.faces().collect();
-    for (f, &t) in faces.into_iter().zip(tags) {
+    let all: Vec<_> = mesh.faces().collect();
+    let mut patch = Vec::new();
+    for (f, &t) in all.into_iter().zip(tags) {
         mesh.set_face_tag(f, t);
+        if t != 0 {
+            patch.push(f);
+        }
     }
-    refine::refine(&mut mesh, targets, fair);
+    refine::refine(&mut mesh, patch, targets, fair);
     let ix = mesh.to_indexed();
     let n_old = work.positions.len();
     // Rows of untouched vertices and faces are unchanged (no deletion,

@@ -76,19 +76,36 @@ fn pos3<P: Point>(mesh: &Mesh<P>, v: VertexId) -> [f64; 3] {
     mesh.position(v).map(|p| p.to_3d()).unwrap_or_default()
 }
 
+/// The distinct edges of `faces` with patch faces on both sides.
+fn patch_edges<P: Point>(mesh: &Mesh<P>, faces: &[FaceId]) -> Vec<EdgeId> {
+    let mut edges: Vec<EdgeId> = faces
+        .iter()
+        .filter_map(|&f| mesh.face_halfedges(f))
+        .flatten()
+        .map(|h| h.edge())
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    edges.retain(|&e| patch_of(mesh, e).is_some());
+    edges
+}
+
 /// Refines (and with `fair`, smooths) the patches of `mesh`: faces tagged
 /// `t > 0` form patch `t`, whose target edge length is `target[t - 1]`.
-/// Returns the number of vertices added.
-pub(crate) fn refine<P: FromXyz>(mesh: &mut Mesh<P>, target: &[f64], fair: bool) -> usize {
-    let before = mesh.n_vertices();
+/// `faces` lists the patch faces; only their neighbourhood is visited, so
+/// the cost follows the patches, not the mesh. Returns the vertices added.
+pub(crate) fn refine<P: FromXyz>(
+    mesh: &mut Mesh<P>,
+    mut faces: Vec<FaceId>,
+    target: &[f64],
+    fair: bool,
+) -> usize {
+    let mut added: Vec<VertexId> = Vec::new();
     for _ in 0..MAX_ROUNDS {
-        let long: Vec<EdgeId> = mesh
-            .edges()
+        let long: Vec<EdgeId> = patch_edges(mesh, &faces)
+            .into_iter()
             .filter(|&e| {
-                let Some(t) = patch_of(mesh, e) else {
-                    return false;
-                };
-                let Some([a, b]) = mesh.edge_vertices(e) else {
+                let (Some(t), Some([a, b])) = (patch_of(mesh, e), mesh.edge_vertices(e)) else {
                     return false;
                 };
                 let l = target.get(t as usize - 1).copied().unwrap_or(f64::INFINITY);
@@ -100,28 +117,29 @@ pub(crate) fn refine<P: FromXyz>(mesh: &mut Mesh<P>, target: &[f64], fair: bool)
         }
         for e in long {
             // Refused splits (planar inversion) are simply not made.
-            let _ = mesh.split(e, None);
+            if let Ok(v) = mesh.split(e, None) {
+                added.push(v);
+                faces.extend(mesh.vertex_faces(v));
+            }
         }
+        faces.sort_unstable();
+        faces.dedup();
         for _ in 0..FLIP_SWEEPS {
-            if delaunay_sweep(mesh) == 0 {
+            if delaunay_sweep(mesh, &faces) == 0 {
                 break;
             }
         }
     }
     if fair {
-        smooth(mesh);
+        smooth(mesh, &added);
     }
-    mesh.n_vertices() - before
+    added.len()
 }
 
 /// One pass of Delaunay flips over the patch edges; returns the flips made.
-fn delaunay_sweep<P: Point>(mesh: &mut Mesh<P>) -> usize {
-    let edges: Vec<EdgeId> = mesh
-        .edges()
-        .filter(|&e| patch_of(mesh, e).is_some())
-        .collect();
+fn delaunay_sweep<P: Point>(mesh: &mut Mesh<P>, faces: &[FaceId]) -> usize {
     let mut flips = 0;
-    for e in edges {
+    for e in patch_edges(mesh, faces) {
         let [h, t] = e.halfedges();
         let (Some(a), Some(b)) = (mesh.origin(h), mesh.origin(t)) else {
             continue;
@@ -140,25 +158,17 @@ fn delaunay_sweep<P: Point>(mesh: &mut Mesh<P>) -> usize {
     flips
 }
 
-/// Umbrella smoothing of the vertices all of whose faces are patch faces.
-fn smooth<P: FromXyz>(mesh: &mut Mesh<P>) {
-    let interior: Vec<VertexId> = mesh
-        .vertices()
-        .filter(|&v| {
-            !mesh.is_boundary_vertex(v)
-                && mesh
-                    .vertex_faces(v)
-                    .all(|f| mesh.face_tag(f).is_some_and(|t| t != 0))
-        })
-        .collect();
-    let planar = mesh
-        .vertices()
-        .next()
-        .and_then(|v| mesh.position(v))
+/// Umbrella smoothing of the new vertices (all their faces are patch faces).
+fn smooth<P: FromXyz>(mesh: &mut Mesh<P>, vertices: &[VertexId]) {
+    let planar = vertices
+        .first()
+        .and_then(|&v| mesh.position(v))
         .is_some_and(|p| p.as_planar().is_some());
+    let mut ring: Vec<[f64; 3]> = Vec::new();
     for _ in 0..FAIR_SWEEPS {
-        for &v in &interior {
-            let ring: Vec<[f64; 3]> = mesh.neighbors(v).map(|w| pos3(mesh, w)).collect();
+        for &v in vertices {
+            ring.clear();
+            ring.extend(mesh.neighbors(v).map(|w| pos3(mesh, w)));
             if ring.is_empty() {
                 continue;
             }
