@@ -1,4 +1,5 @@
-//! Reading and writing meshes: OBJ, glTF 2.0 / GLB, Gmsh MSH 4.1, legacy VTK, SVG and PNG.
+//! Reading and writing meshes: OBJ, glTF 2.0 / GLB, Gmsh MSH 4.1, legacy VTK, PLY, STL,
+//! SVG and PNG.
 //!
 //! Every reader produces the same format-neutral [`MeshData`] (an indexed triangle list
 //! with tags and named groups); every writer takes one. [`read()`] and [`write()`] pick the
@@ -19,6 +20,7 @@ pub mod convert;
 pub mod gltf;
 pub mod msh;
 pub mod obj;
+pub mod ply;
 pub mod render;
 pub mod vtk;
 
@@ -170,8 +172,8 @@ pub enum IoError {
         /// The underlying error.
         source: std::io::Error,
     },
-    /// The file is empty.
-    #[error("{}: the file is empty", path.display())]
+    /// The file holds no triangle (it is empty, or not a surface mesh at all).
+    #[error("{}: no triangle in the file (empty, or not a mesh)", path.display())]
     Empty {
         /// The file.
         path: PathBuf,
@@ -279,7 +281,7 @@ pub enum IoError {
         what: String,
     },
     /// The format cannot be chosen from the file name.
-    #[error("{}: unknown file format (use one of .obj .gltf .glb .msh .vtk .svg .png, or give the format)", path.display())]
+    #[error("{}: unknown file format (use one of .obj .gltf .glb .msh .vtk .ply .stl .svg .png, or give the format)", path.display())]
     UnknownFormat {
         /// The file.
         path: PathBuf,
@@ -323,6 +325,8 @@ pub enum Format {
     Msh,
     /// Legacy VTK unstructured grid.
     Vtk,
+    /// Stanford PLY (written binary little-endian).
+    Ply,
     /// SVG picture (write only).
     Svg,
     /// PNG picture (write only).
@@ -346,7 +350,7 @@ impl Format {
 
 /// The error of parsing a format name.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown format `{0}` (expected obj, gltf, glb, msh, vtk, svg or png)")]
+#[error("unknown format `{0}` (expected obj, gltf, glb, msh, vtk, ply, stl, svg or png)")]
 pub struct UnknownFormatName(pub String);
 
 impl FromStr for Format {
@@ -358,6 +362,7 @@ impl FromStr for Format {
             "glb" => Format::Glb,
             "msh" => Format::Msh,
             "vtk" => Format::Vtk,
+            "ply" => Format::Ply,
             "svg" => Format::Svg,
             "png" => Format::Png,
             _ => return Err(UnknownFormatName(s.to_string())),
@@ -373,6 +378,7 @@ impl fmt::Display for Format {
             Format::Glb => "glb",
             Format::Msh => "msh",
             Format::Vtk => "vtk",
+            Format::Ply => "ply",
             Format::Svg => "svg",
             Format::Png => "png",
         })
@@ -390,6 +396,7 @@ pub fn read(path: &Path, format: Option<Format>) -> Result<MeshData, IoError> {
         Format::Msh => msh::read_msh(path),
         Format::Vtk => vtk::read_vtk(path).map(|(m, _)| m),
         Format::Obj => obj::read_obj(path),
+        Format::Ply => ply::read_ply(path),
         Format::Gltf | Format::Glb => gltf::read_gltf(path),
         f @ (Format::Svg | Format::Png) => Err(IoError::Unsupported {
             path: path.to_path_buf(),
@@ -420,6 +427,7 @@ pub fn write_guarded(
         Format::Glb => gltf::glb_to_bytes(mesh),
         Format::Gltf => gltf::gltf_embedded_to_string(mesh).into_bytes(),
         Format::Vtk => vtk::vtk_to_string(mesh, &vtk::VtkExtras::default(), true).into_bytes(),
+        Format::Ply => ply::ply_to_bytes(mesh, ply::PlyEncoding::default()),
         Format::Svg => render::svg_to_string(mesh, &render::RenderOptions::default())
             .map_err(|msg| IoError::Invalid {
                 path: path.to_path_buf(),
@@ -436,6 +444,17 @@ pub fn write_guarded(
         }
     };
     write_atomic(path, inputs, |w| w.write_all(&bytes))
+}
+
+/// `mesh`, or [`IoError::Empty`] when it has no triangle: every reader ends with this,
+/// so a text file or a Git LFS pointer saved under a mesh extension is refused.
+pub(crate) fn require_triangles(mesh: MeshData, path: &Path) -> Result<MeshData, IoError> {
+    if mesh.triangles.is_empty() {
+        return Err(IoError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    Ok(mesh)
 }
 
 /// 1-based line number of byte offset `pos` in `text`.
