@@ -183,6 +183,7 @@ fn meshfix(
     let data = halfmesh::io::MeshData {
         positions: p.to_vec(),
         triangles: t.to_vec(),
+        triangle_tags: vec![0; t.len()],
         ..Default::default()
     };
     halfmesh::io::write(&input, &data, None).ok()?;

@@ -7,7 +7,7 @@ use common::shapes::{grid_arrays, icosphere_arrays, torus_arrays, SplitMix};
 use halfmesh::geom::faces_intersect;
 use halfmesh::repair::holes::{loops::boundary_loops, HoleOutcome};
 use halfmesh::repair::intersect::{self_intersections, self_intersections_brute};
-use halfmesh::repair::{repair, HoleOptions, RepairOptions, Repaired};
+use halfmesh::repair::{repair, HoleOptions, RepairOptions, Repaired, SYNTHETIC};
 use halfmesh::{Mesh2, Mesh3};
 use quickcheck::{QuickCheck, TestResult};
 use std::collections::{HashSet, VecDeque};
@@ -64,12 +64,8 @@ fn cut_disks(
             }
             gone[f] = true;
             taken += 1;
-            // Random order of growth: irregular outlines.
-            let mut next = nb[f].clone();
-            for i in (1..next.len()).rev() {
-                next.swap(i, rng.below(i + 1));
-            }
-            queue.extend(next);
+            // Now and then a neighbour is skipped: irregular outlines.
+            queue.extend(nb[f].iter().copied().filter(|_| rng.below(4) != 0));
         }
         // Keep the next patch at least two faces away.
         let ring: Vec<usize> = (0..t.len())
@@ -93,7 +89,7 @@ fn cut_disks(
     let chi0 = Mesh3::from_indexed(p, t).ok()?.euler_characteristic();
     let disks = m.boundary_loops().len() == regions
         && m.euler_characteristic()
-            + m.vertices().filter(|&v| m.is_isolated_vertex(v)).count() as i64
+            - m.vertices().filter(|&v| m.is_isolated_vertex(v)).count() as i64
             == chi0 - regions as i64;
     disks.then_some(kept)
 }
@@ -154,7 +150,7 @@ fn holes_of_many_shapes_in_spheres_and_tori_are_closed_with_the_genus_kept() {
     for (name, (p, t), chi) in &shapes {
         let mut rng = SplitMix(7);
         for &(regions, size) in &[(1, 1), (3, 2), (2, 7), (4, 15), (1, 60), (2, 150)] {
-            for attempt in 0..6 {
+            for attempt in 0..30 {
                 let Some(cut) = cut_disks(p, t, regions, size, &mut rng) else {
                     continue;
                 };
@@ -180,9 +176,14 @@ fn holes_of_many_shapes_in_spheres_and_tori_are_closed_with_the_genus_kept() {
                         (*chi, 1),
                         "{name}, {regions} x {size}, fair {fair}"
                     );
-                    // Every input face and vertex is still there, unchanged.
-                    assert_eq!(&r.positions[..p.len()], &p[..]);
-                    let kept: HashSet<[u32; 3]> = cut.iter().copied().collect();
+                    // Every kept input vertex and face is still there, unchanged.
+                    for (v, &s) in r.vertex_source.iter().enumerate() {
+                        if s != SYNTHETIC {
+                            assert_eq!(r.positions[v], p[s as usize]);
+                        }
+                    }
+                    let map = |t: &[u32; 3]| t.map(|v| r.vertex_map[v as usize].expect("kept"));
+                    let kept: HashSet<[u32; 3]> = cut.iter().map(map).collect();
                     let out: HashSet<[u32; 3]> = r.triangles.iter().copied().collect();
                     assert!(kept.is_subset(&out));
                 }
@@ -211,10 +212,11 @@ fn refinement_matches_the_surrounding_edge_length() {
     );
     let fine = fill(&p, &cut, HoleOptions::default());
     let new_faces = |r: &Repaired| r.triangles.len() - cut.len();
-    assert_eq!(coarse.positions.len(), p.len());
+    let made = |r: &Repaired| r.vertex_source.iter().filter(|&&s| s == SYNTHETIC).count();
     // The unrefined patch has only the loop's vertices; the refined one has
     // interior vertices, about as many as the faces it replaced imply.
-    assert!(fine.positions.len() > p.len() + 20, "{}", fine.report);
+    assert_eq!(made(&coarse), 0);
+    assert!(made(&fine) > 20, "{}", fine.report);
     assert!(new_faces(&fine) > new_faces(&coarse));
     let longest = |r: &Repaired| {
         r.triangles[cut.len()..]
@@ -500,6 +502,7 @@ fn cli_fill_holes_check_self_intersections_and_usage() {
     let input = dir.join("holed.obj");
     let data = halfmesh::io::MeshData {
         positions: p,
+        triangle_tags: vec![0; t.len()],
         triangles: t,
         ..Default::default()
     };
@@ -553,6 +556,7 @@ fn cli_fill_holes_check_self_intersections_and_usage() {
     let dented = dir.join("dented.obj");
     let data = halfmesh::io::MeshData {
         positions: p,
+        triangle_tags: vec![0; t.len()],
         triangles: t,
         ..Default::default()
     };
