@@ -27,7 +27,9 @@ struct CheckReport {
     kind: Option<&'static str>,
     /// The first problem found (`None` when ok).
     error: Option<String>,
-    /// With `--self-intersections`, once the invariants hold.
+    /// With `--self-intersections`, once the invariants hold (absent otherwise,
+    /// so the plain report keeps its fields).
+    #[serde(skip_serializing_if = "Option::is_none")]
     self_intersections: Option<IntersectionReport>,
 }
 
