@@ -170,13 +170,12 @@ fn defects(p: &[[f64; 3]], t: &[[u32; 3]]) -> (usize, String, usize, usize) {
     (boundary, loops, nonmanifold, pairs)
 }
 
+/// Median wall and CPU seconds of MeshFix, with its result.
+type MeshfixRun = ((f64, f64), Vec<[f64; 3]>, Vec<[u32; 3]>);
+
 /// The MeshFix run: writes the scan as OBJ, lets pymeshfix repair it three
-/// times, and reads back its median time and its result.
-fn meshfix(
-    python: &str,
-    p: &[[f64; 3]],
-    t: &[[u32; 3]],
-) -> Option<(f64, Vec<[f64; 3]>, Vec<[u32; 3]>)> {
+/// times, and reads back its median times and its result.
+fn meshfix(python: &str, p: &[[f64; 3]], t: &[[u32; 3]]) -> Option<MeshfixRun> {
     let dir = std::env::temp_dir().join(format!("repair-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).ok()?;
     let (input, output) = (dir.join("in.obj"), dir.join("out.obj"));
@@ -195,14 +194,16 @@ for line in open(sys.argv[1]):
     if w and w[0] == 'v': v.append([float(x) for x in w[1:4]])
     elif w and w[0] == 'f': f.append([int(x.split('/')[0]) - 1 for x in w[1:4]])
 v, f = np.array(v, dtype=float), np.array(f, dtype=np.int32)
-times = []
+times, cpu = [], []
 for _ in range(3):
     mf = pymeshfix.MeshFix(v, f)
-    t0 = time.perf_counter(); mf.repair(); times.append(time.perf_counter() - t0)
+    t0, c0 = time.perf_counter(), time.process_time()
+    mf.repair()
+    times.append(time.perf_counter() - t0); cpu.append(time.process_time() - c0)
 with open(sys.argv[2], 'w') as o:
     o.write(''.join('v %r %r %r\n' % tuple(x) for x in mf.points.tolist()))
     o.write(''.join('f %d %d %d\n' % (a + 1, b + 1, c + 1) for a, b, c in mf.faces.tolist()))
-print(sorted(times)[1])
+print(sorted(times)[1], sorted(cpu)[1])
 "#;
     let run = std::process::Command::new(python)
         .args(["-c", script])
@@ -214,12 +215,10 @@ print(sorted(times)[1])
         eprintln!("meshfix failed: {}", String::from_utf8_lossy(&run.stderr));
         return None;
     }
-    let secs = String::from_utf8_lossy(&run.stdout)
-        .lines()
-        .last()?
-        .trim()
-        .parse()
-        .ok()?;
+    let text = String::from_utf8_lossy(&run.stdout);
+    let mut last = text.lines().last()?.split_whitespace();
+    let mut next = || last.next().and_then(|x| x.parse::<f64>().ok());
+    let secs = (next()?, next()?);
     let out = halfmesh::io::read(&output, None).ok()?;
     let _ = std::fs::remove_dir_all(&dir);
     Some((secs, out.positions, out.triangles))
@@ -241,20 +240,29 @@ fn scan(path: &str, python: Option<&str>) {
         ..RepairOptions::default()
     };
     let mut times = Vec::new();
+    let mut cpu = Vec::new();
     let mut out = None;
     for _ in 0..5 {
-        let t0 = Instant::now();
+        let (t0, c0) = (Instant::now(), cpu_now());
         out = Some(repair(p, t, &options).expect("the scan is repairable"));
         times.push(t0.elapsed().as_secs_f64());
+        cpu.push(cpu_now() - c0);
     }
     times.sort_by(f64::total_cmp);
+    cpu.sort_by(f64::total_cmp);
     let Some(r) = out else { return };
-    println!("\nscan {path}: {} vertices, {} triangles", p.len(), t.len());
-    println!("\n| mesh | s (median) | vertices | triangles | boundary edges | boundary loops | edges with 3+ faces | self-intersecting pairs |");
-    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
-    let row = |name: &str, secs: Option<f64>, p: &[[f64; 3]], t: &[[u32; 3]]| {
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "\nscan {path}: {} vertices, {} triangles; load average {}",
+        p.len(),
+        t.len(),
+        load.split_whitespace().next().unwrap_or("?")
+    );
+    println!("\n| mesh | wall s (median) | CPU s | vertices | triangles | boundary edges | boundary loops | edges with 3+ faces | self-intersecting pairs |");
+    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    let row = |name: &str, secs: Option<(f64, f64)>, p: &[[f64; 3]], t: &[[u32; 3]]| {
         let (b, l, nm, si) = defects(p, t);
-        let s = secs.map_or("".into(), |s| format!("{s:.3}"));
+        let s = secs.map_or(" | ".into(), |s| format!("{:.3} | {:.3}", s.0, s.1));
         println!(
             "| {name} | {s} | {} | {} | {b} | {l} | {nm} | {si} |",
             p.len(),
@@ -262,9 +270,10 @@ fn scan(path: &str, python: Option<&str>) {
         );
     };
     row("input", None, p, t);
+    let ours = (times[2], cpu[2]);
     row(
         "**halfmesh repair**",
-        Some(times[2]),
+        Some(ours),
         &r.positions,
         &r.triangles,
     );
@@ -272,7 +281,11 @@ fn scan(path: &str, python: Option<&str>) {
         match meshfix(py, p, t) {
             Some((secs, mp, mt)) => {
                 row("MeshFix (pymeshfix)", Some(secs), &mp, &mt);
-                println!("MeshFix / halfmesh (time): {:.2}", secs / times[2]);
+                println!(
+                    "MeshFix / halfmesh: wall {:.2}, CPU {:.2}",
+                    secs.0 / ours.0,
+                    secs.1 / ours.1
+                );
             }
             None => println!("MeshFix could not be run with {py}"),
         }

@@ -16,6 +16,9 @@ use std::process::Command;
 
 // ---------------------------------------------------------------- helpers
 
+/// Positions and triangles.
+type Arrays = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+
 /// Face-adjacency through shared edges.
 fn face_neighbours(t: &[[u32; 3]]) -> Vec<Vec<usize>> {
     let mut by_edge: std::collections::HashMap<(u32, u32), Vec<usize>> = Default::default();
@@ -142,7 +145,7 @@ fn components(t: &[[u32; 3]], n: usize) -> usize {
 
 #[test]
 fn holes_of_many_shapes_in_spheres_and_tori_are_closed_with_the_genus_kept() {
-    let shapes: [(&str, (Vec<[f64; 3]>, Vec<[u32; 3]>), i64); 2] = [
+    let shapes: [(&str, Arrays, i64); 2] = [
         ("sphere", icosphere_arrays(3), 2),
         ("torus", torus_arrays(40, 16), 0),
     ];
@@ -267,7 +270,7 @@ fn a_long_loop_is_cut_before_the_dynamic_program_and_the_limit_holds() {
 
 /// A planar grid with holes: one cell (4 edges), a 3 × 3 block (12), an
 /// L of three cells (8) and a 5 × 5 block (20).
-fn holed_grid() -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+fn holed_grid() -> Arrays {
     let n = 16;
     let (p, f) = grid_arrays(n);
     let cell = |k: usize| {
@@ -365,7 +368,7 @@ fn a_planar_hole_around_an_island_is_left_open() {
 
 /// A random soup: `n` triangles over a pool of points on a coarse integer
 /// lattice, so coplanar, touching and shared-corner cases are common.
-fn random_soup(seed: u64, n: usize) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+fn random_soup(seed: u64, n: usize) -> Arrays {
     let mut rng = SplitMix(seed);
     let pool = 4 + rng.below(12);
     let p: Vec<[f64; 3]> = (0..pool)
@@ -448,7 +451,7 @@ fn shared(rel: &str) -> PathBuf {
 }
 
 /// The closed bunny with a scattering of faces removed.
-fn holed_bunny() -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+fn holed_bunny() -> Arrays {
     let d = halfmesh::io::read(&shared("realworld/bunny.obj"), None).expect("bunny reads");
     let mut rng = SplitMix(3);
     let t = d

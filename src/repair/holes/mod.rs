@@ -6,7 +6,7 @@
 //!    (worst dihedral angle, then area), by dynamic programming up to
 //!    [`triangulate::DP_MAX_VERTICES`] vertices and by cutting longer loops
 //!    along short chords first;
-//! 3. [`refine`]: the patches split and flipped to the surrounding edge
+//! 3. `refine`: the patches split and flipped to the surrounding edge
 //!    length with the mesh's validated edits, and optionally faired.
 //!
 //! Which loops are filled: those with at most
