@@ -498,111 +498,89 @@ fn halfmesh(args: &[&std::ffi::OsStr]) -> std::process::Output {
         .expect("runs")
 }
 
+/// Runs the binary, which must succeed, and returns its stdout.
+fn succeeds(args: &[&std::ffi::OsStr]) -> String {
+    let o = halfmesh(args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn write_mesh(path: &std::path::Path, (positions, triangles): Arrays) {
+    let data = halfmesh::io::MeshData {
+        positions,
+        triangle_tags: vec![0; triangles.len()],
+        triangles,
+        ..Default::default()
+    };
+    halfmesh::io::write(path, &data, None).expect("writes");
+}
+
 #[test]
 fn cli_fill_holes_check_self_intersections_and_usage() {
     let dir = scratch("cli");
-    let (p, t) = holed_bunny();
     let input = dir.join("holed.obj");
-    let data = halfmesh::io::MeshData {
-        positions: p,
-        triangle_tags: vec![0; t.len()],
-        triangles: t,
-        ..Default::default()
-    };
-    halfmesh::io::write(&input, &data, None).expect("writes");
+    write_mesh(&input, holed_bunny());
     let out = dir.join("closed.obj");
-    let o = halfmesh(&[
+    let (i, o) = (input.as_os_str(), out.as_os_str());
+    let check = |path: &std::path::Path| {
+        halfmesh(&[
+            "check".as_ref(),
+            "--self-intersections".as_ref(),
+            path.as_os_str(),
+        ])
+    };
+    let text = succeeds(&[
         "--json".as_ref(),
         "repair".as_ref(),
-        input.as_os_str(),
-        out.as_os_str(),
+        i,
+        o,
         "--fill-holes".as_ref(),
         "--fair".as_ref(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let j: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    let j: serde_json::Value = serde_json::from_str(&text).expect("json");
     assert_eq!(j["result"]["boundary_loops"], 0);
     assert!(j["repair"]["holes"]["filled"].as_u64().unwrap() > 0);
-    let o = halfmesh(&[
-        "check".as_ref(),
-        "--self-intersections".as_ref(),
-        out.as_os_str(),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
+    assert!(
+        succeeds(&["check".as_ref(), "--self-intersections".as_ref(), o])
+            .contains("no self-intersection")
     );
-    assert!(String::from_utf8_lossy(&o.stdout).contains("no self-intersection"));
     // A limit below every hole: nothing filled.
-    let o = halfmesh(&[
+    let text = succeeds(&[
         "--json".as_ref(),
         "repair".as_ref(),
-        input.as_os_str(),
-        out.as_os_str(),
+        i,
+        o,
         "--max-hole-edges".as_ref(),
         "2".as_ref(),
     ]);
-    assert_eq!(o.status.code(), Some(0));
-    let j: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    let j: serde_json::Value = serde_json::from_str(&text).expect("json");
     assert_eq!(j["repair"]["holes"]["filled"], 0);
     assert!(j["result"]["boundary_loops"].as_u64().unwrap() > 0);
-    // A dented sphere fails the check with exit 1 and names a pair.
+    // A dented sphere fails the check with exit 1 and names a pair; repair fixes it.
     let (mut p, t) = icosphere_arrays(2);
     p[0] = p[0].map(|x| -1.3 * x);
     let dented = dir.join("dented.obj");
-    let data = halfmesh::io::MeshData {
-        positions: p,
-        triangle_tags: vec![0; t.len()],
-        triangles: t,
-        ..Default::default()
-    };
-    halfmesh::io::write(&dented, &data, None).expect("writes");
-    let o = halfmesh(&[
-        "check".as_ref(),
-        "--self-intersections".as_ref(),
-        dented.as_os_str(),
-    ]);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("intersect"));
+    write_mesh(&dented, (p, t));
+    let failed = check(&dented);
+    assert_eq!(failed.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&failed.stderr).contains("intersect"));
     let fixed = dir.join("fixed.obj");
-    let o = halfmesh(&[
+    succeeds(&[
         "repair".as_ref(),
         dented.as_os_str(),
         fixed.as_os_str(),
         "--remove-self-intersections".as_ref(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let o = halfmesh(&[
-        "check".as_ref(),
-        "--self-intersections".as_ref(),
-        fixed.as_os_str(),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_eq!(check(&fixed).status.code(), Some(0));
     // A bad value is a usage error.
-    let o = halfmesh(&[
+    let bad = halfmesh(&[
         "repair".as_ref(),
-        input.as_os_str(),
-        out.as_os_str(),
+        i,
+        o,
         "--max-hole-edges".as_ref(),
         "many".as_ref(),
     ]);
-    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(bad.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
 }
