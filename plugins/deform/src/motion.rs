@@ -29,7 +29,7 @@ use std::collections::HashMap;
 pub use csv::targets_from_csv;
 pub use error::MotionError;
 pub use grid::check_boundary;
-pub use parse::MAX_FRAMES;
+pub use parse::{MAX_FRAMES, MAX_TIME};
 pub use path::{Keyframe, MovePath, Pose, Transform};
 
 /// A group move.
@@ -116,7 +116,8 @@ impl Motion {
         if k >= n {
             return end;
         }
-        path::lerp(start, end, k as f64 / n as f64)
+        // start + d w is monotone in k, so frame times never step back.
+        (start + (end - start) * (k as f64 / n as f64)).min(end)
     }
 
     /// Per-vertex targets `(vertex, target)` at time `t` for the vertices
@@ -133,9 +134,9 @@ impl Motion {
     ) -> Result<Vec<(u32, [f64; 2])>, MotionError> {
         let by_name: HashMap<&str, &Vec<u32>> =
             groups.iter().map(|(n, v)| (n.as_str(), v)).collect();
-        // Vertex → (target, index of the move that set it).
-        let mut set: HashMap<u32, ([f64; 2], usize)> = HashMap::new();
-        let scale = bbox_diagonal(positions).max(f64::MIN_POSITIVE);
+        // (vertex, target, index of the move that set it), sorted stably
+        // by vertex so that a vertex of two groups meets its first move first.
+        let mut set: Vec<(u32, [f64; 2], usize)> = Vec::new();
         let span = self.time_span();
         for (mi, m) in self.moves.iter().enumerate() {
             let verts = by_name.get(m.boundary.as_str()).ok_or_else(|| {
@@ -158,22 +159,35 @@ impl Motion {
                         boundary: m.boundary.clone(),
                     });
                 }
-                if let Some(&(old, oi)) = set.get(&v) {
+                set.push((v, target, mi));
+            }
+        }
+        set.sort_by_key(|e| e.0);
+        // Two moves agree on a shared vertex up to rounding, relative to the
+        // mesh's size (measured only when a vertex is shared).
+        let mut scale = None;
+        let mut out: Vec<(u32, [f64; 2])> = Vec::with_capacity(set.len());
+        let mut first_move = 0;
+        for &(v, target, mi) in &set {
+            match out.last() {
+                Some(&(last, old)) if last == v => {
                     let d = (old[0] - target[0]).abs().max((old[1] - target[1]).abs());
+                    let scale = *scale
+                        .get_or_insert_with(|| bbox_diagonal(positions).max(f64::MIN_POSITIVE));
                     if d > 1e-12 * scale {
                         return Err(MotionError::Inconsistent {
                             vertex: v,
-                            first: self.moves[oi].boundary.clone(),
-                            second: m.boundary.clone(),
+                            first: self.moves[first_move].boundary.clone(),
+                            second: self.moves[mi].boundary.clone(),
                         });
                     }
-                } else {
-                    set.insert(v, (target, mi));
+                }
+                _ => {
+                    out.push((v, target));
+                    first_move = mi;
                 }
             }
         }
-        let mut out: Vec<(u32, [f64; 2])> = set.into_iter().map(|(v, (t, _))| (v, t)).collect();
-        out.sort_unstable_by_key(|e| e.0);
         Ok(out)
     }
 

@@ -6,7 +6,7 @@
 //! crossings a loop lies wholly inside or outside another, so one vertex
 //! decides for the whole loop.
 
-use super::grid::{check_edges, EdgeGrid};
+use super::grid::{check_edges, edges_meet, ray_crosses, EdgeGrid, SparseCells};
 use super::{Motion, MotionError};
 
 /// The boundary loops (connected components of the boundary edges).
@@ -76,28 +76,82 @@ impl Loops {
             names,
         }
     }
+}
 
-    /// Per loop, the other loops around its probe vertex at `positions`
-    /// (ascending). Valid once the boundary is known not to self-intersect.
-    fn nesting(
-        &self,
-        grid: &mut EdgeGrid,
-        positions: &[[f64; 2]],
-        edges: &[[u32; 2]],
-    ) -> Vec<Vec<u32>> {
-        let mut parity = vec![false; self.probe.len()];
-        (0..self.probe.len())
+/// The path checker's state: after frame 0 the fixed edges are bucketed
+/// once in `grid` and the moving ones every frame in `moving`, on the same
+/// layout (at frame 0, `grid` holds every edge).
+struct PathCheck<'a> {
+    edges: &'a [[u32; 2]],
+    loops: Loops,
+    grid: EdgeGrid,
+    moving: SparseCells,
+    moving_edges: Vec<u32>,
+    /// Per edge: the ray that saw it last (an edge spans several cells).
+    seen: Vec<u32>,
+    ray: u32,
+}
+
+impl PathCheck<'_> {
+    /// The first crossing of a moving edge with any other edge at `x`,
+    /// cell by cell: each moving edge against the fixed edges and the later
+    /// moving edges of its cells.
+    fn moving_crossing(&self, x: &[[f64; 2]]) -> Option<(usize, usize)> {
+        for run in self.moving.cells() {
+            let fixed = self.grid.cell(run[0].0 as usize);
+            for (k, &(_, i)) in run.iter().enumerate() {
+                let e = self.edges[i as usize];
+                let later = run[k + 1..].iter().map(|m| m.1);
+                for j in fixed.iter().copied().chain(later) {
+                    if edges_meet(x, e, self.edges[j as usize]) {
+                        return Some((i.min(j) as usize, i.max(j) as usize));
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// Per loop, the other loops around its probe vertex at `x`
+    /// (ascending), counting exact ray crossings of every edge. Valid once
+    /// the boundary is known not to self-intersect.
+    fn nesting(&mut self, x: &[[f64; 2]]) -> Vec<Vec<u32>> {
+        let mut hits = Vec::new();
+        (0..self.loops.probe.len())
             .map(|l| {
-                parity.fill(false);
-                let q = positions[self.probe[l] as usize];
-                grid.ray(positions, edges, q, |e| {
-                    let m = self.of_edge[e] as usize;
-                    parity[m] = !parity[m];
-                });
-                parity[l] = false;
-                (0..parity.len() as u32)
-                    .filter(|&m| parity[m as usize])
-                    .collect()
+                self.ray = self.ray.wrapping_add(1);
+                if self.ray == 0 {
+                    self.seen.fill(0);
+                    self.ray = 1;
+                }
+                let q = x[self.loops.probe[l] as usize];
+                let cells = self.grid.ray_cells(q);
+                let fixed = cells
+                    .clone()
+                    .flat_map(|c| self.grid.cell(c).iter().copied());
+                let moving = self.moving.range(cells).iter().map(|m| m.1);
+                hits.clear();
+                for i in fixed.chain(moving) {
+                    let i = i as usize;
+                    if self.seen[i] == self.ray {
+                        continue;
+                    }
+                    self.seen[i] = self.ray;
+                    let e = self.edges[i];
+                    let m = self.loops.of_edge[i];
+                    if m as usize != l && ray_crosses(x[e[0] as usize], x[e[1] as usize], q) {
+                        hits.push(m);
+                    }
+                }
+                // Inside the loops crossed an odd number of times.
+                hits.sort_unstable();
+                let mut inside = Vec::new();
+                for run in hits.chunk_by(|a, b| a == b) {
+                    if run.len() % 2 == 1 {
+                        inside.push(run[0]);
+                    }
+                }
+                inside
             })
             .collect()
     }
@@ -113,9 +167,12 @@ impl Motion {
     /// point-in-polygon by `orient2d` ray crossings). `boundary_edges` are
     /// the mesh's boundary edges (vertex pairs, as
     /// [`crate::topology::boundary_edges`] gives them). The error names the
-    /// frame, its time and the edges or groups involved. Near linear per
-    /// frame: edges are bucketed on a grid, and only pairs with a moved
-    /// edge are retested after frame 0.
+    /// frame, its time and the edges or groups involved.
+    ///
+    /// Near linear: edges are bucketed on a grid; frame 0 tests every pair
+    /// of neighbouring edges, later frames only those with a moving edge
+    /// (two fixed edges keep their relation), rebucketing only the moving
+    /// edges.
     pub fn check_path(
         &self,
         positions: &[[f64; 2]],
@@ -125,10 +182,6 @@ impl Motion {
     ) -> Result<(), MotionError> {
         let edges = boundary_edges;
         check_edges(positions.len(), edges)?;
-        let loops = Loops::new(positions.len(), edges, groups);
-        let mut grid = EdgeGrid::new(positions, edges);
-        grid.fill(positions, edges);
-        let initial = loops.nesting(&mut grid, positions, edges);
         let mut moved_vertex = vec![false; positions.len()];
         for m in &self.moves {
             if let Some((_, verts)) = groups.iter().find(|g| g.0 == m.boundary) {
@@ -139,28 +192,52 @@ impl Motion {
                 }
             }
         }
-        let moved_edge: Vec<bool> = edges
-            .iter()
-            .map(|e| moved_vertex[e[0] as usize] || moved_vertex[e[1] as usize])
-            .collect();
+        let is_moving = |e: &[u32; 2]| moved_vertex[e[0] as usize] || moved_vertex[e[1] as usize];
+        let (moving_edges, fixed_edges): (Vec<u32>, Vec<u32>) =
+            (0..edges.len() as u32).partition(|&i| is_moving(&edges[i as usize]));
+        let all: Vec<u32> = (0..edges.len() as u32).collect();
+        let mut grid = EdgeGrid::new(positions, edges);
+        grid.fill(positions, edges, &all);
+        let mut check = PathCheck {
+            edges,
+            loops: Loops::new(positions.len(), edges, groups),
+            grid,
+            moving: SparseCells::default(),
+            moving_edges,
+            seen: vec![0; edges.len()],
+            ray: 0,
+        };
+        let initial = check.nesting(positions);
         let mut x = positions.to_vec();
         for frame in 0..=n {
             let time = self.frame_time(frame, n);
-            let at_frame = |source| MotionError::AtFrame {
-                frame,
-                time,
-                source: Box::new(source),
-            };
-            let targets = self.resolve_at(positions, groups, time).map_err(at_frame)?;
+            let targets = self.resolve_at(positions, groups, time).map_err(|source| {
+                MotionError::AtFrame {
+                    frame,
+                    time,
+                    source: Box::new(source),
+                }
+            })?;
             for &(v, p) in &targets {
                 x[v as usize] = p;
             }
-            grid.fill(&x, edges);
-            // Two fixed edges keep their relation: frame 0 checks every
-            // pair once, later frames only those with a moved edge.
-            let skip = |i: usize, j: usize| frame > 0 && !moved_edge[i] && !moved_edge[j];
-            if let Some((i, j)) = grid.find_crossing(&x, edges, skip) {
-                let body = |e: usize| loops.names[loops.of_edge[e] as usize].clone();
+            let crossing = if frame == 0 {
+                // Every pair once: frame 0 may differ from the mesh anywhere.
+                check.grid.fill(&x, edges, &all);
+                let crossing = check.grid.find_crossing(&x, edges);
+                check.grid.fill(positions, edges, &fixed_edges);
+                check
+                    .moving
+                    .fill(&check.grid, &x, edges, &check.moving_edges);
+                crossing
+            } else {
+                check
+                    .moving
+                    .fill(&check.grid, &x, edges, &check.moving_edges);
+                check.moving_crossing(&x)
+            };
+            if let Some((i, j)) = crossing {
+                let body = |e: usize| check.loops.names[check.loops.of_edge[e] as usize].clone();
                 return Err(MotionError::Crossing {
                     frame,
                     time,
@@ -170,13 +247,13 @@ impl Motion {
                     b_body: body(j),
                 });
             }
-            let now = loops.nesting(&mut grid, &x, edges);
+            let now = check.nesting(&x);
             for (l, (was, is)) in initial.iter().zip(&now).enumerate() {
                 if was == is {
                     continue;
                 }
-                let vertex = loops.probe[l];
-                let name = |m: u32| loops.names[m as usize].clone();
+                let vertex = check.loops.probe[l];
+                let name = |m: u32| check.loops.names[m as usize].clone();
                 if let Some(&left) = was.iter().find(|m| !is.contains(m)) {
                     return Err(MotionError::LeavesDomain {
                         frame,

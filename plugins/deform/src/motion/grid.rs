@@ -12,22 +12,24 @@ use super::MotionError;
 const MAX_SIDE: usize = 2048;
 const CELLS_PER_EDGE: f64 = 4.0;
 
-/// Edges by grid cell, in compressed rows (row `cy * nx + cx`).
+/// A subset of the edges by grid cell, in compressed rows (row
+/// `cy * nx + cx`). Two grids of one layout can split the edges between
+/// them (fixed ones bucketed once, moving ones every frame).
+#[derive(Clone)]
 pub(crate) struct EdgeGrid {
     lo: [f64; 2],
     cell: f64,
     nx: usize,
     ny: usize,
     cells: halfmesh::csr::Csr<u32>,
-    /// Per edge: the ray query that saw it last (an edge spans several cells).
-    seen: Vec<u32>,
-    query: u32,
+    /// Scratch of `fill`: the next free slot of every cell.
+    next: Vec<u32>,
 }
 
 impl EdgeGrid {
-    /// A grid over the bounding box of `edges` at `positions`, with cells of
-    /// about one mean edge length. Points later moved outside the box fall
-    /// in the border cells: still correct, only less selective.
+    /// An empty grid over the bounding box of `edges` at `positions`, with
+    /// cells of about one mean edge length. Points later moved outside the
+    /// box fall in the border cells: still correct, only less selective.
     pub(crate) fn new(positions: &[[f64; 2]], edges: &[[u32; 2]]) -> Self {
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
         let mut total = 0.0;
@@ -51,14 +53,14 @@ impl EdgeGrid {
             .max(w.max(h) / MAX_SIDE as f64)
             .max(f64::MIN_POSITIVE);
         let side = |extent: f64| (((extent / cell) as usize).saturating_add(1)).min(MAX_SIDE);
+        let (nx, ny) = (side(w), side(h));
         EdgeGrid {
             lo,
             cell,
-            nx: side(w),
-            ny: side(h),
-            cells: halfmesh::csr::Csr::empty(0),
-            seen: vec![0; edges.len()],
-            query: 0,
+            nx,
+            ny,
+            cells: halfmesh::csr::Csr::empty(nx * ny),
+            next: Vec::new(),
         }
     }
 
@@ -70,64 +72,75 @@ impl EdgeGrid {
         (((x - self.lo[k]) / self.cell) as usize).min(n - 1)
     }
 
-    /// The cell ranges of an edge's bounding box.
-    fn span(&self, a: [f64; 2], b: [f64; 2]) -> ([usize; 2], [usize; 2]) {
-        (
-            [self.index(a[0].min(b[0]), 0), self.index(a[0].max(b[0]), 0)],
-            [self.index(a[1].min(b[1]), 1), self.index(a[1].max(b[1]), 1)],
-        )
+    /// The cells an edge's bounding box covers.
+    pub(crate) fn cells_of(&self, a: [f64; 2], b: [f64; 2]) -> impl Iterator<Item = usize> {
+        let (x0, x1) = (self.index(a[0].min(b[0]), 0), self.index(a[0].max(b[0]), 0));
+        let (y0, y1) = (self.index(a[1].min(b[1]), 1), self.index(a[1].max(b[1]), 1));
+        let nx = self.nx;
+        (y0..=y1).flat_map(move |cy| (x0..=x1).map(move |cx| cy * nx + cx))
     }
 
-    /// Buckets `edges` at `positions` (a counting sort, linear time).
-    pub(crate) fn fill(&mut self, positions: &[[f64; 2]], edges: &[[u32; 2]]) {
+    /// The cells a ray from `q` towards +x passes through.
+    pub(crate) fn ray_cells(&self, q: [f64; 2]) -> std::ops::Range<usize> {
+        let row = self.index(q[1], 1) * self.nx;
+        row + self.index(q[0], 0)..row + self.nx
+    }
+
+    /// The edges (indices into the bucketed list) in cell `c`.
+    pub(crate) fn cell(&self, c: usize) -> &[u32] {
+        self.cells.row(c)
+    }
+
+    /// Buckets the edges `members` (indices into `edges`) at `positions`:
+    /// a counting sort, linear in the cells and the members.
+    pub(crate) fn fill(&mut self, positions: &[[f64; 2]], edges: &[[u32; 2]], members: &[u32]) {
         let n_cells = self.nx * self.ny;
         let mut start = std::mem::take(&mut self.cells.start);
         start.clear();
         start.resize(n_cells + 1, 0);
-        let spans: Vec<_> = edges
-            .iter()
-            .map(|e| self.span(positions[e[0] as usize], positions[e[1] as usize]))
-            .collect();
-        for (xs, ys) in &spans {
-            for cy in ys[0]..=ys[1] {
-                for cx in xs[0]..=xs[1] {
-                    start[cy * self.nx + cx + 1] += 1;
-                }
+        let ends = |i: u32| {
+            let e = edges[i as usize];
+            (positions[e[0] as usize], positions[e[1] as usize])
+        };
+        for &i in members {
+            let (a, b) = ends(i);
+            for c in self.cells_of(a, b) {
+                start[c + 1] += 1;
             }
         }
         for i in 0..n_cells {
             start[i + 1] += start[i];
         }
-        let mut fill = start[..n_cells].to_vec();
+        let mut fill = std::mem::take(&mut self.next);
+        fill.clear();
+        fill.extend_from_slice(&start[..n_cells]);
         let mut items = std::mem::take(&mut self.cells.items);
         items.clear();
         items.resize(start[n_cells] as usize, 0);
-        for (i, (xs, ys)) in spans.iter().enumerate() {
-            for cy in ys[0]..=ys[1] {
-                for cx in xs[0]..=xs[1] {
-                    let slot = &mut fill[cy * self.nx + cx];
-                    items[*slot as usize] = i as u32;
-                    *slot += 1;
-                }
+        for &i in members {
+            let (a, b) = ends(i);
+            for c in self.cells_of(a, b) {
+                items[fill[c] as usize] = i;
+                fill[c] += 1;
             }
         }
         self.cells = halfmesh::csr::Csr { start, items };
+        self.next = fill;
     }
 
-    /// The first pair of edges (by index into `edges`) that meet other than
-    /// at a shared endpoint, skipping the pairs `skip` names (both fixed, say).
+    /// The first pair of bucketed edges that meet other than at a shared
+    /// endpoint.
     pub(crate) fn find_crossing(
         &self,
         positions: &[[f64; 2]],
         edges: &[[u32; 2]],
-        skip: impl Fn(usize, usize) -> bool,
     ) -> Option<(usize, usize)> {
         for c in 0..self.cells.rows() {
             let list = self.cells.row(c);
             for (k, &i) in list.iter().enumerate() {
                 for &j in &list[k + 1..] {
                     let (i, j) = (i as usize, j as usize);
-                    if !skip(i, j) && edges_meet(positions, edges[i], edges[j]) {
+                    if edges_meet(positions, edges[i], edges[j]) {
                         return Some((i.min(j), i.max(j)));
                     }
                 }
@@ -135,45 +148,57 @@ impl EdgeGrid {
         }
         None
     }
+}
 
-    /// Calls `hit(edge index)` for every edge crossed by the ray from `q`
-    /// towards +x (half-open in y, so a ray through a vertex counts the
-    /// vertex once). A point exactly on an edge counts as no crossing of
-    /// that edge; the caller excludes it first with [`Self::find_crossing`].
-    pub(crate) fn ray(
+/// A few edges by cell of an [`EdgeGrid`]'s layout, as sorted
+/// `(cell, edge)` pairs: the moving edges of a frame, rebucketed in time
+/// proportional to their number rather than to the grid's size.
+#[derive(Default)]
+pub(crate) struct SparseCells {
+    entries: Vec<(u32, u32)>,
+}
+
+impl SparseCells {
+    /// Buckets `members` (indices into `edges`) at `positions` on `layout`.
+    pub(crate) fn fill(
         &mut self,
+        layout: &EdgeGrid,
         positions: &[[f64; 2]],
         edges: &[[u32; 2]],
-        q: [f64; 2],
-        mut hit: impl FnMut(usize),
+        members: &[u32],
     ) {
-        self.query = self.query.wrapping_add(1);
-        if self.query == 0 {
-            self.seen.fill(0);
-            self.query = 1;
+        self.entries.clear();
+        for &i in members {
+            let e = edges[i as usize];
+            let cells = layout.cells_of(positions[e[0] as usize], positions[e[1] as usize]);
+            self.entries.extend(cells.map(|c| (c as u32, i)));
         }
-        let row = self.index(q[1], 1);
-        for cx in self.index(q[0], 0)..self.nx {
-            for &i in self.cells.row(row * self.nx + cx) {
-                let i = i as usize;
-                if self.seen[i] == self.query {
-                    continue;
-                }
-                self.seen[i] = self.query;
-                let (a, b) = (
-                    positions[edges[i][0] as usize],
-                    positions[edges[i][1] as usize],
-                );
-                let crosses = match (a[1] > q[1], b[1] > q[1]) {
-                    (false, true) => orient2d(a, b, q) > 0.0,
-                    (true, false) => orient2d(a, b, q) < 0.0,
-                    _ => false,
-                };
-                if crosses {
-                    hit(i);
-                }
-            }
-        }
+        self.entries.sort_unstable();
+    }
+
+    /// The entries cell by cell (each run shares its cell, `run[0].0`).
+    pub(crate) fn cells(&self) -> impl Iterator<Item = &[(u32, u32)]> {
+        self.entries.chunk_by(|a, b| a.0 == b.0)
+    }
+
+    /// The entries of the cells `cells` (a range of cell indices).
+    pub(crate) fn range(&self, cells: std::ops::Range<usize>) -> &[(u32, u32)] {
+        let from = self
+            .entries
+            .partition_point(|e| (e.0 as usize) < cells.start);
+        let to = self.entries.partition_point(|e| (e.0 as usize) < cells.end);
+        &self.entries[from..to]
+    }
+}
+
+/// Does the ray from `q` towards +x cross the edge `ab`? Half-open in y,
+/// so a ray through a vertex counts it once; a point exactly on the edge
+/// counts as no crossing (callers exclude touching first).
+pub(crate) fn ray_crosses(a: [f64; 2], b: [f64; 2], q: [f64; 2]) -> bool {
+    match (a[1] > q[1], b[1] > q[1]) {
+        (false, true) => orient2d(a, b, q) > 0.0,
+        (true, false) => orient2d(a, b, q) < 0.0,
+        _ => false,
     }
 }
 
@@ -194,20 +219,27 @@ pub(crate) fn check_edges(n_vertices: usize, edges: &[[u32; 2]]) -> Result<(), M
 /// Do two boundary edges meet where they should not? Edges sharing one
 /// vertex may meet there only (folding back along each other is a
 /// crossing); a repeated edge always counts.
-fn edges_meet(positions: &[[f64; 2]], e: [u32; 2], f: [u32; 2]) -> bool {
+pub(crate) fn edges_meet(positions: &[[f64; 2]], e: [u32; 2], f: [u32; 2]) -> bool {
     let p = |v: u32| positions[v as usize];
-    let shared: Vec<u32> = e.iter().filter(|v| f.contains(v)).copied().collect();
-    match shared.len() {
-        0 => segments_intersect(p(e[0]), p(e[1]), p(f[0]), p(f[1])),
-        1 => {
-            let s = shared[0];
-            let eo = if e[0] == s { e[1] } else { e[0] };
+    // Disjoint bounding boxes (exact comparisons) cannot meet: most
+    // candidate pairs of a cell end here, before any orientation test.
+    let (a, b, c, d) = (p(e[0]), p(e[1]), p(f[0]), p(f[1]));
+    for k in 0..2 {
+        if a[k].max(b[k]) < c[k].min(d[k]) || c[k].max(d[k]) < a[k].min(b[k]) {
+            return false;
+        }
+    }
+    let shared = |v: u32| f.contains(&v);
+    match (shared(e[0]), shared(e[1])) {
+        (false, false) => segments_intersect(p(e[0]), p(e[1]), p(f[0]), p(f[1])),
+        (true, true) => true,
+        (s0, _) => {
+            let (s, eo) = if s0 { (e[0], e[1]) } else { (e[1], e[0]) };
             let fo = if f[0] == s { f[1] } else { f[0] };
             let (ps, pe, pf) = (p(s), p(eo), p(fo));
             orient2d(ps, pe, pf) == 0.0
                 && (pe[0] - ps[0]) * (pf[0] - ps[0]) + (pe[1] - ps[1]) * (pf[1] - ps[1]) > 0.0
         }
-        _ => true,
     }
 }
 
@@ -240,8 +272,9 @@ fn segments_intersect(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> boo
 pub fn check_boundary(positions: &[[f64; 2]], edges: &[[u32; 2]]) -> Result<(), MotionError> {
     check_edges(positions.len(), edges)?;
     let mut grid = EdgeGrid::new(positions, edges);
-    grid.fill(positions, edges);
-    match grid.find_crossing(positions, edges, |_, _| false) {
+    let all: Vec<u32> = (0..edges.len() as u32).collect();
+    grid.fill(positions, edges, &all);
+    match grid.find_crossing(positions, edges) {
         Some((i, j)) => Err(MotionError::SelfIntersection {
             a: edges[i],
             b: edges[j],

@@ -13,6 +13,11 @@ use super::{GroupMove, Motion, MotionError, PaperCoefficients};
 /// cannot start a run of days.
 pub const MAX_FRAMES: usize = 100_000;
 
+/// The largest keyframe time in magnitude: any clock a simulation uses,
+/// and far enough from overflow that differences of times stay exact
+/// enough to interpolate.
+pub const MAX_TIME: f64 = 1e12;
+
 const TOP_KEYS: &str = "case, description, frames, moves, paper_coefficients";
 const MOVE_KEYS: &str = "boundary, translate, rotate, scale, keyframes";
 const KEYFRAME_KEYS: &str = "time, translate, rotate";
@@ -143,6 +148,12 @@ fn keyframes(
     for (k, kv) in list.iter().enumerate() {
         let o = Obj::new(kv, format!("{at}[{k}]"), KEYFRAME_KEYS)?;
         let time = o.number("time")?;
+        if !(time.abs() <= MAX_TIME) {
+            return Err(schema(
+                &o.at("time"),
+                &format!("must be within ±{MAX_TIME:e}, found {time}"),
+            ));
+        }
         let translate = o
             .get("translate")
             .map(|v| pair(v, &o.at("translate")))
@@ -398,6 +409,13 @@ mod tests {
         let e = err(r#"{"moves": [{"boundary": "a", "keyframes": [{"translate": [0, 1]}]}]}"#);
         assert!(
             matches!(e, MotionError::Schema { ref at, ref message } if at == "moves[0].keyframes[0]" && message.contains("time")),
+            "{e}"
+        );
+        let e = err(
+            r#"{"moves": [{"boundary": "a", "keyframes": [{"time": 1e13, "translate": [0, 1]}]}]}"#,
+        );
+        assert!(
+            matches!(e, MotionError::Schema { ref at, .. } if at == "moves[0].keyframes[0].time"),
             "{e}"
         );
         let e = err(r#"{"moves": [{"boundary": "a", "keyframes": []}]}"#);

@@ -165,7 +165,7 @@ fn turn(degrees: f64) -> (f64, f64) {
 
 /// `(1 − w) a + w b`, exact at both ends and without the overflow of
 /// `a + w (b − a)` for far-apart values.
-pub(crate) fn lerp(a: f64, b: f64, w: f64) -> f64 {
+fn lerp(a: f64, b: f64, w: f64) -> f64 {
     if w == 0.0 {
         a
     } else if w == 1.0 {
