@@ -26,6 +26,7 @@ fi
 seed_dir() {
     local t="$1" exts=()
     case "$t" in
+        parse_motion) seed_motions; return 0 ;;
         parse_obj) exts=(obj) ;;
         parse_msh) exts=(msh) ;;
         parse_vtk) exts=(vtk) ;;
@@ -38,6 +39,21 @@ seed_dir() {
         for f in tests/data/*."$e" tests/data/bad/*."$e" ../shared/realworld/*."$e"; do
             [ -f "$f" ] && [ "$(wc -c < "$f")" -le 65536 ] && cp "$f" "$d/seed_$(basename "$f")"
         done
+    done
+    return 0
+}
+
+# The motion parser starts from every motion file the project has: the
+# bench cases' (named by their folder, all being motion.json) and the
+# example paths (keyframes, frames).
+seed_motions() {
+    local d="fuzz/corpus/parse_motion"
+    mkdir -p "$d"
+    for f in ../shared/bench/*/motion.json; do
+        [ -f "$f" ] && cp "$f" "$d/seed_$(basename "$(dirname "$f")").json"
+    done
+    for f in plugins/deform/examples/motions/*.json; do
+        [ -f "$f" ] && cp "$f" "$d/seed_$(basename "$f")"
     done
     return 0
 }
