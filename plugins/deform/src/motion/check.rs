@@ -284,7 +284,9 @@ mod tests {
 
     /// A 20 × 10 box ("outer") with a 4 × 4 body ("body") at [2, 6] × [3, 7]
     /// and a unit square ("small") at [12, 13] × [4.5, 5.5].
-    fn domain() -> (Vec<[f64; 2]>, Vec<[u32; 2]>, Vec<(String, Vec<u32>)>) {
+    type Groups = Vec<(String, Vec<u32>)>;
+
+    fn domain() -> (Vec<[f64; 2]>, Vec<[u32; 2]>, Groups) {
         let mut p = Vec::new();
         let mut edges = Vec::new();
         let mut groups = Vec::new();

@@ -148,7 +148,8 @@ fn keyframes(
     for (k, kv) in list.iter().enumerate() {
         let o = Obj::new(kv, format!("{at}[{k}]"), KEYFRAME_KEYS)?;
         let time = o.number("time")?;
-        if !(time.abs() <= MAX_TIME) {
+        // JSON numbers are finite (serde_json refuses overflowing ones).
+        if time.abs() > MAX_TIME {
             return Err(schema(
                 &o.at("time"),
                 &format!("must be within ±{MAX_TIME:e}, found {time}"),
@@ -166,7 +167,7 @@ fn keyframes(
             return Err(o.schema("a keyframe needs \"translate\" or \"rotate\" (or both)"));
         }
         if let Some(prev) = raw.last().map(|r: &(f64, _, _)| r.0) {
-            if !(time > prev) {
+            if time <= prev {
                 return Err(MotionError::KeyframeOrder {
                     index,
                     boundary: boundary.into(),
