@@ -30,6 +30,8 @@ seed_dir() {
         parse_msh) exts=(msh) ;;
         parse_vtk) exts=(vtk) ;;
         parse_gltf) exts=(gltf glb) ;;
+        parse_ply) exts=(ply) ;;
+        parse_stl) exts=(stl) ;;
         *) return 0 ;;
     esac
     local d="fuzz/corpus/$t"

@@ -1,5 +1,5 @@
 //! Reading speed of the mesh readers on a generated planar grid (default about 1M
-//! triangles), as a table of medians; with `--meshio PYTHON` the same files are read by
+//! triangles) and on the Stanford bunny scan (PLY), as a table of medians; with `--meshio PYTHON` the same files are read by
 //! Python's meshio in the same run and the ratio is printed.
 //!
 //! `cargo run --release --example io_bench -- [--n 1000000] [--meshio python3]`
@@ -81,23 +81,32 @@ fn main() {
         "{:<6} {:>9} {:>10} {:>9} {:>11} {:>8}",
         "format", "MB", "halfmesh s", "MB/s", "meshio s", "ratio"
     );
-    for ext in ["msh", "obj", "vtk", "glb"] {
-        let path = dir.join(format!("grid.{ext}"));
-        io::write(&path, &m, None).expect("write");
-        let mb = std::fs::metadata(&path).map(|x| x.len()).unwrap_or(0) as f64 / 1e6;
-        let ours = time_ours(&path, reps);
+    let row = |label: &str, path: &Path, meshio: bool| {
+        let mb = std::fs::metadata(path).map(|x| x.len()).unwrap_or(0) as f64 / 1e6;
+        let ours = time_ours(path, reps);
         let theirs = python
             .as_deref()
-            .filter(|_| ext != "glb")
-            .and_then(|py| time_meshio(py, &path, reps));
+            .filter(|_| meshio)
+            .and_then(|py| time_meshio(py, path, reps));
         let (ts, ratio) = match theirs {
             Some(t) => (format!("{t:.3}"), format!("{:.1}x", t / ours)),
             None => ("-".into(), "-".into()),
         };
         println!(
-            "{ext:<6} {mb:>9.1} {ours:>10.3} {:>9.1} {ts:>11} {ratio:>8}",
+            "{label:<6} {mb:>9.1} {ours:>10.3} {:>9.1} {ts:>11} {ratio:>8}",
             mb / ours
         );
+    };
+    for ext in ["msh", "obj", "vtk", "glb", "ply", "stl"] {
+        let path = dir.join(format!("grid.{ext}"));
+        io::write(&path, &m, None).expect("write");
+        row(ext, &path, ext != "glb");
     }
     let _ = std::fs::remove_dir_all(&dir);
+    // A real scan: binary PLY with float coordinates, as range scanners write it.
+    let bunny = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/realworld/StanfordBunny.ply");
+    if bunny.exists() {
+        println!("StanfordBunny.ply (50,000 vertices, 99,785 triangles):");
+        row("ply", &bunny, true);
+    }
 }

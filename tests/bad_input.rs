@@ -1,7 +1,7 @@
 //! The bad-input corpus (tests/data/bad): every file gives its specific error, with the
 //! file name in the message, and no panic. The in-memory readers give the same errors.
 
-use halfmesh::io::{self, gltf, msh, obj, vtk, IoError, MeshData};
+use halfmesh::io::{self, gltf, msh, obj, ply, stl, vtk, IoError, MeshData};
 use halfmesh::{BuildError, Mesh3};
 use std::path::PathBuf;
 
@@ -30,6 +30,8 @@ fn fails(name: &str) -> IoError {
         "msh" => msh::read_msh_bytes(&bytes, name).map(|_| ()),
         "gltf" | "glb" => gltf::read_gltf_bytes(&bytes, name).map(|_| ()),
         "vtk" => vtk::read_vtk_bytes(&bytes, name).map(|_| ()),
+        "ply" => ply::read_ply_bytes(&bytes, name).map(|_| ()),
+        "stl" => stl::read_stl_bytes(&bytes, name).map(|_| ()),
         _ => unreachable!(),
     };
     let e2 = from_bytes.expect_err("bytes reader accepted a bad file");
@@ -44,12 +46,103 @@ fn fails(name: &str) -> IoError {
 
 #[test]
 fn empty_files() {
-    for ext in ["obj", "msh", "glb", "vtk"] {
+    for ext in ["obj", "msh", "glb", "vtk", "ply", "stl"] {
         assert!(matches!(
             fails(&format!("empty.{ext}")),
             IoError::Empty { .. }
         ));
     }
+}
+
+/// Well-formed files of every format that hold points or lines but no triangle are
+/// refused as empty, not read as an empty mesh.
+#[test]
+fn files_without_a_triangle() {
+    for ext in ["obj", "msh", "gltf", "vtk", "ply", "stl"] {
+        let e = fails(&format!("no_triangles.{ext}"));
+        assert!(matches!(e, IoError::Empty { .. }), "{ext}: {e:?}");
+        assert!(e.to_string().contains("no triangle"), "{e}");
+    }
+}
+
+/// A text file and a Git LFS pointer saved as OBJ: their first word is no OBJ statement.
+#[test]
+fn obj_text_that_is_not_obj() {
+    match fails("hello.obj") {
+        IoError::Parse { line: 1, msg, .. } => assert_eq!(msg, r#"unknown statement "hello""#),
+        e => panic!("{e:?}"),
+    }
+    match fails("lfs_pointer.obj") {
+        IoError::Parse { line: 1, msg, .. } => {
+            assert!(msg.starts_with(r#"unknown statement "version""#), "{msg}");
+            assert!(msg.contains("Git LFS pointer"), "{msg}");
+        }
+        e => panic!("{e:?}"),
+    }
+}
+
+#[test]
+fn ply_errors() {
+    match fails("truncated_binary.ply") {
+        IoError::Truncated { what, .. } => assert!(what.starts_with("face 3 of 4"), "{what}"),
+        e => panic!("{e:?}"),
+    }
+    match fails("huge_count.ply") {
+        IoError::CountTooLarge {
+            what,
+            declared,
+            possible,
+            ..
+        } => {
+            assert_eq!(declared, 1 << 31);
+            assert!(possible < 100, "{possible}");
+            assert!(what.contains("element vertex"), "{what}");
+        }
+        e => panic!("{e:?}"),
+    }
+    match fails("index_out_of_range.ply") {
+        IoError::IndexOutOfRange {
+            element,
+            index: 3,
+            count: 3,
+            ..
+        } => assert_eq!(element, "face 0 on line 13"),
+        e => panic!("{e:?}"),
+    }
+    assert!(matches!(
+        fails("nan.ply"),
+        IoError::NonFinite {
+            vertex: 1,
+            line: Some(11),
+            ..
+        }
+    ));
+}
+
+#[test]
+fn stl_errors() {
+    match fails("truncated.stl") {
+        IoError::Truncated { what, .. } => assert!(what.starts_with("triangle 3 of 4"), "{what}"),
+        e => panic!("{e:?}"),
+    }
+    assert!(matches!(
+        fails("count_mismatch.stl"),
+        IoError::SizeMismatch {
+            declared: 6,
+            holds: 4,
+            size: 284,
+            ..
+        }
+    ));
+    // Triangle 0, corner 1: STL numbers corners, having no shared vertices.
+    assert!(matches!(
+        fails("nan.stl"),
+        IoError::NonFinite {
+            vertex: 1,
+            line: None,
+            ..
+        }
+    ));
 }
 
 #[test]

@@ -212,7 +212,7 @@ fn check_ok_and_inverted() {
 fn convert_round_trips_through_every_mesh_format() {
     let dir = scratch("convert");
     let input = io::read(&cylinder(), None).unwrap();
-    for ext in ["msh", "vtk", "obj", "glb", "gltf"] {
+    for ext in ["msh", "vtk", "obj", "glb", "gltf", "ply"] {
         let out = dir.join(format!("c.{ext}"));
         let j = json(&["convert".as_ref(), cylinder().as_os_str(), out.as_os_str()]);
         assert_eq!(
@@ -270,8 +270,58 @@ fn convert_round_trips_through_every_mesh_format() {
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     assert_eq!(
         files_in(&dir),
-        ["c.data", "c.glb", "c.gltf", "c.msh", "c.obj", "c.vtk"]
+        ["c.data", "c.glb", "c.gltf", "c.msh", "c.obj", "c.ply", "c.vtk"]
     );
+}
+
+/// The closed bunny through PLY and STL, binary and ASCII: every copy reads with the
+/// same topology, and STL (which stores corners) welds them back to 2,050 vertices.
+#[test]
+fn ply_and_stl_binary_and_ascii_from_the_command_line() {
+    let dir = scratch("ply-stl");
+    let input = io::read(&bunny(), None).unwrap();
+    for (name, ascii) in [
+        ("b.ply", false),
+        ("ba.ply", true),
+        ("b.stl", false),
+        ("ba.stl", true),
+    ] {
+        let out = dir.join(name);
+        let mut args: Vec<std::ffi::OsString> =
+            vec!["convert".into(), bunny().into(), out.clone().into()];
+        if ascii {
+            args.push("--ascii".into());
+        }
+        let o = run(&args);
+        assert_eq!(code(&o), 0, "{name}: {}", stderr(&o));
+        let bytes = std::fs::read(&out).unwrap();
+        let text = bytes.starts_with(b"solid") || bytes.starts_with(b"ply\nformat ascii");
+        assert_eq!(text, ascii, "{name}");
+        let j = json(&["info".as_ref(), out.as_os_str()]);
+        assert_eq!(
+            (&j["vertices"], &j["edges"], &j["faces"]),
+            (&Value::from(2050), &Value::from(6144), &Value::from(4096)),
+            "{name}"
+        );
+        assert_eq!(j["components"][0]["genus"], 0, "{name}");
+        let back = io::read(&out, None).unwrap();
+        // Same triangles corner by corner (binary STL rounds to f32).
+        for (s, t) in back.triangles.iter().zip(&input.triangles) {
+            for k in 0..3 {
+                let (p, q) = (
+                    back.positions[s[k] as usize],
+                    input.positions[t[k] as usize],
+                );
+                let tol = if name == "b.stl" { 1e-6 } else { 0.0 };
+                assert!(
+                    (0..3).all(|c| (p[c] - q[c]).abs() <= tol),
+                    "{name}: {p:?} {q:?}"
+                );
+            }
+        }
+        let o = run(["check".as_ref(), out.as_os_str()]);
+        assert_eq!(code(&o), 0, "{name}: {}", stderr(&o));
+    }
 }
 
 #[test]
@@ -658,7 +708,7 @@ fn usage_errors_exit_2() {
         &["frobnicate"],
         &["info"],
         &["convert", c],
-        &["info", c, "--format", "stl"],
+        &["info", c, "--format", "step"],
         &["render", c, "x.svg", "--width", "0"],
         &["render", c, "x.svg", "--window", "1,2,3"],
         &["repair", c, "x.obj", "--weld-tolerance", "-1"],

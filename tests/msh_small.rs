@@ -70,9 +70,11 @@ fn dispatch_by_extension_and_override() {
     let wrong = io::read(&data("square.msh"), Some(io::Format::Obj));
     assert!(wrong.is_err());
     assert_eq!("GLB".parse::<io::Format>(), Ok(io::Format::Glb));
-    assert!("stl".parse::<io::Format>().is_err());
+    assert_eq!("STL".parse::<io::Format>(), Ok(io::Format::Stl));
+    assert_eq!("ply".parse::<io::Format>(), Ok(io::Format::Ply));
+    assert!("step".parse::<io::Format>().is_err());
     assert!(matches!(
-        io::read(&data("square.stl"), None),
+        io::read(&data("square.step"), None),
         Err(io::IoError::UnknownFormat { .. })
     ));
 }

@@ -19,7 +19,7 @@
 //! format's only float type: f64 coordinates are rounded) and u32 indices; one mesh and
 //! node per triangle tag, named after its group, all sharing one position accessor.
 
-use super::{read_bytes, Group, IoError, MeshData};
+use super::{read_bytes, require_triangles, Group, IoError, MeshData};
 use base64::Engine as _;
 use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::{Mode, Semantic};
@@ -385,7 +385,7 @@ fn parse(bytes: &[u8], path: &Path, dir: Option<&Path>) -> Result<MeshData, IoEr
             stack.push((c, world, depth + 1));
         }
     }
-    Ok(mesh)
+    require_triangles(mesh, path)
 }
 
 /// Vertices already read, by (POSITION accessor, world transform bits): primitives that

@@ -22,6 +22,7 @@ pub mod msh;
 pub mod obj;
 pub mod ply;
 pub mod render;
+pub mod stl;
 pub mod vtk;
 
 mod atomic;
@@ -216,6 +217,21 @@ pub enum IoError {
         /// Upper bound given the file size.
         possible: u64,
     },
+    /// A binary file whose size disagrees with the count in its header (whole records
+    /// missing or extra).
+    #[error("{}: {what} declares {declared} items but the file's {size} bytes hold {holds}", path.display())]
+    SizeMismatch {
+        /// The file.
+        path: PathBuf,
+        /// Where the count is.
+        what: String,
+        /// The declared count.
+        declared: u64,
+        /// The file size in bytes.
+        size: u64,
+        /// How many whole items the size holds.
+        holds: u64,
+    },
     /// A required part of the file is absent.
     #[error("{}: missing {what}", path.display())]
     Missing {
@@ -327,6 +343,8 @@ pub enum Format {
     Vtk,
     /// Stanford PLY (written binary little-endian).
     Ply,
+    /// STL, ASCII or binary (written binary).
+    Stl,
     /// SVG picture (write only).
     Svg,
     /// PNG picture (write only).
@@ -363,6 +381,7 @@ impl FromStr for Format {
             "msh" => Format::Msh,
             "vtk" => Format::Vtk,
             "ply" => Format::Ply,
+            "stl" => Format::Stl,
             "svg" => Format::Svg,
             "png" => Format::Png,
             _ => return Err(UnknownFormatName(s.to_string())),
@@ -379,6 +398,7 @@ impl fmt::Display for Format {
             Format::Msh => "msh",
             Format::Vtk => "vtk",
             Format::Ply => "ply",
+            Format::Stl => "stl",
             Format::Svg => "svg",
             Format::Png => "png",
         })
@@ -397,6 +417,7 @@ pub fn read(path: &Path, format: Option<Format>) -> Result<MeshData, IoError> {
         Format::Vtk => vtk::read_vtk(path).map(|(m, _)| m),
         Format::Obj => obj::read_obj(path),
         Format::Ply => ply::read_ply(path),
+        Format::Stl => stl::read_stl(path),
         Format::Gltf | Format::Glb => gltf::read_gltf(path),
         f @ (Format::Svg | Format::Png) => Err(IoError::Unsupported {
             path: path.to_path_buf(),
@@ -419,6 +440,25 @@ pub fn write_guarded(
     format: Option<Format>,
     inputs: &[&Path],
 ) -> Result<(), IoError> {
+    write_with(path, mesh, format, inputs, WriteOptions::default())
+}
+
+/// Choices a writer takes beyond the format.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct WriteOptions {
+    /// Write PLY and STL as text rather than binary (the other formats have one
+    /// encoding each, and ignore it).
+    pub ascii: bool,
+}
+
+/// Like [`write_guarded`], with [`WriteOptions`].
+pub fn write_with(
+    path: &Path,
+    mesh: &MeshData,
+    format: Option<Format>,
+    inputs: &[&Path],
+    options: WriteOptions,
+) -> Result<(), IoError> {
     let format = Format::resolve(path, format)?;
     mesh.validate(path)?;
     let bytes = match format {
@@ -427,7 +467,14 @@ pub fn write_guarded(
         Format::Glb => gltf::glb_to_bytes(mesh),
         Format::Gltf => gltf::gltf_embedded_to_string(mesh).into_bytes(),
         Format::Vtk => vtk::vtk_to_string(mesh, &vtk::VtkExtras::default(), true).into_bytes(),
+        Format::Ply if options.ascii => ply::ply_to_bytes(mesh, ply::PlyEncoding::Ascii),
         Format::Ply => ply::ply_to_bytes(mesh, ply::PlyEncoding::default()),
+        Format::Stl => {
+            stl::stl_to_bytes(mesh, stl_encoding(options)).map_err(|msg| IoError::Invalid {
+                path: path.to_path_buf(),
+                msg,
+            })?
+        }
         Format::Svg => render::svg_to_string(mesh, &render::RenderOptions::default())
             .map_err(|msg| IoError::Invalid {
                 path: path.to_path_buf(),
@@ -455,6 +502,14 @@ pub(crate) fn require_triangles(mesh: MeshData, path: &Path) -> Result<MeshData,
         });
     }
     Ok(mesh)
+}
+
+fn stl_encoding(options: WriteOptions) -> stl::StlEncoding {
+    if options.ascii {
+        stl::StlEncoding::Ascii
+    } else {
+        stl::StlEncoding::Binary
+    }
 }
 
 /// 1-based line number of byte offset `pos` in `text`.

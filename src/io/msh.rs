@@ -12,8 +12,8 @@
 //! the order they appear in `$Nodes` (for Gmsh's usual files node tag `t` is vertex
 //! `t - 1`). Other sections (`$Periodic`, `$NodeData`, ...) are skipped.
 
-use super::text::{fmt_f64, lossy, Tokens};
-use super::{line_of, read_bytes, Group, IoError, MeshData};
+use super::text::{fmt_f64, fmt_point, lossy, Tokens};
+use super::{line_of, read_bytes, require_triangles, Group, IoError, MeshData};
 use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -21,12 +21,13 @@ use std::path::Path;
 /// Reads an MSH 4.1 file (ASCII or binary).
 pub fn read_msh(path: &Path) -> Result<MeshData, IoError> {
     let bytes = read_bytes(path)?;
-    parse_msh(&bytes, path)
+    parse_msh(&bytes, path).and_then(|m| require_triangles(m, path))
 }
 
 /// Parses MSH 4.1 from memory; `name` is used in error messages.
 pub fn read_msh_bytes(bytes: &[u8], name: &str) -> Result<MeshData, IoError> {
-    parse_msh(bytes, Path::new(name))
+    let path = Path::new(name);
+    parse_msh(bytes, path).and_then(|m| require_triangles(m, path))
 }
 
 fn parse_msh(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
@@ -722,12 +723,7 @@ pub fn msh_to_string(mesh: &MeshData) -> String {
         let _ = writeln!(s, "{i}");
     }
     for p in &mesh.positions {
-        fmt_f64(&mut s, p[0]);
-        s.push(' ');
-        fmt_f64(&mut s, p[1]);
-        s.push(' ');
-        fmt_f64(&mut s, p[2]);
-        s.push('\n');
+        fmt_point(&mut s, p);
     }
     s.push_str("$EndNodes\n");
     let n_el = mesh.lines.len() + mesh.triangles.len();

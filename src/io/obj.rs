@@ -9,15 +9,17 @@
 //! triangle tags (1, 2, ... in order of first appearance, each named in
 //! [`MeshData::groups`]; faces before any name, or after a bare `g`, get tag 0).
 //! Polygons are fanned when strictly convex in their best-fit plane and ear-clipped
-//! otherwise (see `triangulate`); other statements (`vt`, `vn`, `usemtl`, `s`, ...) are
-//! ignored. Index 0, an out-of-range index, a NaN or infinite coordinate, or a malformed
-//! statement is an error naming the line.
+//! otherwise (see `triangulate`); the other statements of the specification (`vt`, `vn`,
+//! `usemtl`, `s`, free-form geometry, ...) are ignored. Index 0, an out-of-range index, a
+//! NaN or infinite coordinate, a malformed statement or one the specification does not
+//! have (so a text file or a Git LFS pointer saved as `.obj` is refused) is an error
+//! naming the line; a file without a triangle is [`IoError::Empty`].
 //!
 //! The writer uses the shortest representation that reads back to the same f64.
 
-use super::text::{fmt_f64, lossy};
+use super::text::{fmt_point, lossy};
 use super::triangulate::triangulate;
-use super::{read_bytes, Group, IoError, MeshData};
+use super::{read_bytes, require_triangles, Group, IoError, MeshData};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -32,6 +34,51 @@ pub fn read_obj(path: &Path) -> Result<MeshData, IoError> {
 pub fn read_obj_bytes(bytes: &[u8], name: &str) -> Result<MeshData, IoError> {
     parse(bytes, Path::new(name))
 }
+
+/// The statements of the OBJ specification (Wavefront's Appendix B1, with its
+/// superseded ones) that the reader knows and skips: texture and normal data,
+/// materials, smoothing, points, free-form geometry and display attributes.
+const UNUSED_STATEMENTS: &[&str] = &[
+    "vt",
+    "vn",
+    "vp",
+    "p",
+    "s",
+    "mg",
+    "usemtl",
+    "mtllib",
+    "usemap",
+    "maplib",
+    "cstype",
+    "deg",
+    "bmat",
+    "step",
+    "curv",
+    "curv2",
+    "surf",
+    "parm",
+    "trim",
+    "hole",
+    "scrv",
+    "sp",
+    "end",
+    "con",
+    "bevel",
+    "c_interp",
+    "d_interp",
+    "lod",
+    "shadow_obj",
+    "trace_obj",
+    "ctech",
+    "stech",
+    "call",
+    "csh",
+    "bsp",
+    "bzp",
+    "cdc",
+    "cdp",
+    "res",
+];
 
 /// A face or polyline waiting for the final vertex count (OBJ allows forward
 /// references); its corners are `pool[start..start + len]`.
@@ -162,12 +209,17 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
                     })
                 };
             }
-            w if w.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') => {}
+            w if UNUSED_STATEMENTS.contains(&w) => {}
             w => {
-                return Err(err(
+                // Not `err`: an unknown first word is no sign of a cut-off file.
+                let lfs = (k == 0 && w == "version" && text.contains("git-lfs"))
+                    .then_some(" (a Git LFS pointer, not the mesh: fetch it with `git lfs pull`)")
+                    .unwrap_or_default();
+                return Err(IoError::Parse {
+                    path: path.to_path_buf(),
                     line,
-                    format!("unrecognised statement `{}`", lossy(w.as_bytes())),
-                ))
+                    msg: format!("unknown statement \"{}\"{lfs}", lossy(w.as_bytes())),
+                });
             }
         }
     }
@@ -219,7 +271,7 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
             mesh.line_tags.push(0);
         }
     }
-    Ok(mesh)
+    require_triangles(mesh, path)
 }
 
 /// The OBJ text of `mesh`: vertices, then faces with a `g NAME` line whenever the tag
@@ -229,12 +281,7 @@ pub fn obj_to_string(mesh: &MeshData) -> String {
     s.push_str("# halfmesh\n");
     for p in &mesh.positions {
         s.push_str("v ");
-        fmt_f64(&mut s, p[0]);
-        s.push(' ');
-        fmt_f64(&mut s, p[1]);
-        s.push(' ');
-        fmt_f64(&mut s, p[2]);
-        s.push('\n');
+        fmt_point(&mut s, p);
     }
     let mut current = 0u32;
     for (t, &tag) in mesh

@@ -160,6 +160,16 @@ impl<'a> Tokens<'a> {
     }
 }
 
+/// Writes `x y z` and a line break, each coordinate as [`fmt_f64`] does.
+pub(crate) fn fmt_point(out: &mut String, p: &[f64; 3]) {
+    fmt_f64(out, p[0]);
+    out.push(' ');
+    fmt_f64(out, p[1]);
+    out.push(' ');
+    fmt_f64(out, p[2]);
+    out.push('\n');
+}
+
 /// Formats an f64 with the shortest representation that reads back to the same value
 /// (Rust's float formatting round-trips), in exponent form for very large or small
 /// magnitudes so no number is written with hundreds of zeros.

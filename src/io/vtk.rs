@@ -10,8 +10,8 @@
 //! `SCALARS`/`VECTORS`/`NORMALS`/`FIELD` arrays it finds; a cell array named `tag` becomes
 //! the triangle tags.
 
-use super::text::{fmt_f64, lossy, Tokens};
-use super::{read_bytes, write_atomic, IoError, MeshData};
+use super::text::{fmt_f64, fmt_point, lossy, Tokens};
+use super::{read_bytes, require_triangles, write_atomic, IoError, MeshData};
 use crate::geom::{imr, orient2d, IMR_CAP};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -124,12 +124,7 @@ pub fn vtk_to_string(mesh: &MeshData, extras: &VtkExtras, quality: bool) -> Stri
     s.push_str("# vtk DataFile Version 3.0\nhalfmesh\nASCII\nDATASET UNSTRUCTURED_GRID\n");
     let _ = writeln!(s, "POINTS {np} double");
     for p in &mesh.positions {
-        fmt_f64(&mut s, p[0]);
-        s.push(' ');
-        fmt_f64(&mut s, p[1]);
-        s.push(' ');
-        fmt_f64(&mut s, p[2]);
-        s.push('\n');
+        fmt_point(&mut s, p);
     }
     let _ = writeln!(s, "CELLS {nc} {}", 4 * nc);
     for t in &mesh.triangles {
@@ -199,12 +194,7 @@ pub fn vtk_to_string(mesh: &MeshData, extras: &VtkExtras, quality: bool) -> Stri
         for (name, v) in pv {
             let _ = writeln!(s, "VECTORS {} double", array_name(name));
             for d in v {
-                fmt_f64(&mut s, d[0]);
-                s.push(' ');
-                fmt_f64(&mut s, d[1]);
-                s.push(' ');
-                fmt_f64(&mut s, d[2]);
-                s.push('\n');
+                fmt_point(&mut s, d);
             }
         }
     }
@@ -389,7 +379,7 @@ fn parse(bytes: &[u8], path: &Path) -> Result<(MeshData, VtkExtras), IoError> {
         }
         _ => vec![0; mesh.triangles.len()],
     };
-    Ok((mesh, extras))
+    Ok((require_triangles(mesh, path)?, extras))
 }
 
 fn point_index(t: &mut Tokens<'_>, n: usize) -> Result<u32, IoError> {

@@ -69,6 +69,9 @@ pub struct Output {
     /// Allow the output to be the input file (rewritten atomically).
     #[arg(long)]
     pub in_place: bool,
+    /// Write PLY or STL as text instead of binary.
+    #[arg(long)]
+    pub ascii: bool,
 }
 
 impl Output {

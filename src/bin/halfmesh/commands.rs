@@ -78,7 +78,10 @@ pub(crate) fn write_output(o: &Output, data: &MeshData) -> CliResult<Vec<String>
     let target = o.target();
     let inputs: &[&Path] = if o.in_place { &[] } else { &[&o.input] };
     let msg = format!("writing {}", target.display());
-    with_spinner(msg, || io::write_guarded(&target, data, o.format, inputs))?;
+    let options = io::WriteOptions { ascii: o.ascii };
+    with_spinner(msg, || {
+        io::write_with(&target, data, o.format, inputs, options)
+    })?;
     let warnings = lost_in_writing(&target, o.format, data);
     for w in &warnings {
         eprintln!("halfmesh: warning: {}: {w}", target.display());
@@ -99,6 +102,16 @@ fn lost_in_writing(path: &Path, format: Option<Format>, data: &MeshData) -> Vec<
     let (n, m) = (data.triangles.len(), back.triangles.len());
     if m != n {
         w.push(format!("{n} triangles written, {m} read back"));
+    }
+    if back.positions.len() != data.positions.len() {
+        w.push(format!(
+            "{} vertices written, {} read back (the {fmt} format stores corners, so unused \
+             vertices are lost and equal ones merged)",
+            data.positions.len(),
+            back.positions.len()
+        ));
+    } else if back.positions != data.positions {
+        w.push(format!("the {fmt} format rounds coordinates (to f32)"));
     }
     if back.lines.len() < data.lines.len() {
         w.push(format!(

@@ -3,6 +3,7 @@
 
 use super::header::{Element, Header, Kind, Scalar};
 use super::source::{Fault, Source};
+use super::PlyEncoding;
 use crate::io::IoError;
 use std::path::Path;
 
@@ -125,10 +126,10 @@ pub(crate) fn read_body<S: Source>(
             Fault::End => IoError::Truncated {
                 path: path.to_path_buf(),
                 what: format!(
-                    "{} {row} of {}: the data ends at byte {}",
+                    "{} {row} of {}: the file ends first ({} bytes)",
                     el.name,
                     el.count,
-                    src.offset()
+                    src.offset() as u64 + src.remaining()
                 ),
             },
             Fault::Bad(msg) => match src.line() {
@@ -157,7 +158,13 @@ pub(crate) fn read_body<S: Source>(
                 body.positions.push(p);
             }
         } else if let Some((_, li)) = roles.face.filter(|&(fi, _)| fi == ei) {
-            body.faces.reserve_exact(el.count as usize);
+            // Rows of at least three corners: a bound on the faces the bytes can hold.
+            let corner_bytes = match el.props[li].kind {
+                Kind::List { item, .. } if h.encoding != PlyEncoding::Ascii => item.size(),
+                _ => 2,
+            };
+            let room = src.remaining() / (min_row + 3 * corner_bytes as u64);
+            body.faces.reserve_exact(el.count.min(room) as usize);
             for row in 0..el.count {
                 let start = body.corners.len();
                 let out_of_range =

@@ -1,7 +1,7 @@
 //! The PLY writer: `double` coordinates, `uint` index lists, in any of the encodings.
 
 use super::PlyEncoding;
-use crate::io::text::fmt_f64;
+use crate::io::text::fmt_point;
 use crate::io::{write_atomic, IoError, MeshData};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -26,12 +26,7 @@ pub fn ply_to_bytes(mesh: &MeshData, encoding: PlyEncoding) -> Vec<u8> {
         let mut s = head;
         s.reserve(mesh.positions.len() * 48 + mesh.triangles.len() * 24);
         for p in &mesh.positions {
-            fmt_f64(&mut s, p[0]);
-            s.push(' ');
-            fmt_f64(&mut s, p[1]);
-            s.push(' ');
-            fmt_f64(&mut s, p[2]);
-            s.push('\n');
+            fmt_point(&mut s, p);
         }
         for t in &mesh.triangles {
             let _ = writeln!(s, "3 {} {} {}", t[0], t[1], t[2]);
