@@ -212,9 +212,11 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
             w if UNUSED_STATEMENTS.contains(&w) => {}
             w => {
                 // Not `err`: an unknown first word is no sign of a cut-off file.
-                let lfs = (k == 0 && w == "version" && text.contains("git-lfs"))
-                    .then_some(" (a Git LFS pointer, not the mesh: fetch it with `git lfs pull`)")
-                    .unwrap_or_default();
+                let lfs = if k == 0 && w == "version" && text.contains("git-lfs") {
+                    " (a Git LFS pointer, not the mesh: fetch it with `git lfs pull`)"
+                } else {
+                    ""
+                };
                 return Err(IoError::Parse {
                     path: path.to_path_buf(),
                     line,
