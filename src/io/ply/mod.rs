@@ -15,11 +15,12 @@
 //! Tags and lines are not written (PLY has no standard place for them).
 //!
 //! The reader is the project's own rather than `ply-rs` or its maintained fork
-//! `ply-rs-bw`: both build every row as a map from property name to a boxed value
-//! (one heap map per vertex and per face, several times slower on a 100,000-face scan
-//! than reading the two properties in place), the fork needs Rust 1.87 where this crate
-//! supports 1.85, and `ply-rs` (last released in 2020) reports errors as bare
-//! `io::Error` strings without the element or row.
+//! `ply-rs-bw`: both build every row as a map from property name to a value (one heap
+//! map per vertex and per face; on `StanfordBunny.ply`, `ply-rs-bw` 4.0.1 built for
+//! release took 0.34–1.2 s where this reader, unoptimised, took 0.025–0.07 s on the
+//! same busy machine), the fork needs Rust 1.87 where this crate supports 1.85, and
+//! `ply-rs` (last released in 2020) reports errors as bare `io::Error` strings without
+//! the element or row.
 
 mod body;
 mod header;
