@@ -434,10 +434,12 @@ pub fn adapt(m: &AdaptMesh, rules: &SizeRules) -> Result<(AdaptMesh, AdaptReport
         data: m.data.clone(),
         rules,
     };
-    let mut rep = AdaptReport::default();
     // Flip first: a flip often fixes a stretched triangle that a split
     // would only refine.
-    rep.flips = make_delaunay_with(&mut w.mesh, &DelaunayOptions::default()).flips;
+    let mut rep = AdaptReport {
+        flips: make_delaunay_with(&mut w.mesh, &DelaunayOptions::default()).flips,
+        ..AdaptReport::default()
+    };
     let mut by_ratio: Vec<(f64, EdgeId)> = w
         .mesh
         .edges()

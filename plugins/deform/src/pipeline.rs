@@ -330,6 +330,9 @@ pub fn deform_with_progress(
     })
 }
 
+/// Positions and triangles.
+pub(crate) type FlatMesh = (Vec<[f64; 2]>, Vec<[u32; 3]>);
+
 /// What [`swap_and_smooth`] did.
 pub(crate) struct Improved {
     /// Flips (Delaunay rounds and the worst-triangle repair).
@@ -345,7 +348,7 @@ pub(crate) struct Improved {
     /// Quality right after the first swap round.
     pub first_swap: Option<QualityStats>,
     /// The mesh after the first swap round, when snapshots are kept.
-    pub first_swap_mesh: Option<(Vec<[f64; 2]>, Vec<[u32; 3]>)>,
+    pub first_swap_mesh: Option<FlatMesh>,
 }
 
 /// Steps 3–4 on an untangled mesh: Delaunay swaps and smoothing alternate

@@ -26,12 +26,15 @@ use std::collections::BinaryHeap;
 
 use crate::topology::{vertex_neighbors, vertex_triangles, Csr};
 
+/// A group's tag, its `(distance, length)` bins and where it levels off.
+type Profile = (u32, Vec<(f64, f64)>, f64);
+
 /// Edge-length profiles per boundary group, read off an initial mesh.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SizeField {
     /// Per group: its tag, `[(distance, length)]` with distances ascending,
     /// and the distance from which the profile stays at its far value.
-    profiles: Vec<(u32, Vec<(f64, f64)>, f64)>,
+    profiles: Vec<Profile>,
     /// The length where no profile applies (no tagged boundary).
     fallback: f64,
     /// Calibration factor (see the module docs).
