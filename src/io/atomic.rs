@@ -26,36 +26,88 @@ pub fn write_atomic(
     inputs: &[&Path],
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<(), IoError> {
-    if inputs.iter().any(|i| same_file(i, path)) {
-        return Err(IoError::WouldClobber {
-            path: path.to_path_buf(),
-        });
-    }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".to_string());
-    let tmp = dir.join(format!(
-        ".{name}.tmp-{}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
+    let pending = PendingFile::create(path, inputs)?;
     let result = (|| -> std::io::Result<()> {
-        let file: File = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
-        let mut w = BufWriter::new(file);
+        let mut w = BufWriter::new(pending.file());
         fill(&mut w)?;
-        let file = w.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        fs::rename(&tmp, path)
+        w.flush()
     })();
-    result.map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        IoError::io(path, e)
-    })
+    result.map_err(|e| IoError::io(path, e))?;
+    pending.commit()
+}
+
+/// A temporary file beside its target, for outputs written piece by piece: renamed over
+/// the target by [`PendingFile::commit`], removed when dropped without it.
+#[derive(Debug)]
+pub(crate) struct PendingFile {
+    tmp: PathBuf,
+    path: PathBuf,
+    file: File,
+    committed: bool,
+}
+
+impl PendingFile {
+    /// Creates the temporary file for `path`, refusing with [`IoError::WouldClobber`]
+    /// when `path` is one of `inputs`.
+    pub(crate) fn create(path: &Path, inputs: &[&Path]) -> Result<PendingFile, IoError> {
+        if inputs.iter().any(|i| same_file(i, path)) {
+            return Err(IoError::WouldClobber {
+                path: path.to_path_buf(),
+            });
+        }
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "out".to_string());
+        let tmp = dir.join(format!(
+            ".{name}.tmp-{}-{}",
+            std::process::id(),
+            COUNTER.fetch_add(1, Ordering::Relaxed)
+        ));
+        let file = OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+            .map_err(|e| IoError::io(path, e))?;
+        Ok(PendingFile {
+            tmp,
+            path: path.to_path_buf(),
+            file,
+            committed: false,
+        })
+    }
+
+    /// The temporary file, to write into.
+    pub(crate) fn file(&self) -> &File {
+        &self.file
+    }
+
+    /// The final path.
+    pub(crate) fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Syncs the temporary file and renames it over the target.
+    pub(crate) fn commit(mut self) -> Result<(), IoError> {
+        self.file
+            .sync_all()
+            .and_then(|()| fs::rename(&self.tmp, &self.path))
+            .map_err(|e| IoError::io(&self.path, e))?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for PendingFile {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = fs::remove_file(&self.tmp);
+        }
+    }
 }
 
 #[cfg(test)]

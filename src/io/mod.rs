@@ -23,10 +23,14 @@ pub mod render;
 pub mod vtk;
 
 mod atomic;
+mod chart;
+mod font;
+mod raster;
 mod text;
 mod triangulate;
 
 pub use atomic::write_atomic;
+pub(crate) use atomic::PendingFile;
 
 /// A format-neutral indexed triangle mesh with optional 1D elements and named groups.
 #[derive(Debug, Clone, Default, PartialEq)]

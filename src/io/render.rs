@@ -1,14 +1,24 @@
-//! Pictures of planar meshes: SVG, and PNG rasterized with `tiny-skia`.
+//! Pictures of planar meshes: SVG, and PNG drawn by the scanline rasterizer of
+//! [`super::raster`] with text in the embedded DejaVu Sans.
 //!
 //! Triangles are filled by inverse mean ratio on a viridis-like perceptual colour map
 //! (log scale from IMR 1 to [`IMR_TOP`], higher values clamp to the top colour), with a
 //! colour bar at the right. Inverted triangles (exact `orient2d ≤ 0`) are outlined in red
 //! and drawn last so they stay visible. Boundary lines ([`MeshData::lines`], or the
 //! boundary edges when the mesh has none) are drawn thicker, one colour per group. An
-//! optional window zooms onto part of the mesh.
+//! optional window zooms onto part of the mesh. Each picture explains itself: an optional
+//! title, a line with the triangle count, IMR average and maximum and the inverted
+//! count, numbered axes in mesh units, and numbers on the colour bar.
 
+use super::chart::{
+    draw_labels, draw_marks, hex, nice_ticks, svg_labels, svg_marks, svg_open, tick_label, Label,
+    Mark, INK,
+};
+use super::font::Anchor;
+use super::raster::Canvas;
+pub use super::raster::Image;
 use super::MeshData;
-use crate::geom::{imr, orient2d};
+use crate::geom::{imr, orient2d, QualityStats};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
@@ -24,7 +34,7 @@ pub struct RenderOptions {
     pub window: Option<[f64; 4]>,
     /// Fill triangles by IMR quality (otherwise a neutral grey).
     pub colour_by_quality: bool,
-    /// Optional title drawn above the mesh (SVG only).
+    /// Optional title drawn above the mesh (the quality line below it is always drawn).
     pub title: Option<String>,
 }
 
@@ -84,30 +94,112 @@ pub fn imr_to_unit(q: f64) -> f64 {
     (q.max(1.0).log10() / IMR_TOP.log10()).clamp(0.0, 1.0)
 }
 
+/// One triangle of the picture, in pixels.
+struct Tri {
+    px: [[f64; 2]; 3],
+    colour: [u8; 3],
+    inverted: bool,
+    /// Large enough on screen for its edges to be drawn.
+    edges: bool,
+}
+
 /// Everything both back ends draw, already in pixel coordinates.
 struct Scene {
     width: f64,
     height: f64,
-    /// Top of the mesh area (below the title).
-    top: f64,
+    /// The mesh area (triangles and boundary are clipped to it).
     plot: [f64; 4],
-    triangles: Vec<([[f64; 2]; 3], [u8; 3], bool)>,
+    triangles: Vec<Tri>,
     boundary: Vec<([[f64; 2]; 2], usize)>,
     edge_width: f64,
-    /// Legend: (colour index, name) of each boundary group.
-    groups: Vec<(usize, String)>,
-    bar: [f64; 4],
+    /// The colour bar, when colouring by quality.
+    bar: Option<[f64; 4]>,
+    /// Legend swatches: (segment, colour, width).
+    marks: Vec<Mark>,
+    labels: Vec<Label>,
 }
 
-const LEGEND: f64 = 130.0;
+/// Right-hand legend width, margins, and the room for axis labels.
+const LEGEND: f64 = 150.0;
 const MARGIN: f64 = 12.0;
+const AXIS_LEFT: f64 = 58.0;
+const AXIS_BOTTOM: f64 = 34.0;
+/// Triangles whose longest edge is at least this many pixels get their edges drawn.
+const EDGE_MIN_PX: f64 = 4.0;
+const TITLE_SIZE: f64 = 16.0;
+const TEXT_SIZE: f64 = 12.5;
+const EDGE: [u8; 3] = [45, 45, 45];
+const FRAME: [u8; 3] = [120, 120, 120];
+
+/// The bounding box of the mesh's vertices, `[x0, y0, x1, y1]` (the unit square when
+/// there are none).
+pub(crate) fn bounding_window(mesh: &MeshData) -> [f64; 4] {
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for q in &mesh.positions {
+        b = [
+            b[0].min(q[0]),
+            b[1].min(q[1]),
+            b[2].max(q[0]),
+            b[3].max(q[1]),
+        ];
+    }
+    if mesh.positions.is_empty() {
+        b = [0.0, 0.0, 1.0, 1.0];
+    }
+    b
+}
+
+/// The second title line: size and quality of the whole mesh, as in the reports.
+pub fn stats_line(mesh: &MeshData) -> String {
+    let p = mesh.positions_2d();
+    let q = QualityStats::from_triangles(mesh.triangles.iter().filter_map(|t| {
+        Some([
+            *p.get(t[0] as usize)?,
+            *p.get(t[1] as usize)?,
+            *p.get(t[2] as usize)?,
+        ])
+    }));
+    format!(
+        "{} triangles · IMR avg {:.4}, max {} · {} inverted",
+        group_digits(mesh.triangles.len()),
+        q.avg,
+        short(q.max),
+        q.inverted
+    )
+}
+
+/// `1234567` as `1,234,567`.
+fn group_digits(n: usize) -> String {
+    let s = n.to_string();
+    let mut out = String::new();
+    for (i, c) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// Three significant digits, in exponent form when large.
+fn short(x: f64) -> String {
+    if x >= 1e4 {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.3}")
+    }
+}
 
 fn scene(mesh: &MeshData, o: &RenderOptions) -> Result<Scene, String> {
     if !mesh.is_planar() {
         return Err("pictures need a planar mesh (every z = 0)".into());
     }
     let p = mesh.positions_2d();
-    let n = p.len();
     let corners = |t: &[u32; 3]| -> Option<[[f64; 2]; 3]> {
         Some([
             *p.get(t[0] as usize)?,
@@ -115,40 +207,24 @@ fn scene(mesh: &MeshData, o: &RenderOptions) -> Result<Scene, String> {
             *p.get(t[2] as usize)?,
         ])
     };
-    let [x0, y0, x1, y1] = match o.window {
-        Some(w) => w,
-        None => {
-            let mut b = [
-                f64::INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::NEG_INFINITY,
-            ];
-            for q in &p {
-                b = [
-                    b[0].min(q[0]),
-                    b[1].min(q[1]),
-                    b[2].max(q[0]),
-                    b[3].max(q[1]),
-                ];
-            }
-            if n == 0 {
-                b = [0.0, 0.0, 1.0, 1.0];
-            }
-            b
-        }
-    };
+    let [x0, y0, x1, y1] = o.window.unwrap_or_else(|| bounding_window(mesh));
     if !(x1 > x0 && y1 > y0 && [x0, y0, x1, y1].iter().all(|v| v.is_finite())) {
         return Err(format!("empty or invalid window [{x0}, {y0}, {x1}, {y1}]"));
     }
     let width = f64::from(o.width.clamp(200, 16000));
-    let top = if o.title.is_some() { 36.0 } else { MARGIN };
-    let pw = width - LEGEND - 2.0 * MARGIN;
+    let top = MARGIN + if o.title.is_some() { 44.0 } else { 22.0 };
+    let pw = width - AXIS_LEFT - LEGEND - MARGIN;
     let scale = pw / (x1 - x0);
     let ph = ((y1 - y0) * scale).clamp(60.0, 4.0 * width);
     let scale = scale.min(ph / (y1 - y0));
-    let height = (top + ph + MARGIN).max(320.0);
-    let to_px = |q: [f64; 2]| [MARGIN + (q[0] - x0) * scale, top + (y1 - q[1]) * scale];
+    let plot = [
+        AXIS_LEFT,
+        top,
+        AXIS_LEFT + (x1 - x0) * scale,
+        top + (y1 - y0) * scale,
+    ];
+    let height = (plot[3] + AXIS_BOTTOM + MARGIN).max(340.0).round();
+    let to_px = |q: [f64; 2]| [AXIS_LEFT + (q[0] - x0) * scale, top + (y1 - q[1]) * scale];
     let in_window = |c: &[[f64; 2]]| {
         let (lx, hx) = c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, q| {
             (a.0.min(q[0]), a.1.max(q[0]))
@@ -172,17 +248,69 @@ fn scene(mesh: &MeshData, o: &RenderOptions) -> Result<Scene, String> {
             [215, 215, 215]
         };
         let px = c.map(to_px);
+        let len = |a: [f64; 2], b: [f64; 2]| ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        let longest = len(px[0], px[1])
+            .max(len(px[1], px[2]))
+            .max(len(px[2], px[0]));
         if edge_len.len() < 2000 {
-            edge_len.push(((px[1][0] - px[0][0]).powi(2) + (px[1][1] - px[0][1]).powi(2)).sqrt());
+            edge_len.push(len(px[0], px[1]));
         }
-        triangles.push((px, colour, inverted));
+        triangles.push(Tri {
+            px,
+            colour,
+            inverted,
+            edges: longest >= EDGE_MIN_PX,
+        });
     }
     // Inverted triangles last, so their red outline is not covered by neighbours.
-    triangles.sort_by_key(|t| t.2);
+    triangles.sort_by_key(|t| t.inverted);
     edge_len.sort_by(f64::total_cmp);
     let typical = edge_len.get(edge_len.len() / 2).copied().unwrap_or(10.0);
-    let edge_width = (typical / 25.0).clamp(0.15, 1.0);
-    // Boundary: the line elements by group, or the edges of exactly one triangle.
+    let edge_width = (typical / 25.0).clamp(0.35, 1.0);
+    let (boundary, groups) = boundary_segments(mesh, &p, |a, b| {
+        in_window(&[a, b]).then(|| [to_px(a), to_px(b)])
+    });
+    let mut sc = Scene {
+        width,
+        height,
+        plot,
+        triangles,
+        boundary,
+        edge_width,
+        bar: None,
+        marks: Vec::new(),
+        labels: Vec::new(),
+    };
+    if let Some(t) = &o.title {
+        sc.labels.push(Label::new(
+            AXIS_LEFT,
+            MARGIN + 16.0,
+            TITLE_SIZE,
+            Anchor::Start,
+            t.clone(),
+        ));
+    }
+    sc.labels.push(Label::new(
+        AXIS_LEFT,
+        top - 10.0,
+        TEXT_SIZE,
+        Anchor::Start,
+        stats_line(mesh),
+    ));
+    add_axes(&mut sc, [x0, y0, x1, y1]);
+    add_legend(&mut sc, o, &groups);
+    Ok(sc)
+}
+
+/// Boundary segments in pixels with their group's colour index, and the groups'
+/// (colour index, name) for the legend. The segments are the line elements, or the
+/// edges of exactly one triangle when the mesh has none; `place` maps a segment to
+/// pixels, or drops it when it is outside the window.
+fn boundary_segments(
+    mesh: &MeshData,
+    p: &[[f64; 2]],
+    place: impl Fn([f64; 2], [f64; 2]) -> Option<[[f64; 2]; 2]>,
+) -> (Vec<([[f64; 2]; 2], usize)>, Vec<(usize, String)>) {
     let mut segs: Vec<([u32; 2], u32)> = mesh
         .lines
         .iter()
@@ -229,100 +357,192 @@ fn scene(mesh: &MeshData, o: &RenderOptions) -> Result<Scene, String> {
         .filter_map(|&(l, t)| {
             let a = *p.get(l[0] as usize)?;
             let b = *p.get(l[1] as usize)?;
-            in_window(&[a, b]).then(|| ([to_px(a), to_px(b)], colour_of(t)))
+            Some((place(a, b)?, colour_of(t)))
         })
         .collect();
-    let bx = width - LEGEND + 20.0;
-    Ok(Scene {
-        width,
-        height,
-        top,
-        plot: [
-            MARGIN,
-            top,
-            MARGIN + (x1 - x0) * scale,
-            top + (y1 - y0) * scale,
-        ],
-        triangles,
-        boundary,
-        edge_width,
-        groups,
-        bar: [
-            bx,
-            top + 20.0,
-            bx + 22.0,
-            top + 20.0 + (height - top - 60.0).min(400.0),
-        ],
-    })
+    (boundary, groups)
 }
 
-fn hex(c: [u8; 3]) -> String {
-    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+/// A frame around the mesh area with round coordinate ticks below and to the left.
+fn add_axes(sc: &mut Scene, [x0, y0, x1, y1]: [f64; 4]) {
+    let [px0, py0, px1, py1] = sc.plot;
+    let frame = |a, b| Mark {
+        a,
+        b,
+        width: 1.0,
+        colour: FRAME,
+    };
+    sc.marks.extend([
+        frame([px0, py0], [px1, py0]),
+        frame([px1, py0], [px1, py1]),
+        frame([px1, py1], [px0, py1]),
+        frame([px0, py1], [px0, py0]),
+    ]);
+    let tick = |a, b| Mark {
+        a,
+        b,
+        width: 1.0,
+        colour: INK,
+    };
+    let (xs, dx) = nice_ticks(x0, x1, ((px1 - px0) / 110.0).max(2.0) as usize);
+    for v in xs {
+        let x = px0 + (v - x0) / (x1 - x0) * (px1 - px0);
+        sc.marks.push(tick([x, py1], [x, py1 + 5.0]));
+        sc.labels.push(Label::new(
+            x,
+            py1 + 19.0,
+            TEXT_SIZE,
+            Anchor::Middle,
+            tick_label(v, dx),
+        ));
+    }
+    let (ys, dy) = nice_ticks(y0, y1, ((py1 - py0) / 70.0).max(2.0) as usize);
+    for v in ys {
+        let y = py1 - (v - y0) / (y1 - y0) * (py1 - py0);
+        sc.marks.push(tick([px0 - 5.0, y], [px0, y]));
+        sc.labels.push(Label::new(
+            px0 - 8.0,
+            y + 4.5,
+            TEXT_SIZE,
+            Anchor::End,
+            tick_label(v, dy),
+        ));
+    }
 }
 
 /// Tick values of the colour bar.
-const TICKS: [f64; 5] = [1.0, 1.5, 2.0, 5.0, 10.0];
+const TICKS: [f64; 7] = [1.0, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0];
+
+/// The colour bar with its numbers, then the boundary groups and the inverted count.
+fn add_legend(sc: &mut Scene, o: &RenderOptions, groups: &[(usize, String)]) {
+    let bx0 = sc.width - LEGEND + 14.0;
+    let top = sc.plot[1];
+    let mut y = top + 6.0;
+    if o.colour_by_quality {
+        sc.labels.push(Label::new(
+            bx0,
+            y + 8.0,
+            TEXT_SIZE,
+            Anchor::Start,
+            "IMR (log scale)",
+        ));
+        let by0 = y + 22.0;
+        let by1 = by0 + (sc.height - by0 - 150.0).clamp(120.0, 360.0);
+        let bx1 = bx0 + 20.0;
+        sc.bar = Some([bx0, by0, bx1, by1]);
+        for q in TICKS {
+            let ty = by1 - imr_to_unit(q) * (by1 - by0);
+            sc.marks.push(Mark {
+                a: [bx1, ty],
+                b: [bx1 + 5.0, ty],
+                width: 1.0,
+                colour: INK,
+            });
+            let label = if q == IMR_TOP {
+                format!("≥ {q}")
+            } else {
+                format!("{q}")
+            };
+            sc.labels.push(Label::new(
+                bx1 + 9.0,
+                ty + 4.5,
+                TEXT_SIZE,
+                Anchor::Start,
+                label,
+            ));
+        }
+        sc.labels.push(Label::new(
+            bx0,
+            by1 + 18.0,
+            TEXT_SIZE - 1.5,
+            Anchor::Start,
+            "1 = equilateral",
+        ));
+        y = by1 + 44.0;
+    }
+    for (g, name) in groups {
+        sc.marks.push(Mark {
+            a: [bx0, y],
+            b: [bx0 + 18.0, y],
+            width: 3.0,
+            colour: GROUP_COLOURS[*g],
+        });
+        sc.labels.push(Label::new(
+            bx0 + 26.0,
+            y + 4.5,
+            TEXT_SIZE,
+            Anchor::Start,
+            name.clone(),
+        ));
+        y += 18.0;
+    }
+    let inverted = sc.triangles.iter().filter(|t| t.inverted).count();
+    let (l, r, t, b) = (bx0 + 1.0, bx0 + 17.0, y - 5.0, y + 5.0);
+    for (a, c) in [
+        ([l, t], [r, t]),
+        ([r, t], [r, b]),
+        ([r, b], [l, b]),
+        ([l, b], [l, t]),
+    ] {
+        sc.marks.push(Mark {
+            a,
+            b: c,
+            width: 2.0,
+            colour: RED,
+        });
+    }
+    sc.labels.push(Label::new(
+        bx0 + 26.0,
+        y + 4.5,
+        TEXT_SIZE,
+        Anchor::Start,
+        format!("inverted: {inverted}"),
+    ));
+}
 
 /// Renders a planar mesh as SVG; an error says why it cannot be drawn.
 pub fn svg_to_string(mesh: &MeshData, o: &RenderOptions) -> Result<String, String> {
     let sc = scene(mesh, o)?;
-    let mut s = String::with_capacity(200 + sc.triangles.len() * 90);
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#,
-        w = sc.width,
-        h = sc.height
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut s = String::with_capacity(2000 + sc.triangles.len() * 90);
+    svg_open(&mut s, sc.width, sc.height);
     let [px0, py0, px1, py1] = sc.plot;
     let _ = writeln!(
         s,
-        r#"<clipPath id="plot"><rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}"/></clipPath>"#,
-        px0 - MARGIN / 2.0,
-        py0 - MARGIN / 2.0,
-        px1 - px0 + MARGIN,
-        py1 - py0 + MARGIN
+        r#"<clipPath id="plot"><rect x="{px0:.2}" y="{py0:.2}" width="{:.2}" height="{:.2}"/></clipPath>"#,
+        px1 - px0,
+        py1 - py0
     );
-    if let Some(t) = &o.title {
+    let path = |s: &mut String, t: &Tri, extra: &str| {
+        let c = &t.px;
         let _ = writeln!(
             s,
-            r#"<text x="{MARGIN}" y="24" font-size="16">{}</text>"#,
-            esc(t)
-        );
-    }
-    let _ = writeln!(
-        s,
-        r##"<g clip-path="url(#plot)" stroke="#333" stroke-width="{:.2}" stroke-linejoin="round">"##,
-        sc.edge_width
-    );
-    for (c, col, inv) in &sc.triangles {
-        let red = if *inv {
-            format!(
-                r#" stroke="{}" stroke-width="{:.2}""#,
-                hex(RED),
-                (sc.edge_width * 3.0).max(1.5)
-            )
-        } else {
-            String::new()
-        };
-        let _ = writeln!(
-            s,
-            r#"<path d="M{:.2} {:.2}L{:.2} {:.2}L{:.2} {:.2}Z" fill="{}"{red}/>"#,
+            r#"<path d="M{:.2} {:.2}L{:.2} {:.2}L{:.2} {:.2}Z" fill="{}"{extra}/>"#,
             c[0][0],
             c[0][1],
             c[1][0],
             c[1][1],
             c[2][0],
             c[2][1],
-            hex(*col)
+            hex(t.colour)
         );
+    };
+    let _ = writeln!(
+        s,
+        r#"<g clip-path="url(#plot)" stroke="{}" stroke-width="{:.2}" stroke-linejoin="round">"#,
+        hex(EDGE),
+        sc.edge_width
+    );
+    let red = format!(
+        r#" stroke="{}" stroke-width="{:.2}""#,
+        hex(RED),
+        (sc.edge_width * 3.0).max(1.5)
+    );
+    for t in &sc.triangles {
+        match (t.inverted, t.edges) {
+            (true, _) => path(&mut s, t, &red),
+            (false, true) => path(&mut s, t, ""),
+            (false, false) => path(&mut s, t, r#" stroke="none""#),
+        }
     }
     let bw = (sc.edge_width * 5.0).max(2.0);
     for (seg, g) in &sc.boundary {
@@ -337,172 +557,102 @@ pub fn svg_to_string(mesh: &MeshData, o: &RenderOptions) -> Result<String, Strin
         );
     }
     s.push_str("</g>\n");
-    // Colour bar: a gradient through the anchors, labelled on the log scale.
-    let [bx0, by0, bx1, by1] = sc.bar;
-    if o.colour_by_quality {
+    if let Some([bx0, by0, bx1, by1]) = sc.bar {
+        // A gradient through the anchors: the map is linear between them.
         s.push_str(r#"<linearGradient id="cmap" x1="0" y1="1" x2="0" y2="0">"#);
         for (k, a) in ANCHORS.iter().enumerate() {
             let _ = write!(
                 s,
                 r#"<stop offset="{}" stop-color="{}"/>"#,
-                k as f64 / 8.0,
+                k as f64 / (ANCHORS.len() - 1) as f64,
                 hex(*a)
             );
         }
         s.push_str("</linearGradient>\n");
         let _ = writeln!(
             s,
-            r##"<rect x="{bx0}" y="{by0}" width="{}" height="{}" fill="url(#cmap)" stroke="#333"/>"##,
+            r#"<rect x="{bx0}" y="{by0}" width="{}" height="{}" fill="url(#cmap)" stroke="{}"/>"#,
             bx1 - bx0,
-            by1 - by0
+            by1 - by0,
+            hex(INK)
         );
-        let _ = writeln!(s, r#"<text x="{bx0}" y="{}">IMR</text>"#, by0 - 6.0);
-        for q in TICKS {
-            let y = by1 - imr_to_unit(q) * (by1 - by0);
-            let label = if q == IMR_TOP {
-                format!("≥{q}")
-            } else {
-                format!("{q}")
-            };
-            let _ = writeln!(
-                s,
-                r##"<line x1="{bx1}" y1="{y:.2}" x2="{}" y2="{y:.2}" stroke="#333"/><text x="{}" y="{:.2}">{label}</text>"##,
-                bx1 + 5.0,
-                bx1 + 8.0,
-                y + 4.0
-            );
-        }
     }
-    // Legend of boundary groups and of the red outline.
-    let mut y = by1 + 24.0;
-    for (g, name) in &sc.groups {
-        let _ = writeln!(
-            s,
-            r#"<line x1="{bx0}" y1="{y}" x2="{}" y2="{y}" stroke="{}" stroke-width="3"/><text x="{}" y="{}">{}</text>"#,
-            bx0 + 18.0,
-            hex(GROUP_COLOURS[*g]),
-            bx0 + 24.0,
-            y + 4.0,
-            esc(name)
-        );
-        y += 16.0;
-    }
-    let inverted = sc.triangles.iter().filter(|t| t.2).count();
-    let _ = writeln!(
-        s,
-        r#"<rect x="{bx0}" y="{}" width="18" height="10" fill="none" stroke="{}" stroke-width="2"/><text x="{}" y="{}">inverted: {inverted}</text>"#,
-        y - 5.0,
-        hex(RED),
-        bx0 + 24.0,
-        y + 4.0
-    );
-    let _ = sc.top;
+    svg_marks(&mut s, &sc.marks);
+    svg_labels(&mut s, &sc.labels);
     s.push_str("</svg>\n");
     Ok(s)
 }
 
-/// Renders a planar mesh as PNG bytes (the same picture as [`svg_to_string`], with the
-/// colour bar and its tick marks but no text).
-pub fn png_to_bytes(mesh: &MeshData, o: &RenderOptions) -> Result<Vec<u8>, String> {
-    use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
+/// Samples per pixel side for a picture of `pixels` pixels: 3 × 3 for ordinary sizes,
+/// fewer for huge pictures so the sample buffer stays bounded.
+fn supersampling(pixels: f64) -> u32 {
+    if pixels <= 6e6 {
+        3
+    } else if pixels <= 25e6 {
+        2
+    } else {
+        1
+    }
+}
+
+/// Renders a planar mesh into an RGB picture (the same picture as [`svg_to_string`]).
+pub fn render_image(mesh: &MeshData, o: &RenderOptions) -> Result<Image, String> {
     let sc = scene(mesh, o)?;
-    let mut pm = Pixmap::new(sc.width as u32, sc.height as u32).ok_or("picture too large")?;
-    pm.fill(Color::WHITE);
-    let paint = |c: [u8; 3]| {
-        let mut p = Paint::default();
-        p.set_color_rgba8(c[0], c[1], c[2], 255);
-        p.anti_alias = true;
-        p
-    };
-    let [px0, py0, px1, py1] = sc.plot;
-    let clip =
-        Rect::from_ltrb(px0 as f32, py0 as f32, px1 as f32, py1 as f32).ok_or("empty plot")?;
-    let mut mask = tiny_skia::Mask::new(pm.width(), pm.height()).ok_or("picture too large")?;
-    mask.fill_path(
-        &PathBuilder::from_rect(clip),
-        FillRule::Winding,
-        false,
-        Transform::identity(),
-    );
-    let tri_path = |c: &[[f64; 2]; 3]| {
-        let mut pb = PathBuilder::new();
-        pb.move_to(c[0][0] as f32, c[0][1] as f32);
-        pb.line_to(c[1][0] as f32, c[1][1] as f32);
-        pb.line_to(c[2][0] as f32, c[2][1] as f32);
-        pb.close();
-        pb.finish()
-    };
-    let thin = Stroke {
-        width: sc.edge_width as f32,
-        ..Stroke::default()
-    };
-    let thick_red = Stroke {
-        width: (sc.edge_width * 3.0).max(1.5) as f32,
-        ..Stroke::default()
-    };
-    let edge_paint = paint([51, 51, 51]);
-    for (c, col, inv) in &sc.triangles {
-        let Some(path) = tri_path(c) else { continue };
-        pm.fill_path(
-            &path,
-            &paint(*col),
-            FillRule::Winding,
-            Transform::identity(),
-            Some(&mask),
-        );
-        let (stroke, sp) = if *inv {
-            (&thick_red, paint(RED))
-        } else {
-            (&thin, edge_paint.clone())
-        };
-        pm.stroke_path(&path, &sp, stroke, Transform::identity(), Some(&mask));
+    if sc.width * sc.height > 2e8 {
+        return Err(format!(
+            "picture of {} × {} pixels is too large",
+            sc.width, sc.height
+        ));
     }
-    let bw = Stroke {
-        width: (sc.edge_width * 5.0).max(2.0) as f32,
-        line_cap: tiny_skia::LineCap::Round,
-        ..Stroke::default()
-    };
+    let mut cv = Canvas::new(sc.width as u32, sc.height as u32, [255, 255, 255]);
+    cv.reserve(sc.triangles.len() * 4 + sc.boundary.len() + sc.marks.len() + 512);
+    cv.set_clip(Some(sc.plot));
+    let (normal, inverted): (Vec<&Tri>, Vec<&Tri>) = sc.triangles.iter().partition(|t| !t.inverted);
+    for t in &normal {
+        cv.triangle(t.px, t.colour);
+    }
+    for t in normal.iter().filter(|t| t.edges) {
+        for k in 0..3 {
+            cv.line(t.px[k], t.px[(k + 1) % 3], sc.edge_width, false, EDGE);
+        }
+    }
+    let red_width = (sc.edge_width * 3.0).max(1.5);
+    for t in &inverted {
+        cv.triangle(t.px, t.colour);
+        for k in 0..3 {
+            cv.line(t.px[k], t.px[(k + 1) % 3], red_width, true, RED);
+        }
+    }
+    let bw = (sc.edge_width * 5.0).max(2.0);
     for (seg, g) in &sc.boundary {
-        let mut pb = PathBuilder::new();
-        pb.move_to(seg[0][0] as f32, seg[0][1] as f32);
-        pb.line_to(seg[1][0] as f32, seg[1][1] as f32);
-        if let Some(path) = pb.finish() {
-            pm.stroke_path(
-                &path,
-                &paint(GROUP_COLOURS[*g]),
-                &bw,
-                Transform::identity(),
-                Some(&mask),
-            );
-        }
+        cv.line(seg[0], seg[1], bw, true, GROUP_COLOURS[*g]);
     }
-    if o.colour_by_quality {
-        let [bx0, by0, bx1, by1] = sc.bar;
-        let steps = (by1 - by0).max(1.0) as usize;
-        for k in 0..steps {
-            let t = (k as f64 + 0.5) / steps as f64;
+    cv.set_clip(None);
+    if let Some([bx0, by0, bx1, by1]) = sc.bar {
+        let rows = (by1 - by0).round().max(1.0) as usize;
+        for k in 0..rows {
+            let t = (k as f64 + 0.5) / rows as f64;
             let y = by1 - (k + 1) as f64;
-            if let Some(r) = Rect::from_xywh(bx0 as f32, y as f32, (bx1 - bx0) as f32, 1.0) {
-                pm.fill_rect(r, &paint(colour_map(t)), Transform::identity(), None);
-            }
+            cv.rect([bx0, y, bx1, y + 1.0], colour_map(t));
         }
-        let outline = Stroke::default();
-        if let Some(path) = Rect::from_ltrb(bx0 as f32, by0 as f32, bx1 as f32, by1 as f32)
-            .map(PathBuilder::from_rect)
-        {
-            pm.stroke_path(&path, &edge_paint, &outline, Transform::identity(), None);
-        }
-        for q in TICKS {
-            let y = by1 - imr_to_unit(q) * (by1 - by0);
-            let mut pb = PathBuilder::new();
-            pb.move_to(bx1 as f32, y as f32);
-            pb.line_to((bx1 + 6.0) as f32, y as f32);
-            if let Some(path) = pb.finish() {
-                pm.stroke_path(&path, &edge_paint, &outline, Transform::identity(), None);
-            }
+        for (a, b) in [
+            ([bx0, by0], [bx1, by0]),
+            ([bx1, by0], [bx1, by1]),
+            ([bx1, by1], [bx0, by1]),
+            ([bx0, by1], [bx0, by0]),
+        ] {
+            cv.line(a, b, 1.0, true, INK);
         }
     }
-    pm.encode_png().map_err(|e| format!("PNG encoding: {e}"))
+    draw_marks(&mut cv, &sc.marks);
+    let mut img = cv.render(supersampling(sc.width * sc.height));
+    draw_labels(&mut img, &sc.labels);
+    Ok(img)
+}
+
+/// Renders a planar mesh as PNG bytes (the same picture as [`svg_to_string`]).
+pub fn png_to_bytes(mesh: &MeshData, o: &RenderOptions) -> Result<Vec<u8>, String> {
+    render_image(mesh, o)?.to_png()
 }
 
 #[cfg(test)]
@@ -534,7 +684,11 @@ mod tests {
             ..MeshData::default()
         };
         let svg = svg_to_string(&m, &RenderOptions::default()).unwrap();
-        assert_eq!(svg.matches(&format!("stroke=\"{}\"", hex(RED))).count(), 2); // triangle + legend
+        let red = format!("stroke=\"{}\" stroke-width", hex(RED));
+        let red_paths = svg
+            .lines()
+            .filter(|l| l.starts_with("<path") && l.contains(&red));
+        assert_eq!(red_paths.count(), 1);
         assert!(svg.contains("inverted: 1"));
         let png = png_to_bytes(&m, &RenderOptions::default()).unwrap();
         assert_eq!(&png[1..4], b"PNG");

@@ -1,0 +1,337 @@
+//! A small scanline rasterizer for pictures made of many convex shapes.
+//!
+//! Mesh pictures are tens of thousands of tiny opaque triangles; a general vector
+//! renderer builds, clips and anti-aliases one path per triangle, which costs far more
+//! than the pixels it covers. Here every shape is a convex polygon filled by scanlines
+//! into a supersampled RGB buffer (one sample at each sub-pixel centre), then averaged
+//! down box-filtered: the supersampling is the anti-aliasing. Neighbouring triangles
+//! compute the x of a shared edge from the same two endpoints in the same order, so a
+//! tiling has neither gaps nor double-covered samples.
+//!
+//! Shapes are recorded first ([`Canvas`]) and rasterized band by band in parallel: each
+//! band replays the shapes that overlap it in recording order, so the result does not
+//! depend on the number of threads.
+
+use rayon::prelude::*;
+
+/// An RGB picture, 8 bits per channel, rows top to bottom.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `3 · width · height` bytes.
+    pub rgb: Vec<u8>,
+}
+
+impl Image {
+    /// Blends `colour` into pixel `(x, y)` with opacity `alpha ∈ [0, 1]` (outside: nothing).
+    pub(crate) fn blend(&mut self, x: i64, y: i64, colour: [u8; 3], alpha: f32) {
+        if x < 0 || y < 0 || x >= i64::from(self.width) || y >= i64::from(self.height) {
+            return;
+        }
+        let a = alpha.clamp(0.0, 1.0);
+        let i = 3 * (y as usize * self.width as usize + x as usize);
+        for (k, c) in colour.iter().enumerate() {
+            let old = f32::from(self.rgb[i + k]);
+            self.rgb[i + k] = (old + a * (f32::from(*c) - old)).round() as u8;
+        }
+    }
+
+    /// The picture as PNG bytes (RGB, no alpha; fast deflate, which keeps the encoding
+    /// a small share of the drawing time).
+    pub fn to_png(&self) -> Result<Vec<u8>, String> {
+        let mut out = Vec::with_capacity(self.rgb.len() / 8);
+        {
+            let mut e = png::Encoder::new(&mut out, self.width, self.height);
+            e.set_color(png::ColorType::Rgb);
+            e.set_depth(png::BitDepth::Eight);
+            e.set_compression(png::Compression::Fast);
+            let mut w = e.write_header().map_err(|e| format!("PNG encoding: {e}"))?;
+            w.write_image_data(&self.rgb)
+                .map_err(|e| format!("PNG encoding: {e}"))?;
+            w.finish().map_err(|e| format!("PNG encoding: {e}"))?;
+        }
+        Ok(out)
+    }
+}
+
+/// One recorded shape: a convex polygon (3 or 4 corners) of one colour, clipped to a rectangle.
+#[derive(Debug, Clone, Copy)]
+struct Shape {
+    corners: [[f64; 2]; 4],
+    n: u8,
+    colour: [u8; 3],
+    /// Clip rectangle and bounding box intersected, in output pixels `[x0, y0, x1, y1]`.
+    bounds: [f64; 4],
+}
+
+/// Shapes to draw on a picture of a given size, in drawing order.
+#[derive(Debug, Clone)]
+pub(crate) struct Canvas {
+    width: u32,
+    height: u32,
+    background: [u8; 3],
+    shapes: Vec<Shape>,
+    clip: [f64; 4],
+}
+
+/// Output rows per parallel band (small enough to share the work, large enough that the
+/// per-band scan over the shape list stays cheap).
+const BAND_ROWS: u32 = 48;
+
+impl Canvas {
+    /// An empty canvas of `width × height` pixels filled with `background`.
+    pub(crate) fn new(width: u32, height: u32, background: [u8; 3]) -> Canvas {
+        Canvas {
+            width,
+            height,
+            background,
+            shapes: Vec::new(),
+            clip: [0.0, 0.0, f64::from(width), f64::from(height)],
+        }
+    }
+
+    /// Makes room for `n` more shapes.
+    pub(crate) fn reserve(&mut self, n: usize) {
+        self.shapes.reserve(n);
+    }
+
+    /// Clips later shapes to `[x0, y0, x1, y1]` (in pixels); `None` clips to the picture.
+    pub(crate) fn set_clip(&mut self, clip: Option<[f64; 4]>) {
+        let full = [0.0, 0.0, f64::from(self.width), f64::from(self.height)];
+        self.clip = clip.map_or(full, |c| {
+            [
+                c[0].max(0.0),
+                c[1].max(0.0),
+                c[2].min(full[2]),
+                c[3].min(full[3]),
+            ]
+        });
+    }
+
+    fn push(&mut self, corners: [[f64; 2]; 4], n: u8, colour: [u8; 3]) {
+        let mut b = self.clip;
+        let (mut lx, mut ly, mut hx, mut hy) = (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for c in &corners[..n as usize] {
+            if !(c[0].is_finite() && c[1].is_finite()) {
+                return;
+            }
+            (lx, ly, hx, hy) = (lx.min(c[0]), ly.min(c[1]), hx.max(c[0]), hy.max(c[1]));
+        }
+        b = [b[0].max(lx), b[1].max(ly), b[2].min(hx), b[3].min(hy)];
+        if b[0] < b[2] && b[1] < b[3] {
+            self.shapes.push(Shape {
+                corners,
+                n,
+                colour,
+                bounds: b,
+            });
+        }
+    }
+
+    /// A filled triangle (either orientation).
+    pub(crate) fn triangle(&mut self, c: [[f64; 2]; 3], colour: [u8; 3]) {
+        self.push([c[0], c[1], c[2], c[2]], 3, colour);
+    }
+
+    /// A filled axis-aligned rectangle.
+    pub(crate) fn rect(&mut self, r: [f64; 4], colour: [u8; 3]) {
+        let [x0, y0, x1, y1] = r;
+        self.push([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], 4, colour);
+    }
+
+    /// A straight line of `width` pixels from `a` to `b`; `cap` extends it by half its
+    /// width at both ends, so joined segments leave no notch.
+    pub(crate) fn line(
+        &mut self,
+        a: [f64; 2],
+        b: [f64; 2],
+        width: f64,
+        cap: bool,
+        colour: [u8; 3],
+    ) {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let len = (dx * dx + dy * dy).sqrt();
+        if len == 0.0 || !len.is_finite() {
+            return;
+        }
+        let h = width / 2.0;
+        let (ux, uy) = (dx / len * h, dy / len * h);
+        let (ex, ey) = if cap { (ux, uy) } else { (0.0, 0.0) };
+        let (a, b) = ([a[0] - ex, a[1] - ey], [b[0] + ex, b[1] + ey]);
+        self.push(
+            [
+                [a[0] - uy, a[1] + ux],
+                [b[0] - uy, b[1] + ux],
+                [b[0] + uy, b[1] - ux],
+                [a[0] + uy, a[1] - ux],
+            ],
+            4,
+            colour,
+        );
+    }
+
+    /// Rasterizes every shape with `ss × ss` samples per pixel.
+    pub(crate) fn render(&self, ss: u32) -> Image {
+        let ss = ss.clamp(1, 4);
+        let (w, h) = (self.width as usize, self.height as usize);
+        let mut rgb = vec![0u8; 3 * w * h];
+        let band_bytes = 3 * w * BAND_ROWS as usize;
+        rgb.par_chunks_mut(band_bytes.max(1))
+            .enumerate()
+            .for_each(|(k, out)| {
+                let y0 = k as u32 * BAND_ROWS;
+                let rows = (out.len() / (3 * w).max(1)) as u32;
+                self.render_band(y0, rows, ss, out);
+            });
+        Image {
+            width: self.width,
+            height: self.height,
+            rgb,
+        }
+    }
+
+    /// Rows `y0 .. y0 + rows` of the picture into `out` (`3 · width · rows` bytes).
+    fn render_band(&self, y0: u32, rows: u32, ss: u32, out: &mut [u8]) {
+        let (w, s) = (self.width as usize, ss as usize);
+        let (sw, sh) = (w * s, rows as usize * s);
+        let mut buf: Vec<[u8; 3]> = vec![self.background; sw * sh];
+        let (top, bottom) = (f64::from(y0), f64::from(y0 + rows));
+        let ssf = f64::from(ss);
+        // Sample rows are numbered over the whole picture, so a sample's y (and so its
+        // coverage) does not depend on where the bands are cut.
+        let (band_lo, band_hi) = (y0 as usize * s, y0 as usize * s + sh);
+        for sh_ in &self.shapes {
+            let b = sh_.bounds;
+            if b[3] <= top || b[1] >= bottom {
+                continue;
+            }
+            let c = &sh_.corners[..sh_.n as usize];
+            // Sample rows whose centres lie in the shape's clipped y range.
+            let first = ((b[1] * ssf - 0.5).ceil().max(0.0) as usize).max(band_lo);
+            let last = ((b[3] * ssf - 0.5).ceil().max(0.0) as usize).min(band_hi);
+            for gy in first..last {
+                let y = (gy as f64 + 0.5) / ssf;
+                let Some((xl, xr)) = span(c, y) else { continue };
+                let (xl, xr) = (xl.max(b[0]), xr.min(b[2]));
+                let lo = ((xl * ssf - 0.5).ceil().max(0.0)) as usize;
+                let hi = ((xr * ssf - 0.5).ceil().min(sw as f64)).max(0.0) as usize;
+                if lo < hi {
+                    let row = (gy - band_lo) * sw;
+                    buf[row + lo..row + hi].fill(sh_.colour);
+                }
+            }
+        }
+        // Box filter down to one value per pixel.
+        let n = (s * s) as u32;
+        for py in 0..rows as usize {
+            for px in 0..w {
+                let mut sum = [0u32; 3];
+                for dy in 0..s {
+                    let row = &buf[(py * s + dy) * sw + px * s..][..s];
+                    for v in row {
+                        for k in 0..3 {
+                            sum[k] += u32::from(v[k]);
+                        }
+                    }
+                }
+                let o = 3 * (py * w + px);
+                for k in 0..3 {
+                    out[o + k] = ((sum[k] + n / 2) / n) as u8;
+                }
+            }
+        }
+    }
+}
+
+/// The x range where the horizontal line at `y` crosses the convex polygon `c`.
+///
+/// Each edge's crossing is computed from its endpoints ordered by (y, x), so the two
+/// triangles sharing an edge agree on it to the bit.
+fn span(c: &[[f64; 2]], y: f64) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 0..c.len() {
+        let (mut p, mut q) = (c[i], c[(i + 1) % c.len()]);
+        if (q[1], q[0]) < (p[1], p[0]) {
+            std::mem::swap(&mut p, &mut q);
+        }
+        // Half-open in y: an edge covers p.y ≤ y < q.y.
+        if !(p[1] <= y && y < q[1]) {
+            continue;
+        }
+        let x = p[0] + (y - p[1]) * (q[0] - p[0]) / (q[1] - p[1]);
+        lo = lo.min(x);
+        hi = hi.max(x);
+    }
+    (lo < hi).then_some((lo, hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn count(img: &Image, c: [u8; 3]) -> usize {
+        img.rgb.chunks_exact(3).filter(|p| *p == c).count()
+    }
+
+    #[test]
+    fn a_tiling_leaves_no_gap_and_no_seam() {
+        // Two triangles sharing a diagonal fill the square exactly: no background
+        // pixel shows through inside it, whatever the sample grid.
+        let mut cv = Canvas::new(40, 30, [255, 255, 255]);
+        let (a, b, c, d) = ([3.3, 2.7], [31.1, 4.2], [29.8, 27.9], [5.2, 25.1]);
+        cv.triangle([a, b, c], [10, 20, 30]);
+        cv.triangle([a, c, d], [10, 20, 30]);
+        for ss in 1..=3 {
+            let img = cv.render(ss);
+            let inside = (8..24).flat_map(|y| (9..28).map(move |x| (x, y)));
+            for (x, y) in inside {
+                let i = 3 * (y * 40 + x);
+                assert_eq!(&img.rgb[i..i + 3], &[10, 20, 30], "ss {ss} at {x},{y}");
+            }
+        }
+    }
+
+    #[test]
+    fn coverage_blends_at_the_edges_and_clip_holds() {
+        let mut cv = Canvas::new(20, 20, [0, 0, 0]);
+        cv.set_clip(Some([0.0, 0.0, 10.0, 20.0]));
+        cv.rect([2.5, 2.0, 15.0, 8.0], [255, 255, 255]);
+        let img = cv.render(2);
+        // Columns 3..10 are white, column 2 half covered, columns ≥ 10 clipped away.
+        assert_eq!(count(&img, [255, 255, 255]), 7 * 6);
+        assert_eq!(count(&img, [128, 128, 128]), 6);
+        let png = img.to_png().unwrap();
+        assert_eq!(&png[1..4], b"PNG");
+    }
+
+    #[test]
+    fn bands_do_not_change_the_picture() {
+        // A picture taller than several bands equals the same shapes drawn one band at
+        // a time in a single thread.
+        let mut cv = Canvas::new(50, 3 * BAND_ROWS + 7, [255, 255, 255]);
+        for k in 0..40 {
+            let f = f64::from(k);
+            cv.triangle(
+                [
+                    [f, f * 3.0],
+                    [50.0 - f, f * 2.0 + 5.0],
+                    [f * 0.5, 150.0 - f],
+                ],
+                [k as u8 * 6, 100, 200 - k as u8],
+            );
+            cv.line([0.0, f * 4.0], [50.0, f * 3.0], 0.7, true, [0, 0, 0]);
+        }
+        let par = cv.render(3);
+        let mut seq = vec![0u8; par.rgb.len()];
+        cv.render_band(0, cv.height, 3, &mut seq);
+        assert!(par.rgb == seq, "banded and whole rendering differ");
+    }
+}
