@@ -19,6 +19,8 @@ pub mod convert;
 pub mod gltf;
 pub mod msh;
 pub mod obj;
+pub mod animation;
+pub mod histogram;
 pub mod render;
 pub mod vtk;
 
