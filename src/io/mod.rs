@@ -15,12 +15,12 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
+pub mod animation;
 pub mod convert;
 pub mod gltf;
+pub mod histogram;
 pub mod msh;
 pub mod obj;
-pub mod animation;
-pub mod histogram;
 pub mod render;
 pub mod vtk;
 

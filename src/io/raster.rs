@@ -65,6 +65,8 @@ struct Shape {
     colour: [u8; 3],
     /// Clip rectangle and bounding box intersected, in output pixels `[x0, y0, x1, y1]`.
     bounds: [f64; 4],
+    /// Triangles only: half the width of the lines along its edges, and their colour.
+    edge: Option<(f64, [u8; 3])>,
 }
 
 /// Shapes to draw on a picture of a given size, in drawing order.
@@ -112,6 +114,16 @@ impl Canvas {
     }
 
     fn push(&mut self, corners: [[f64; 2]; 4], n: u8, colour: [u8; 3]) {
+        self.push_with_edges(corners, n, colour, None);
+    }
+
+    fn push_with_edges(
+        &mut self,
+        corners: [[f64; 2]; 4],
+        n: u8,
+        colour: [u8; 3],
+        edge: Option<(f64, [u8; 3])>,
+    ) {
         let mut b = self.clip;
         let (mut lx, mut ly, mut hx, mut hy) = (
             f64::INFINITY,
@@ -132,6 +144,7 @@ impl Canvas {
                 n,
                 colour,
                 bounds: b,
+                edge,
             });
         }
     }
@@ -139,6 +152,24 @@ impl Canvas {
     /// A filled triangle (either orientation).
     pub(crate) fn triangle(&mut self, c: [[f64; 2]; 3], colour: [u8; 3]) {
         self.push([c[0], c[1], c[2], c[2]], 3, colour);
+    }
+
+    /// A filled triangle with lines of `width` pixels along its edges, drawn inside it:
+    /// half a line each side, so two neighbours make one line of the full width at the
+    /// cost of no extra shape.
+    pub(crate) fn triangle_with_edges(
+        &mut self,
+        c: [[f64; 2]; 3],
+        colour: [u8; 3],
+        width: f64,
+        edge_colour: [u8; 3],
+    ) {
+        self.push_with_edges(
+            [c[0], c[1], c[2], c[2]],
+            3,
+            colour,
+            Some((width / 2.0, edge_colour)),
+        );
     }
 
     /// A filled axis-aligned rectangle.
@@ -183,13 +214,14 @@ impl Canvas {
         let ss = ss.clamp(1, 4);
         let (w, h) = (self.width as usize, self.height as usize);
         let mut rgb = vec![0u8; 3 * w * h];
+        let bins = self.bins();
         let band_bytes = 3 * w * BAND_ROWS as usize;
         rgb.par_chunks_mut(band_bytes.max(1))
             .enumerate()
             .for_each(|(k, out)| {
                 let y0 = k as u32 * BAND_ROWS;
                 let rows = (out.len() / (3 * w).max(1)) as u32;
-                self.render_band(y0, rows, ss, out);
+                self.render_band(y0, rows, ss, &bins, out);
             });
         Image {
             width: self.width,
@@ -198,79 +230,210 @@ impl Canvas {
         }
     }
 
+    /// The shapes of each band, in drawing order (a shape goes into every band its
+    /// bounds touch).
+    fn bins(&self) -> Vec<Vec<u32>> {
+        let n = self.height.div_ceil(BAND_ROWS).max(1) as usize;
+        let mut bins = vec![Vec::new(); n];
+        let band = |y: f64| ((y.max(0.0) / f64::from(BAND_ROWS)) as usize).min(n - 1);
+        for (i, sh) in self.shapes.iter().enumerate() {
+            for b in &mut bins[band(sh.bounds[1])..=band(sh.bounds[3])] {
+                b.push(i as u32);
+            }
+        }
+        bins
+    }
+
     /// Rows `y0 .. y0 + rows` of the picture into `out` (`3 · width · rows` bytes).
-    fn render_band(&self, y0: u32, rows: u32, ss: u32, out: &mut [u8]) {
+    fn render_band(&self, y0: u32, rows: u32, ss: u32, bins: &[Vec<u32>], out: &mut [u8]) {
+        let band = (y0 / BAND_ROWS) as usize;
         let (w, s) = (self.width as usize, ss as usize);
         let (sw, sh) = (w * s, rows as usize * s);
-        let mut buf: Vec<[u8; 3]> = vec![self.background; sw * sh];
-        let (top, bottom) = (f64::from(y0), f64::from(y0 + rows));
+        // One u32 per sample (0x00BBGGRR): spans fill as whole words.
+        let mut buf: Vec<u32> = vec![pack(self.background); sw * sh];
         let ssf = f64::from(ss);
         // Sample rows are numbered over the whole picture, so a sample's y (and so its
         // coverage) does not depend on where the bands are cut.
         let (band_lo, band_hi) = (y0 as usize * s, y0 as usize * s + sh);
-        for sh_ in &self.shapes {
-            let b = sh_.bounds;
-            if b[3] <= top || b[1] >= bottom {
-                continue;
-            }
-            let c = &sh_.corners[..sh_.n as usize];
-            // Sample rows whose centres lie in the shape's clipped y range.
-            let first = ((b[1] * ssf - 0.5).ceil().max(0.0) as usize).max(band_lo);
-            let last = ((b[3] * ssf - 0.5).ceil().max(0.0) as usize).min(band_hi);
+        for &i in &bins[band] {
+            let shape = &self.shapes[i as usize];
+            let b = shape.bounds;
+            let edges = shape.edges();
+            let lines = shape.edge.map(|(hw, c)| (shape.inner_lines(hw), pack(c)));
+            let first = (ceil(b[1] * ssf - 0.5).max(0.0) as usize).max(band_lo);
+            let last = (ceil(b[3] * ssf - 0.5).max(0.0) as usize).min(band_hi);
             for gy in first..last {
                 let y = (gy as f64 + 0.5) / ssf;
-                let Some((xl, xr)) = span(c, y) else { continue };
-                let (xl, xr) = (xl.max(b[0]), xr.min(b[2]));
-                let lo = ((xl * ssf - 0.5).ceil().max(0.0)) as usize;
-                let hi = ((xr * ssf - 0.5).ceil().min(sw as f64)).max(0.0) as usize;
-                if lo < hi {
-                    let row = (gy - band_lo) * sw;
-                    buf[row + lo..row + hi].fill(sh_.colour);
+                let (mut xl, mut xr) = (f64::INFINITY, f64::NEG_INFINITY);
+                for e in &edges[..shape.n as usize] {
+                    // Half-open in y: an edge covers y_top ≤ y < y_bottom.
+                    if e.y0 <= y && y < e.y1 {
+                        let x = e.x0 + (y - e.y0) * e.slope;
+                        xl = xl.min(x);
+                        xr = xr.max(x);
+                    }
                 }
-            }
-        }
-        // Box filter down to one value per pixel.
-        let n = (s * s) as u32;
-        for py in 0..rows as usize {
-            for px in 0..w {
-                let mut sum = [0u32; 3];
-                for dy in 0..s {
-                    let row = &buf[(py * s + dy) * sw + px * s..][..s];
-                    for v in row {
-                        for k in 0..3 {
-                            sum[k] += u32::from(v[k]);
+                let (xl, xr) = (xl.max(b[0]), xr.min(b[2]));
+                if xl >= xr {
+                    continue;
+                }
+                let lo = ceil(xl * ssf - 0.5).max(0.0) as usize;
+                let hi = ceil(xr * ssf - 0.5).clamp(0.0, sw as f64) as usize;
+                if lo < hi {
+                    let row = &mut buf[(gy - band_lo) * sw..][..sw];
+                    row[lo..hi].fill(pack(shape.colour));
+                    if let Some((lines, c)) = &lines {
+                        for l in lines {
+                            let (a, b) = l.covered(y, xl, xr);
+                            let a = ceil(a * ssf - 0.5).max(lo as f64) as usize;
+                            let b = ceil(b * ssf - 0.5).min(hi as f64) as usize;
+                            if a < b {
+                                row[a..b].fill(*c);
+                            }
                         }
                     }
                 }
-                let o = 3 * (py * w + px);
-                for k in 0..3 {
-                    out[o + k] = ((sum[k] + n / 2) / n) as u8;
+            }
+        }
+        match s {
+            1 => downsample::<1>(&buf, sw, out),
+            2 => downsample::<2>(&buf, sw, out),
+            3 => downsample::<3>(&buf, sw, out),
+            _ => downsample::<4>(&buf, sw, out),
+        }
+    }
+}
+
+/// `x.ceil()` without the libm call that the baseline x86-64 target makes of it
+/// (it sits in the innermost loop); exact for |x| < 2⁶³.
+fn ceil(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t < x {
+        t + 1.0
+    } else {
+        t
+    }
+}
+
+fn pack(c: [u8; 3]) -> u32 {
+    u32::from(c[0]) | u32::from(c[1]) << 8 | u32::from(c[2]) << 16
+}
+
+/// Box-filters rows of `S × S` samples (`sw` samples wide) into RGB pixels.
+fn downsample<const S: usize>(buf: &[u32], sw: usize, out: &mut [u8]) {
+    let n = (S * S) as u32;
+    let w = sw / S;
+    let mut sums = vec![[0u32; 3]; w];
+    for (rows, dst) in buf.chunks_exact(sw * S).zip(out.chunks_exact_mut(3 * w)) {
+        sums.fill([0; 3]);
+        for row in rows.chunks_exact(sw) {
+            for (sum, px) in sums.iter_mut().zip(row.chunks_exact(S)) {
+                for &v in px {
+                    sum[0] += v & 0xff;
+                    sum[1] += (v >> 8) & 0xff;
+                    sum[2] += v >> 16;
                 }
+            }
+        }
+        for (sum, o) in sums.iter().zip(dst.chunks_exact_mut(3)) {
+            for k in 0..3 {
+                o[k] = ((sum[k] + n / 2) / n) as u8;
             }
         }
     }
 }
 
-/// The x range where the horizontal line at `y` crosses the convex polygon `c`.
-///
-/// Each edge's crossing is computed from its endpoints ordered by (y, x), so the two
-/// triangles sharing an edge agree on it to the bit.
-fn span(c: &[[f64; 2]], y: f64) -> Option<(f64, f64)> {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for i in 0..c.len() {
-        let (mut p, mut q) = (c[i], c[(i + 1) % c.len()]);
-        if (q[1], q[0]) < (p[1], p[0]) {
-            std::mem::swap(&mut p, &mut q);
+/// One edge of a shape, its endpoints ordered by (y, x): the x where it crosses a row
+/// is `x0 + (y − y0) · slope`.
+#[derive(Debug, Clone, Copy, Default)]
+struct Edge {
+    y0: f64,
+    y1: f64,
+    x0: f64,
+    slope: f64,
+}
+
+/// Where a triangle is within `hw` of one of its edges' lines, on a row:
+/// the signed distance `nx · x + ny · y + c` (positive inside) is below `hw`.
+#[derive(Debug, Clone, Copy)]
+struct InnerLine {
+    nx: f64,
+    /// `1 / nx` (0 when `nx` is), so a row costs no division.
+    inv_nx: f64,
+    ny: f64,
+    c: f64,
+    hw: f64,
+}
+
+impl InnerLine {
+    /// The part of the span `[xl, xr)` at height `y` that lies on the line.
+    fn covered(&self, y: f64, xl: f64, xr: f64) -> (f64, f64) {
+        let rest = self.hw - self.ny * y - self.c;
+        if self.nx > 0.0 {
+            (xl, xl.max(rest * self.inv_nx))
+        } else if self.nx < 0.0 {
+            (xr.min(rest * self.inv_nx), xr)
+        } else if rest > 0.0 {
+            (xl, xr)
+        } else {
+            (xr, xr)
         }
-        // Half-open in y: an edge covers p.y ≤ y < q.y.
-        if !(p[1] <= y && y < q[1]) {
-            continue;
-        }
-        let x = p[0] + (y - p[1]) * (q[0] - p[0]) / (q[1] - p[1]);
-        lo = lo.min(x);
-        hi = hi.max(x);
     }
-    (lo < hi).then_some((lo, hi))
+}
+
+impl Shape {
+    /// The three edge lines of a triangle, with normals pointing inwards.
+    fn inner_lines(&self, hw: f64) -> [InnerLine; 3] {
+        let [a, b, c, _] = self.corners;
+        let area2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+        let sign = if area2 < 0.0 { -1.0 } else { 1.0 };
+        let pts = [a, b, c];
+        std::array::from_fn(|k| {
+            let (p, q) = (pts[k], pts[(k + 1) % 3]);
+            let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+            let len = (dx * dx + dy * dy).sqrt().max(1e-300);
+            // Left normal of p→q, which points inwards for a counter-clockwise
+            // (positive area) triangle.
+            let (nx, ny) = (-dy / len * sign, dx / len * sign);
+            InnerLine {
+                nx,
+                inv_nx: if nx == 0.0 { 0.0 } else { 1.0 / nx },
+                ny,
+                c: -(nx * p[0] + ny * p[1]),
+                hw,
+            }
+        })
+    }
+
+    /// The edges, each computed from its endpoints in (y, x) order, so the two shapes
+    /// sharing an edge agree on its crossings to the bit.
+    fn edges(&self) -> [Edge; 4] {
+        let c = &self.corners[..self.n as usize];
+        let mut out = [Edge::default(); 4];
+        for (i, e) in out.iter_mut().enumerate().take(c.len()) {
+            let (mut p, mut q) = (c[i], c[(i + 1) % c.len()]);
+            if q[1] < p[1] || (q[1] == p[1] && q[0] < p[0]) {
+                std::mem::swap(&mut p, &mut q);
+            }
+            *e = if q[1] > p[1] {
+                Edge {
+                    y0: p[1],
+                    y1: q[1],
+                    x0: p[0],
+                    slope: (q[0] - p[0]) / (q[1] - p[1]),
+                }
+            } else {
+                // Horizontal: crosses no sample row.
+                Edge {
+                    y0: f64::INFINITY,
+                    y1: f64::NEG_INFINITY,
+                    x0: 0.0,
+                    slope: 0.0,
+                }
+            };
+        }
+        out
+    }
 }
 
 #[cfg(test)]
@@ -330,8 +493,10 @@ mod tests {
             cv.line([0.0, f * 4.0], [50.0, f * 3.0], 0.7, true, [0, 0, 0]);
         }
         let par = cv.render(3);
+        // One band of the whole height: every shape in it.
         let mut seq = vec![0u8; par.rgb.len()];
-        cv.render_band(0, cv.height, 3, &mut seq);
+        let all = vec![(0..cv.shapes.len() as u32).collect()];
+        cv.render_band(0, cv.height, 3, &all, &mut seq);
         assert!(par.rgb == seq, "banded and whole rendering differ");
     }
 }

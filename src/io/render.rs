@@ -266,7 +266,7 @@ fn scene(mesh: &MeshData, o: &RenderOptions) -> Result<Scene, String> {
     triangles.sort_by_key(|t| t.inverted);
     edge_len.sort_by(f64::total_cmp);
     let typical = edge_len.get(edge_len.len() / 2).copied().unwrap_or(10.0);
-    let edge_width = (typical / 25.0).clamp(0.35, 1.0);
+    let edge_width = (typical / 25.0).clamp(0.5, 1.0);
     let (boundary, groups) = boundary_segments(mesh, &p, |a, b| {
         in_window(&[a, b]).then(|| [to_px(a), to_px(b)])
     });
@@ -583,12 +583,12 @@ pub fn svg_to_string(mesh: &MeshData, o: &RenderOptions) -> Result<String, Strin
     Ok(s)
 }
 
-/// Samples per pixel side for a picture of `pixels` pixels: 3 × 3 for ordinary sizes,
-/// fewer for huge pictures so the sample buffer stays bounded.
+/// Samples per pixel side for a picture of `pixels` pixels: 2 × 2 for ordinary sizes
+/// (five levels of coverage at the edges; 3 × 3 looked no better on meshes and cost half
+/// as much again, the work growing with the sample rows), one for huge pictures so the
+/// sample buffer stays bounded.
 fn supersampling(pixels: f64) -> u32 {
-    if pixels <= 6e6 {
-        3
-    } else if pixels <= 25e6 {
+    if pixels <= 25e6 {
         2
     } else {
         1
@@ -609,11 +609,10 @@ pub fn render_image(mesh: &MeshData, o: &RenderOptions) -> Result<Image, String>
     cv.set_clip(Some(sc.plot));
     let (normal, inverted): (Vec<&Tri>, Vec<&Tri>) = sc.triangles.iter().partition(|t| !t.inverted);
     for t in &normal {
-        cv.triangle(t.px, t.colour);
-    }
-    for t in normal.iter().filter(|t| t.edges) {
-        for k in 0..3 {
-            cv.line(t.px[k], t.px[(k + 1) % 3], sc.edge_width, false, EDGE);
+        if t.edges {
+            cv.triangle_with_edges(t.px, t.colour, sc.edge_width, EDGE);
+        } else {
+            cv.triangle(t.px, t.colour);
         }
     }
     let red_width = (sc.edge_width * 3.0).max(1.5);

@@ -1,7 +1,6 @@
 //! A whitespace tokenizer with line numbers, shared by the text-format readers.
 
 use super::IoError;
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// At most 40 characters of `w`, for error messages.
@@ -160,14 +159,17 @@ impl<'a> Tokens<'a> {
     }
 }
 
-/// Formats an f64 with the shortest representation that reads back to the same value
-/// (Rust's float formatting round-trips), in exponent form for very large or small
-/// magnitudes so no number is written with hundreds of zeros.
+/// Formats an f64 with the shortest representation that reads back to the same value,
+/// in exponent form for very large or small magnitudes so no number is written with
+/// hundreds of zeros. `ryu` (already in the tree through `serde_json`) does this several
+/// times faster than `core::fmt`; a trailing `.0` is dropped, so integers stay short.
 pub(crate) fn fmt_f64(out: &mut String, x: f64) {
-    let a = x.abs();
-    if a == 0.0 || (1e-5..1e16).contains(&a) {
-        let _ = write!(out, "{x}");
-    } else {
-        let _ = write!(out, "{x:e}");
-    }
+    let mut b = ryu::Buffer::new();
+    let t = b.format(x);
+    out.push_str(t.strip_suffix(".0").unwrap_or(t));
+}
+
+/// Appends the decimal digits of `n`.
+pub(crate) fn fmt_u32(out: &mut String, n: u32) {
+    out.push_str(itoa::Buffer::new().format(n));
 }

@@ -10,10 +10,11 @@
 //! `SCALARS`/`VECTORS`/`NORMALS`/`FIELD` arrays it finds; a cell array named `tag` becomes
 //! the triangle tags.
 
-use super::text::{fmt_f64, lossy, Tokens};
+use super::text::{fmt_f64, fmt_u32, lossy, Tokens};
 use super::{read_bytes, write_atomic, IoError, MeshData};
 use crate::geom::{imr, orient2d, IMR_CAP};
 use std::fmt::Write as _;
+use std::io::Write;
 use std::path::Path;
 
 /// Extra per-cell and per-point arrays written with (or read from) a VTK file.
@@ -69,8 +70,7 @@ pub fn write_vtk(
         path: path.to_path_buf(),
         msg,
     })?;
-    let text = vtk_to_string(mesh, extras, true);
-    write_atomic(path, inputs, |w| w.write_all(text.as_bytes()))
+    write_atomic(path, inputs, |w| write_vtk_to(w, mesh, extras, true))
 }
 
 fn check_extras(mesh: &MeshData, x: &VtkExtras) -> Result<(), String> {
@@ -119,67 +119,127 @@ fn array_name(n: &str) -> String {
 /// mesh is planar. Extras whose length does not match are skipped (use [`write_vtk`] to
 /// have them checked).
 pub fn vtk_to_string(mesh: &MeshData, extras: &VtkExtras, quality: bool) -> String {
-    let (nc, np) = (mesh.triangles.len(), mesh.positions.len());
-    let mut s = String::with_capacity(128 + np * 48 + nc * 40);
-    s.push_str("# vtk DataFile Version 3.0\nhalfmesh\nASCII\nDATASET UNSTRUCTURED_GRID\n");
-    let _ = writeln!(s, "POINTS {np} double");
-    for p in &mesh.positions {
-        fmt_f64(&mut s, p[0]);
-        s.push(' ');
-        fmt_f64(&mut s, p[1]);
-        s.push(' ');
-        fmt_f64(&mut s, p[2]);
-        s.push('\n');
-    }
-    let _ = writeln!(s, "CELLS {nc} {}", 4 * nc);
-    for t in &mesh.triangles {
-        let _ = writeln!(s, "3 {} {} {}", t[0], t[1], t[2]);
-    }
-    let _ = writeln!(s, "CELL_TYPES {nc}");
-    for _ in 0..nc {
-        s.push_str("5\n");
-    }
-    let _ = writeln!(s, "CELL_DATA {nc}");
-    let int_array = |s: &mut String, name: &str, vals: &mut dyn Iterator<Item = u32>| {
-        let _ = writeln!(s, "SCALARS {name} int 1\nLOOKUP_TABLE default");
-        for v in vals {
-            let _ = writeln!(s, "{v}");
+    let mut out = Vec::with_capacity(128 + mesh.positions.len() * 48 + mesh.triangles.len() * 40);
+    // Writing into memory cannot fail, and the writer emits UTF-8 only.
+    let _ = write_vtk_to(&mut out, mesh, extras, quality);
+    String::from_utf8(out).unwrap_or_default()
+}
+
+/// Text is built in a buffer of about this size and handed to the writer when full, so a
+/// large file streams out without being held whole and without a call per number.
+const CHUNK: usize = 1 << 16;
+
+/// A text buffer that streams into `w` in [`CHUNK`]-sized pieces.
+struct Chunks<'a> {
+    s: String,
+    w: &'a mut dyn Write,
+}
+
+impl Chunks<'_> {
+    fn line_done(&mut self) -> std::io::Result<()> {
+        self.s.push('\n');
+        if self.s.len() >= CHUNK {
+            self.w.write_all(self.s.as_bytes())?;
+            self.s.clear();
         }
+        Ok(())
+    }
+
+    fn finish(self) -> std::io::Result<()> {
+        self.w.write_all(self.s.as_bytes())
+    }
+}
+
+/// Writes the VTK text of `mesh` (see [`vtk_to_string`]) into `w`.
+pub fn write_vtk_to(
+    w: &mut dyn Write,
+    mesh: &MeshData,
+    extras: &VtkExtras,
+    quality: bool,
+) -> std::io::Result<()> {
+    let (nc, np) = (mesh.triangles.len(), mesh.positions.len());
+    let mut c = Chunks {
+        s: String::with_capacity(CHUNK + 256),
+        w,
     };
-    let float_array = |s: &mut String, name: &str, vals: &mut dyn Iterator<Item = f64>| {
-        let _ = writeln!(
-            s,
+    c.s.push_str("# vtk DataFile Version 3.0\nhalfmesh\nASCII\nDATASET UNSTRUCTURED_GRID\n");
+    let _ = write!(c.s, "POINTS {np} double");
+    c.line_done()?;
+    let triple = |c: &mut Chunks, p: &[f64; 3]| {
+        fmt_f64(&mut c.s, p[0]);
+        c.s.push(' ');
+        fmt_f64(&mut c.s, p[1]);
+        c.s.push(' ');
+        fmt_f64(&mut c.s, p[2]);
+        c.line_done()
+    };
+    for p in &mesh.positions {
+        triple(&mut c, p)?;
+    }
+    let _ = write!(c.s, "CELLS {nc} {}", 4 * nc);
+    c.line_done()?;
+    for t in &mesh.triangles {
+        c.s.push_str("3 ");
+        fmt_u32(&mut c.s, t[0]);
+        c.s.push(' ');
+        fmt_u32(&mut c.s, t[1]);
+        c.s.push(' ');
+        fmt_u32(&mut c.s, t[2]);
+        c.line_done()?;
+    }
+    let _ = write!(c.s, "CELL_TYPES {nc}");
+    c.line_done()?;
+    for _ in 0..nc {
+        c.s.push('5');
+        c.line_done()?;
+    }
+    let _ = write!(c.s, "CELL_DATA {nc}");
+    c.line_done()?;
+    let int_array = |c: &mut Chunks, name: &str, vals: &mut dyn Iterator<Item = u32>| {
+        let _ = write!(c.s, "SCALARS {name} int 1\nLOOKUP_TABLE default");
+        c.line_done()?;
+        for v in vals {
+            fmt_u32(&mut c.s, v);
+            c.line_done()?;
+        }
+        Ok::<(), std::io::Error>(())
+    };
+    let float_array = |c: &mut Chunks, name: &str, vals: &mut dyn Iterator<Item = f64>| {
+        let _ = write!(
+            c.s,
             "SCALARS {} double 1\nLOOKUP_TABLE default",
             array_name(name)
         );
+        c.line_done()?;
         for v in vals {
-            fmt_f64(s, v);
-            s.push('\n');
+            fmt_f64(&mut c.s, v);
+            c.line_done()?;
         }
+        Ok::<(), std::io::Error>(())
     };
-    int_array(&mut s, "tag", &mut mesh.triangle_tags.iter().copied());
+    int_array(&mut c, "tag", &mut mesh.triangle_tags.iter().copied())?;
     if quality && mesh.is_planar() {
         let p2 = mesh.positions_2d();
         let corners = |t: &[u32; 3]| t.map(|k| p2.get(k as usize).copied().unwrap_or([0.0; 2]));
         float_array(
-            &mut s,
+            &mut c,
             "imr",
             &mut mesh.triangles.iter().map(|t| {
-                let [a, b, c] = corners(t);
-                imr(a, b, c).min(IMR_CAP)
+                let [a, b, d] = corners(t);
+                imr(a, b, d).min(IMR_CAP)
             }),
-        );
+        )?;
         int_array(
-            &mut s,
+            &mut c,
             "inverted",
             &mut mesh.triangles.iter().map(|t| {
-                let [a, b, c] = corners(t);
-                u32::from(orient2d(a, b, c) <= 0.0)
+                let [a, b, d] = corners(t);
+                u32::from(orient2d(a, b, d) <= 0.0)
             }),
-        );
+        )?;
     }
     for (name, v) in extras.cell_scalars.iter().filter(|(_, v)| v.len() == nc) {
-        float_array(&mut s, name, &mut v.iter().copied());
+        float_array(&mut c, name, &mut v.iter().copied())?;
     }
     let ps: Vec<_> = extras
         .point_scalars
@@ -192,23 +252,20 @@ pub fn vtk_to_string(mesh: &MeshData, extras: &VtkExtras, quality: bool) -> Stri
         .filter(|(_, v)| v.len() == np)
         .collect();
     if !ps.is_empty() || !pv.is_empty() {
-        let _ = writeln!(s, "POINT_DATA {np}");
+        let _ = write!(c.s, "POINT_DATA {np}");
+        c.line_done()?;
         for (name, v) in ps {
-            float_array(&mut s, name, &mut v.iter().copied());
+            float_array(&mut c, name, &mut v.iter().copied())?;
         }
         for (name, v) in pv {
-            let _ = writeln!(s, "VECTORS {} double", array_name(name));
+            let _ = write!(c.s, "VECTORS {} double", array_name(name));
+            c.line_done()?;
             for d in v {
-                fmt_f64(&mut s, d[0]);
-                s.push(' ');
-                fmt_f64(&mut s, d[1]);
-                s.push(' ');
-                fmt_f64(&mut s, d[2]);
-                s.push('\n');
+                triple(&mut c, d)?;
             }
         }
     }
-    s
+    c.finish()
 }
 
 fn parse(bytes: &[u8], path: &Path) -> Result<(MeshData, VtkExtras), IoError> {
