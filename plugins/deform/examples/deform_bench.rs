@@ -7,6 +7,16 @@
 //! Environment overrides for experiments: `ONLY=default|paper`, `ROUNDS`,
 //! `TOL`, `SWEEPS` (smoothing), `UIT`, `BETA`, `RINGS` (untangling),
 //! `JSON=1` (step details), `WORST=1` (the five worst final triangles).
+//!
+//! `... --example deform_bench -- --cases particles particles_200k particles_1m`
+//! runs each case once end to end as `halfmesh-deform` does (read the mesh,
+//! all steps, every default output: VTK, pictures, histogram, final mesh) and
+//! prints seconds per step, the outputs' seconds and share of the wall time,
+//! nanoseconds per triangle, the cost of one picture and one VTK file per
+//! triangle, and the peak RSS in MB and bytes per triangle.
+
+#[path = "deform_bench/end_to_end.rs"]
+mod end_to_end;
 
 use std::path::PathBuf;
 
@@ -51,6 +61,10 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if let Some(k) = args.iter().position(|a| a == "--cases") {
+        end_to_end::run(&args[k + 1..]);
+        return;
+    }
     let runs: usize = args.first().and_then(|s| s.parse().ok()).unwrap_or(5);
     let mut cases: Vec<String> = args.iter().skip(1).cloned().collect();
     if cases.is_empty() {

@@ -4,13 +4,21 @@
 //! output folder gets `NN_label.vtk` (per-cell IMR and inverted flag,
 //! per-point displacement from the initial mesh) and two pictures,
 //! `NN_label.png` (whole domain) and `NN_label_zoom.png` (a window around the
-//! moving boundaries), like the paper's figures. The final mesh is also
-//! written in the input's format (`deformed.<ext>` by default), keeping its groups.
+//! moving boundaries), like the paper's figures, each titled with the case and
+//! the step. `quality_histogram.png` charts the IMR distribution of every
+//! snapshot on one log-scale chart. The final mesh is also written in the
+//! input's format (`deformed.<ext>` by default), keeping its groups.
 //! Every file is written atomically; no input is ever overwritten.
+//!
+//! The snapshots are written in parallel (each file is independent and its
+//! bytes do not depend on the thread that wrote it); the list of paths keeps
+//! the snapshot order.
 
+use halfmesh::io::histogram::{histogram_png, histogram_svg, Distribution};
 use halfmesh::io::render::{png_to_bytes, svg_to_string, RenderOptions};
 use halfmesh::io::vtk::{write_vtk, VtkExtras};
 use halfmesh::io::{write_atomic, write_guarded, IoError, MeshData};
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// One state of the mesh to write.
@@ -86,6 +94,27 @@ pub fn zoom_window(
     Some([w[0] - d, w[1] - d, w[2] + d, w[3] + d])
 }
 
+/// The case a run is about, for titles: the last two parts of the first input's
+/// path (`particles/mesh.msh`), which name the folder and the file.
+fn case_name(inputs: &[PathBuf]) -> String {
+    let Some(first) = inputs.first() else {
+        return "mesh".into();
+    };
+    let parts: Vec<String> = first
+        .components()
+        .rev()
+        .take(2)
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .filter(|c| c != "." && c != "..")
+        .collect();
+    parts.into_iter().rev().collect::<Vec<_>>().join("/")
+}
+
+/// `02 femwarp` for snapshot 2 labelled `femwarp`.
+fn step_title(k: usize, label: &str) -> String {
+    format!("{k:02} {}", label.replace('_', " "))
+}
+
 /// Writes every snapshot into `dir` (created if missing) and returns the paths written.
 pub fn write_snapshots(
     dir: &Path,
@@ -96,55 +125,111 @@ pub fn write_snapshots(
 ) -> Result<Vec<PathBuf>, IoError> {
     std::fs::create_dir_all(dir).map_err(|e| IoError::io(dir, e))?;
     let inputs: Vec<&Path> = opt.inputs.iter().map(PathBuf::as_path).collect();
+    let case = case_name(&opt.inputs);
+    let per_snapshot: Vec<Result<Vec<PathBuf>, IoError>> = snapshots
+        .par_iter()
+        .enumerate()
+        .map(|(k, s)| write_one(dir, base, initial, k, s, opt, &inputs, &case))
+        .collect();
     let mut written = Vec::new();
-    for (k, s) in snapshots.iter().enumerate() {
-        let mesh = with_snapshot(base, s);
-        let stem = format!("{k:02}_{}", s.label);
-        let disp: Vec<[f64; 3]> = s
-            .positions
-            .iter()
-            .zip(initial)
-            .map(|(p, q)| [p[0] - q[0], p[1] - q[1], 0.0])
-            .collect();
-        let extras = VtkExtras {
-            point_vectors: vec![("displacement".into(), disp)],
-            ..Default::default()
-        };
-        let vtk = dir.join(format!("{stem}.vtk"));
-        write_vtk(&vtk, &mesh, &extras, &inputs)?;
-        written.push(vtk);
-        let mut views = vec![(stem.clone(), None)];
-        if let Some(z) = opt.zoom {
-            views.push((format!("{stem}_zoom"), Some(z)));
-        }
-        for (name, window) in views {
-            let ro = RenderOptions {
-                window,
-                title: Some(format!("{} ({})", s.label, name)),
-                ..Default::default()
-            };
-            let png = dir.join(format!("{name}.png"));
-            let bytes = png_to_bytes(&mesh, &ro).map_err(|msg| IoError::Invalid {
-                path: png.clone(),
-                msg,
-            })?;
-            write_atomic(&png, &inputs, |w| w.write_all(&bytes))?;
-            written.push(png);
-            if opt.svg {
-                let svg = dir.join(format!("{name}.svg"));
-                let text = svg_to_string(&mesh, &ro).map_err(|msg| IoError::Invalid {
-                    path: svg.clone(),
-                    msg,
-                })?;
-                write_atomic(&svg, &inputs, |w| w.write_all(text.as_bytes()))?;
-                written.push(svg);
-            }
-        }
+    for r in per_snapshot {
+        written.extend(r?);
     }
+    written.extend(write_histogram(dir, snapshots, opt, &inputs, &case)?);
     if let (Some(name), Some(last)) = (&opt.final_name, snapshots.last()) {
         let path = dir.join(name);
         write_guarded(&path, &with_snapshot(base, last), None, &inputs)?;
         written.push(path);
+    }
+    Ok(written)
+}
+
+/// The VTK file and pictures of snapshot `k`.
+#[allow(clippy::too_many_arguments)]
+fn write_one(
+    dir: &Path,
+    base: &MeshData,
+    initial: &[[f64; 2]],
+    k: usize,
+    s: &Snapshot,
+    opt: &OutputOptions,
+    inputs: &[&Path],
+    case: &str,
+) -> Result<Vec<PathBuf>, IoError> {
+    let mut written = Vec::new();
+    let mesh = with_snapshot(base, s);
+    let stem = format!("{k:02}_{}", s.label);
+    let disp: Vec<[f64; 3]> = s
+        .positions
+        .iter()
+        .zip(initial)
+        .map(|(p, q)| [p[0] - q[0], p[1] - q[1], 0.0])
+        .collect();
+    let extras = VtkExtras {
+        point_vectors: vec![("displacement".into(), disp)],
+        ..Default::default()
+    };
+    let vtk = dir.join(format!("{stem}.vtk"));
+    write_vtk(&vtk, &mesh, &extras, inputs)?;
+    written.push(vtk);
+    let title = format!("{case} · step {}", step_title(k, s.label));
+    let mut views = vec![(stem.clone(), None, title.clone())];
+    if let Some(z) = opt.zoom {
+        views.push((format!("{stem}_zoom"), Some(z), format!("{title} (zoom)")));
+    }
+    for (name, window, title) in views {
+        let ro = RenderOptions {
+            window,
+            title: Some(title),
+            ..Default::default()
+        };
+        let png = dir.join(format!("{name}.png"));
+        let bytes = png_to_bytes(&mesh, &ro).map_err(|msg| IoError::Invalid {
+            path: png.clone(),
+            msg,
+        })?;
+        write_atomic(&png, inputs, |w| w.write_all(&bytes))?;
+        written.push(png);
+        if opt.svg {
+            let svg = dir.join(format!("{name}.svg"));
+            let text = svg_to_string(&mesh, &ro).map_err(|msg| IoError::Invalid {
+                path: svg.clone(),
+                msg,
+            })?;
+            write_atomic(&svg, inputs, |w| w.write_all(text.as_bytes()))?;
+            written.push(svg);
+        }
+    }
+    Ok(written)
+}
+
+/// `quality_histogram.png` (and `.svg` when asked): every snapshot's IMR
+/// distribution on one chart.
+fn write_histogram(
+    dir: &Path,
+    snapshots: &[Snapshot],
+    opt: &OutputOptions,
+    inputs: &[&Path],
+    case: &str,
+) -> Result<Vec<PathBuf>, IoError> {
+    let series: Vec<Distribution> = snapshots
+        .par_iter()
+        .enumerate()
+        .map(|(k, s)| Distribution::of(step_title(k, s.label), s.positions, s.triangles))
+        .collect();
+    let title = format!("{case} · IMR distribution per step");
+    let png = dir.join("quality_histogram.png");
+    let bytes = histogram_png(&title, &series).map_err(|msg| IoError::Invalid {
+        path: png.clone(),
+        msg,
+    })?;
+    write_atomic(&png, inputs, |w| w.write_all(&bytes))?;
+    let mut written = vec![png];
+    if opt.svg {
+        let svg = dir.join("quality_histogram.svg");
+        let text = histogram_svg(&title, &series);
+        write_atomic(&svg, inputs, |w| w.write_all(text.as_bytes()))?;
+        written.push(svg);
     }
     Ok(written)
 }

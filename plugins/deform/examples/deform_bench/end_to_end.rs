@@ -1,0 +1,216 @@
+//! `--cases`: each case once end to end with the default outputs, with the
+//! outputs' share of the time and the run's memory per triangle.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use halfmesh::io::render::{png_to_bytes, RenderOptions};
+use halfmesh::io::vtk::{write_vtk, VtkExtras};
+use halfmesh_deform::bench::BenchCase;
+use halfmesh_deform::output::{
+    with_snapshot, write_snapshots, zoom_window, OutputOptions, Snapshot,
+};
+use halfmesh_deform::{deform, Options};
+
+/// Peak resident set of this process since the last [`reset_peak`], bytes.
+fn peak_rss() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Starts a new peak-RSS measurement (Linux: `5` into `clear_refs`), so each
+/// case reports its own peak rather than the largest so far.
+fn reset_peak() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
+/// Runs the named cases of `../shared/bench`.
+pub fn run(cases: &[String]) {
+    let root = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/bench"
+    ));
+    let cases: Vec<String> = if cases.is_empty() {
+        vec!["particles".into()]
+    } else {
+        cases.to_vec()
+    };
+    println!(
+        "{:<15} {:>9} {:>7} {:>7} {:>7} {:>7} {:>7} {:>8} {:>8} {:>8} {:>7} {:>7} {:>8} {:>8}",
+        "case",
+        "triangles",
+        "read",
+        "step1",
+        "step2",
+        "step3",
+        "step4",
+        "outputs",
+        "total",
+        "ns/tri",
+        "out%",
+        "out/st",
+        "peak MB",
+        "B/tri"
+    );
+    let mut notes = Vec::new();
+    for name in &cases {
+        let dir = root.join(name);
+        let case = match BenchCase::load(&dir) {
+            Ok(c) => c,
+            Err(e) => {
+                println!("{name}: {e}");
+                continue;
+            }
+        };
+        let targets = case.targets();
+        drop(case);
+        let tracked = reset_peak();
+        let t0 = Instant::now();
+        let mesh_path = dir.join("mesh.msh");
+        let mesh = match halfmesh::io::read(&mesh_path, None) {
+            Ok(m) => m,
+            Err(e) => {
+                println!("{name}: {e}");
+                continue;
+            }
+        };
+        let positions = mesh.positions_2d();
+        let read = t0.elapsed().as_secs_f64();
+        let opt = Options {
+            keep_snapshots: true,
+            ..Options::default()
+        };
+        let d = match deform(&positions, &mesh.triangles, &targets, &opt) {
+            Ok(d) => d,
+            Err(e) => {
+                println!(
+                    "{name}: deformation failed after {:.2} s: {e}",
+                    t0.elapsed().as_secs_f64()
+                );
+                continue;
+            }
+        };
+        let mut steps = [0.0; 4];
+        for s in &d.report.steps {
+            steps[(s.step - 1) as usize] = s.seconds;
+        }
+        let t_out = Instant::now();
+        let out = std::env::temp_dir().join(format!("deform-bench-{}-{name}", std::process::id()));
+        let mut moved = positions.clone();
+        for &(v, p) in &targets {
+            moved[v as usize] = p;
+        }
+        let moving: Vec<u32> = targets
+            .iter()
+            .filter(|(v, p)| positions[*v as usize] != *p)
+            .map(|(v, _)| *v)
+            .collect();
+        let mut snapshots = vec![
+            Snapshot {
+                label: "initial",
+                positions: &positions,
+                triangles: &mesh.triangles,
+            },
+            Snapshot {
+                label: "boundary_moved",
+                positions: &moved,
+                triangles: &mesh.triangles,
+            },
+        ];
+        for s in &d.snapshots {
+            snapshots.push(Snapshot {
+                label: &s.name,
+                positions: &s.positions,
+                triangles: &s.triangles,
+            });
+        }
+        let oo = OutputOptions {
+            zoom: zoom_window(&moving, &positions, &moved, 0.2),
+            svg: false,
+            final_name: Some("deformed.msh".into()),
+            inputs: vec![mesh_path.clone()],
+        };
+        let written = write_snapshots(&out, &mesh, &positions, &snapshots, &oo);
+        let outputs = t_out.elapsed().as_secs_f64();
+        let total = t0.elapsed().as_secs_f64();
+        let peak = peak_rss().filter(|_| tracked);
+        let n = mesh.triangles.len() as f64;
+        let st: f64 = steps.iter().sum();
+        println!(
+            "{:<15} {:>9} {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.3} {:>8.0} {:>6.1}% {:>7.2} {:>8} {:>8}",
+            name,
+            mesh.triangles.len(),
+            read,
+            steps[0],
+            steps[1],
+            steps[2],
+            steps[3],
+            outputs,
+            total,
+            total / n * 1e9,
+            100.0 * outputs / total,
+            (st + outputs) / st,
+            peak.map_or("?".into(), |b| format!("{:.0}", b as f64 / 1e6)),
+            peak.map_or("?".into(), |b| format!("{:.0}", b as f64 / n)),
+        );
+        match written {
+            Ok(w) => notes.push(format!(
+                "{name}: {} files written; {} ({})",
+                w.len(),
+                d.report.message,
+                if d.report.success {
+                    "success"
+                } else {
+                    "not untangled"
+                }
+            )),
+            Err(e) => notes.push(format!("{name}: writing the outputs failed: {e}")),
+        }
+        notes.push(per_file_costs(&mesh, snapshots.last(), &out, n));
+        let _ = std::fs::remove_dir_all(&out);
+    }
+    println!("(out/st: steps + outputs over the steps alone, target <= 1.3; read excluded)");
+    for n in notes {
+        println!("{n}");
+    }
+}
+
+/// One picture and one VTK file of `last`, timed alone (median of three), per triangle.
+fn per_file_costs(
+    base: &halfmesh::io::MeshData,
+    last: Option<&Snapshot>,
+    dir: &Path,
+    n: f64,
+) -> String {
+    let Some(s) = last else {
+        return String::new();
+    };
+    let mesh = with_snapshot(base, s);
+    let median = |f: &mut dyn FnMut()| {
+        let mut t: Vec<f64> = (0..3)
+            .map(|_| {
+                let t = Instant::now();
+                f();
+                t.elapsed().as_secs_f64()
+            })
+            .collect();
+        t.sort_by(f64::total_cmp);
+        t[1]
+    };
+    let png = median(&mut || {
+        let _ = png_to_bytes(&mesh, &RenderOptions::default());
+    });
+    let path = dir.join("timing.vtk");
+    let vtk = median(&mut || {
+        let _ = write_vtk(&path, &mesh, &VtkExtras::default(), &[]);
+    });
+    format!(
+        "  one 1200-px picture {:.1} ms ({:.0} ns/triangle), one VTK file {:.1} ms ({:.0} ns/triangle)",
+        png * 1e3,
+        png / n * 1e9,
+        vtk * 1e3,
+        vtk / n * 1e9
+    )
+}
