@@ -39,6 +39,23 @@ pub(crate) struct Mark {
     pub colour: [u8; 3],
 }
 
+/// The four sides of the rectangle `[x0, y0, x1, y1]`.
+pub(crate) fn outline(r: [f64; 4], width: f64, colour: [u8; 3]) -> [Mark; 4] {
+    let [x0, y0, x1, y1] = r;
+    let side = |a, b| Mark {
+        a,
+        b,
+        width,
+        colour,
+    };
+    [
+        side([x0, y0], [x1, y0]),
+        side([x1, y0], [x1, y1]),
+        side([x1, y1], [x0, y1]),
+        side([x0, y1], [x0, y0]),
+    ]
+}
+
 /// Colour of text, ticks and frames.
 pub(crate) const INK: [u8; 3] = [34, 34, 34];
 
@@ -140,6 +157,15 @@ pub(crate) fn nice_ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, usize) {
         .map(|v| if v == 0.0 { 0.0 } else { v }) // no "-0"
         .collect();
     (ticks, decimals)
+}
+
+/// A quality figure: three decimals, in exponent form when large.
+pub(crate) fn short(x: f64) -> String {
+    if x >= 1e4 {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.3}")
+    }
 }
 
 /// A tick label with `decimals` decimals and a true minus sign.

@@ -7,7 +7,7 @@
 //! average, maximum and inverted count.
 
 use super::chart::{
-    draw_labels, draw_marks, hex, svg_labels, svg_marks, svg_open, Label, Mark, INK,
+    draw_labels, draw_marks, hex, outline, short, svg_labels, svg_marks, svg_open, Label, Mark, INK,
 };
 use super::font::Anchor;
 use super::raster::{Canvas, Image};
@@ -196,12 +196,7 @@ fn chart(title: &str, series: &[Distribution]) -> Chart {
         ch.labels
             .push(Label::new(x, py1 + 19.0, TEXT, Anchor::Middle, fmt_imr(q)));
     }
-    ch.marks.extend([
-        mark([px0, py0], [px1, py0], INK),
-        mark([px1, py0], [px1, py1], INK),
-        mark([px1, py1], [px0, py1], INK),
-        mark([px0, py1], [px0, py0], INK),
-    ]);
+    ch.marks.extend(outline(PLOT, 1.0, INK));
     ch.labels
         .push(Label::new(px0, 24.0, 16.0, Anchor::Start, title));
     ch.labels.push(Label::new(
@@ -243,7 +238,7 @@ fn chart(title: &str, series: &[Distribution]) -> Chart {
                 y + 16.0,
                 TEXT - 1.5,
                 Anchor::Start,
-                format!("avg {avg:.4}, max {max:.3}, {} inverted", s.inverted),
+                format!("avg {avg:.4}, max {}, {} inverted", short(max), s.inverted),
             )
         });
         y += 40.0;

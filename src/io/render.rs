@@ -1,5 +1,5 @@
 //! Pictures of planar meshes: SVG, and PNG drawn by the scanline rasterizer of
-//! [`super::raster`] with text in the embedded DejaVu Sans.
+//! `src/io/raster.rs` with text in the embedded DejaVu Sans.
 //!
 //! Triangles are filled by inverse mean ratio on a viridis-like perceptual colour map
 //! (log scale from IMR 1 to [`IMR_TOP`], higher values clamp to the top colour), with a
@@ -11,8 +11,8 @@
 //! count, numbered axes in mesh units, and numbers on the colour bar.
 
 use super::chart::{
-    draw_labels, draw_marks, hex, nice_ticks, svg_labels, svg_marks, svg_open, tick_label, Label,
-    Mark, INK,
+    draw_labels, draw_marks, hex, nice_ticks, outline, short, svg_labels, svg_marks, svg_open,
+    tick_label, Label, Mark, INK,
 };
 use super::font::Anchor;
 use super::raster::Canvas;
@@ -103,6 +103,9 @@ struct Tri {
     edges: bool,
 }
 
+/// A boundary segment in pixels and the colour index of its group.
+type Segment = ([[f64; 2]; 2], usize);
+
 /// Everything both back ends draw, already in pixel coordinates.
 struct Scene {
     width: f64,
@@ -110,7 +113,7 @@ struct Scene {
     /// The mesh area (triangles and boundary are clipped to it).
     plot: [f64; 4],
     triangles: Vec<Tri>,
-    boundary: Vec<([[f64; 2]; 2], usize)>,
+    boundary: Vec<Segment>,
     edge_width: f64,
     /// The colour bar, when colouring by quality.
     bar: Option<[f64; 4]>,
@@ -184,15 +187,6 @@ fn group_digits(n: usize) -> String {
         out.push(c);
     }
     out
-}
-
-/// Three significant digits, in exponent form when large.
-fn short(x: f64) -> String {
-    if x >= 1e4 {
-        format!("{x:.2e}")
-    } else {
-        format!("{x:.3}")
-    }
 }
 
 fn scene(mesh: &MeshData, o: &RenderOptions) -> Result<Scene, String> {
@@ -310,7 +304,7 @@ fn boundary_segments(
     mesh: &MeshData,
     p: &[[f64; 2]],
     place: impl Fn([f64; 2], [f64; 2]) -> Option<[[f64; 2]; 2]>,
-) -> (Vec<([[f64; 2]; 2], usize)>, Vec<(usize, String)>) {
+) -> (Vec<Segment>, Vec<(usize, String)>) {
     let mut segs: Vec<([u32; 2], u32)> = mesh
         .lines
         .iter()
@@ -366,18 +360,7 @@ fn boundary_segments(
 /// A frame around the mesh area with round coordinate ticks below and to the left.
 fn add_axes(sc: &mut Scene, [x0, y0, x1, y1]: [f64; 4]) {
     let [px0, py0, px1, py1] = sc.plot;
-    let frame = |a, b| Mark {
-        a,
-        b,
-        width: 1.0,
-        colour: FRAME,
-    };
-    sc.marks.extend([
-        frame([px0, py0], [px1, py0]),
-        frame([px1, py0], [px1, py1]),
-        frame([px1, py1], [px0, py1]),
-        frame([px0, py1], [px0, py0]),
-    ]);
+    sc.marks.extend(outline(sc.plot, 1.0, FRAME));
     let tick = |a, b| Mark {
         a,
         b,
@@ -477,20 +460,8 @@ fn add_legend(sc: &mut Scene, o: &RenderOptions, groups: &[(usize, String)]) {
         y += 18.0;
     }
     let inverted = sc.triangles.iter().filter(|t| t.inverted).count();
-    let (l, r, t, b) = (bx0 + 1.0, bx0 + 17.0, y - 5.0, y + 5.0);
-    for (a, c) in [
-        ([l, t], [r, t]),
-        ([r, t], [r, b]),
-        ([r, b], [l, b]),
-        ([l, b], [l, t]),
-    ] {
-        sc.marks.push(Mark {
-            a,
-            b: c,
-            width: 2.0,
-            colour: RED,
-        });
-    }
+    sc.marks
+        .extend(outline([bx0 + 1.0, y - 5.0, bx0 + 17.0, y + 5.0], 2.0, RED));
     sc.labels.push(Label::new(
         bx0 + 26.0,
         y + 4.5,
@@ -634,14 +605,7 @@ pub fn render_image(mesh: &MeshData, o: &RenderOptions) -> Result<Image, String>
             let y = by1 - (k + 1) as f64;
             cv.rect([bx0, y, bx1, y + 1.0], colour_map(t));
         }
-        for (a, b) in [
-            ([bx0, by0], [bx1, by0]),
-            ([bx1, by0], [bx1, by1]),
-            ([bx1, by1], [bx0, by1]),
-            ([bx0, by1], [bx0, by0]),
-        ] {
-            cv.line(a, b, 1.0, true, INK);
-        }
+        draw_marks(&mut cv, &outline([bx0, by0, bx1, by1], 1.0, INK));
     }
     draw_marks(&mut cv, &sc.marks);
     let mut img = cv.render(supersampling(sc.width * sc.height));

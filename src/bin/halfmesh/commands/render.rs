@@ -46,9 +46,19 @@ pub fn run(a: &RenderArgs, json: bool) -> CliResult {
             "render needs a planar mesh (every z = 0)",
         ));
     }
+    // The picture names its source; the quality line under the title is added by the
+    // renderer.
+    let name = a.input.file_name().map_or_else(
+        || a.input.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
     let opt = RenderOptions {
         width: a.width,
         window: a.window.map(|w| w.0),
+        title: Some(match a.window {
+            Some(w) => format!("{name} (window {:?})", w.0),
+            None => name,
+        }),
         ..RenderOptions::default()
     };
     let bytes = with_spinner(format!("drawing {}", a.output.display()), || {
