@@ -16,8 +16,10 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
+pub mod animation;
 pub mod convert;
 pub mod gltf;
+pub mod histogram;
 pub mod msh;
 pub mod obj;
 pub mod ply;
@@ -26,10 +28,14 @@ pub mod stl;
 pub mod vtk;
 
 mod atomic;
+mod chart;
+mod font;
+mod raster;
 mod text;
 mod triangulate;
 
 pub use atomic::write_atomic;
+pub(crate) use atomic::PendingFile;
 
 /// A format-neutral indexed triangle mesh with optional 1D elements and named groups.
 #[derive(Debug, Clone, Default, PartialEq)]
