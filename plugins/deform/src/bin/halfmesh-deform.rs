@@ -7,6 +7,7 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use halfmesh::geom::QualityStats;
+use halfmesh::io::animation::AnimationWriter;
 use halfmesh::io::vtk::VtkExtras;
 use halfmesh::io::{self, MeshData};
 use halfmesh_deform::adapt::AdaptMesh;
@@ -481,6 +482,26 @@ fn run_path(
     };
     let n_frames = run.times.len().saturating_sub(1);
     write_frame(0, &start.state, vec![[0.0; 3]; start.state.positions.len()])?;
+    // The frames coloured by IMR, as an animated PNG (frame 0 included).
+    let mut anim = if common.no_pictures {
+        None
+    } else {
+        let o = halfmesh::io::render::RenderOptions {
+            width: 720,
+            ..Default::default()
+        };
+        let mut a = AnimationWriter::create(
+            &out.join("animation.png"),
+            &o,
+            n_frames as u32 + 1,
+            ANIMATION_FPS,
+            &refs,
+        )
+        .map_err(invalid)?;
+        a.push(&to_mesh_data(&start.state, run.mesh), "frame 0")
+            .map_err(invalid)?;
+        Some(a)
+    };
     let bar = frame_bar(n_frames as u64);
     let mut popt = PathOptions {
         method: opt.clone(),
@@ -491,6 +512,14 @@ fn run_path(
     popt.rules.boundary = run.boundary_adapt;
     let mut on_frame = |f: &FrameView| -> Result<(), Failure> {
         write_frame(f.report.frame, f.mesh, velocity(f))?;
+        if let Some(a) = anim.as_mut() {
+            let title = format!(
+                "frame {} of {n_frames}, time {:.4}",
+                f.report.frame, f.report.time
+            );
+            a.push(&to_mesh_data(f.mesh, run.mesh), &title)
+                .map_err(invalid)?;
+        }
         if let Some(b) = &bar {
             b.set_position(f.report.frame as u64);
             b.set_message(format!(
@@ -512,6 +541,17 @@ fn run_path(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    let mut written = outcome.frames.len() + 3;
+    if let Some(mut a) = anim {
+        // A run that stopped early holds its last picture to the end.
+        let last = to_mesh_data(&outcome.mesh, run.mesh);
+        while (a.frames_written() as usize) < n_frames + 1 {
+            a.push(&last, "stopped: inverted triangles remain")
+                .map_err(invalid)?;
+        }
+        a.finish().map_err(invalid)?;
+        written += 1;
+    }
     let pvd = out.join("frames.pvd");
     let mut text = String::from(
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n",
@@ -525,7 +565,6 @@ fn run_path(
     text.push_str("  </Collection>\n</VTKFile>\n");
     io::write_atomic(&pvd, &refs, |w| w.write_all(text.as_bytes())).map_err(invalid)?;
     let final_mesh = to_mesh_data(&outcome.mesh, run.mesh);
-    let mut written = outcome.frames.len() + 3;
     if let Some(name) = &final_name {
         io::write_guarded(&out.join(name), &final_mesh, None, &refs).map_err(invalid)?;
         written += 1;
@@ -755,6 +794,9 @@ fn execute(
     let refs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     finish(&report, out, &refs, common, written.len()).map(Ok)
 }
+
+/// Frames per second of the animation.
+const ANIMATION_FPS: u32 = 24;
 
 /// A per-frame progress bar on a terminal.
 fn frame_bar(n: u64) -> Option<ProgressBar> {
