@@ -75,6 +75,8 @@ const GROUP_COLOURS: [[u8; 3]; 8] = [
 ];
 
 const RED: [u8; 3] = [220, 20, 30];
+/// The legend's inverted swatch when there is none.
+const NO_INVERTED: [u8; 3] = [150, 150, 150];
 
 /// Colour of `t ∈ [0, 1]` on the map (linear interpolation between anchors).
 pub fn colour_map(t: f64) -> [u8; 3] {
@@ -460,8 +462,13 @@ fn add_legend(sc: &mut Scene, o: &RenderOptions, groups: &[(usize, String)]) {
         y += 18.0;
     }
     let inverted = sc.triangles.iter().filter(|t| t.inverted).count();
-    sc.marks
-        .extend(outline([bx0 + 1.0, y - 5.0, bx0 + 17.0, y + 5.0], 2.0, RED));
+    // The swatch is red only when there is something red to point at.
+    let swatch = if inverted > 0 { RED } else { NO_INVERTED };
+    sc.marks.extend(outline(
+        [bx0 + 1.0, y - 5.0, bx0 + 17.0, y + 5.0],
+        2.0,
+        swatch,
+    ));
     sc.labels.push(Label::new(
         bx0 + 26.0,
         y + 4.5,

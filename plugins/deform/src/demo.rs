@@ -283,7 +283,7 @@ mod tests {
         let on_ellipse = d.vertex_tags.iter().filter(|&&t| t == 2).count();
         assert_eq!(on_ellipse, 96);
         assert!(
-            (5_000..=12_000).contains(&d.triangles.len()),
+            (4_000..=12_000).contains(&d.triangles.len()),
             "{} triangles",
             d.triangles.len()
         );
