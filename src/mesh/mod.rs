@@ -41,6 +41,8 @@ pub mod build;
 pub mod check;
 pub mod handles;
 pub mod iter;
+#[cfg(feature = "nalgebra")]
+pub mod nalgebra_points;
 pub mod ops;
 mod store;
 

@@ -1,0 +1,145 @@
+"""deform from Python: the CLI's figures on the bar, explicit targets, progress, errors."""
+
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import halfmesh
+from conftest import BENCH, REPO
+
+QUALITY_KEYS = ("min", "avg", "rms", "max", "std")
+
+
+def deform_cli():
+    """The `halfmesh-deform` binary: $HALFMESH_DEFORM, a built one, or built now."""
+    env = os.environ.get("HALFMESH_DEFORM")
+    if env:
+        return pathlib.Path(env)
+    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+    for profile in ("release", "debug"):
+        exe = target / profile / "halfmesh-deform"
+        if exe.exists():
+            return exe
+    subprocess.run(
+        ["cargo", "build", "--quiet", "-p", "halfmesh-deform", "--bin", "halfmesh-deform"],
+        cwd=REPO,
+        check=True,
+    )
+    return target / "debug" / "halfmesh-deform"
+
+
+def assert_same_quality(a, b):
+    assert a["inverted"] == b["inverted"]
+    for k in QUALITY_KEYS:
+        assert a[k] == pytest.approx(b[k], rel=1e-9, abs=1e-12), k
+
+
+def test_bar_matches_the_cli(tmp_path):
+    case = BENCH / "bar"
+    cli = subprocess.run(
+        [str(deform_cli()), str(case / "mesh.msh"), str(case / "motion.json"),
+         "-o", str(tmp_path), "--no-pictures", "--json"],
+        capture_output=True, text=True, check=True,
+    )
+    expected = json.loads(cli.stdout)
+    data = halfmesh.read(case / "mesh.msh")
+    motion = json.loads((case / "motion.json").read_text())
+    steps = []
+    result = halfmesh.deform(data, moves=motion, progress=steps.append)
+    assert result.success and expected["success"]
+    assert_same_quality(result.report["initial"], expected["initial"])
+    assert [s["name"] for s in result.report["steps"]] == [s["name"] for s in expected["steps"]]
+    for ours, theirs in zip(result.report["steps"], expected["steps"]):
+        assert_same_quality(ours["quality"], theirs["quality"])
+    # The callback saw every step as it ended, with the report's figures.
+    assert [s["name"] for s in steps] == ["femwarp", "untangle", "swap", "smooth"]
+    assert [s["quality"] for s in steps] == [s["quality"] for s in result.report["steps"]]
+    # The arrays are the CLI's final mesh (its last VTK snapshot).
+    written = halfmesh.read(tmp_path / "smooth.vtk")
+    np.testing.assert_allclose(result.points, written.points[:, :2], rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(result.triangles, written.triangles)
+    final = halfmesh.quality(result.points, result.triangles)
+    assert_same_quality(final, expected["steps"][-1]["quality"])
+
+
+def cylinder():
+    data = halfmesh.read(BENCH / "cylinder" / "mesh.msh")
+    motion = json.loads((BENCH / "cylinder" / "motion.json").read_text())
+    return data, motion
+
+
+def test_targets_equal_moves_and_options_pass_through():
+    data, motion = cylinder()
+    (dx, dy) = motion["moves"][0]["translate"]
+    tag = next(t for d, t, n in data.groups if d == 1 and n == motion["moves"][0]["boundary"])
+    moving = np.unique(data.lines[data.line_tags == tag])
+    points = data.points[:, :2].copy()
+    targets = (moving, points[moving] + [dx, dy])
+    by_moves = halfmesh.deform(data, moves=motion["moves"], steps=[1, 2])
+    by_targets = halfmesh.deform(points, data.triangles, targets, steps=[1, 2])
+    np.testing.assert_array_equal(by_moves.points, by_targets.points)
+    assert [s["name"] for s in by_moves.report["steps"]] == ["femwarp", "untangle"]
+    groups = {"cylinder": moving}
+    by_dict = halfmesh.deform(points, data.triangles, moves=motion["moves"], groups=groups, steps=[1])
+    iso = halfmesh.deform(points, data.triangles, moves=motion["moves"], groups=groups, steps=[1],
+                          isotropic=True)
+    fixed = halfmesh.deform(points, data.triangles, moves=motion["moves"], groups=groups, steps=[1],
+                            alpha=1.0, beta=1.0)
+    np.testing.assert_array_equal(iso.points, fixed.points)
+    assert not np.array_equal(iso.points, by_dict.points)
+    paper = halfmesh.deform(data, moves=motion, optimizer="paper")
+    assert paper.success
+    assert paper.report["steps"][-1]["quality"] != by_moves.report["steps"][-1]["quality"]
+
+
+def test_the_gil_is_released_while_steps_run():
+    data, motion = cylinder()
+    counter = [0]
+    seen = []
+    done = threading.Event()
+
+    def work():
+        halfmesh.deform(data, moves=motion, progress=lambda s: seen.append(counter[0]))
+        done.set()
+
+    t = threading.Thread(target=work)
+    t.start()
+    while not done.is_set():
+        counter[0] += 1
+    t.join()
+    # The main thread counted while steps 2 to 4 ran between the callbacks.
+    assert len(seen) == 4
+    assert seen[-1] - seen[0] > 100
+
+
+def test_deform_errors():
+    data, motion = cylinder()
+    with pytest.raises(halfmesh.DeformError) as err:
+        halfmesh.deform(data, moves=[{"boundary": "nope", "translate": [1, 0]}])
+    assert err.value.reason == "unknown_group"
+    assert "nope" in str(err.value)
+    with pytest.raises(halfmesh.DeformError) as err:
+        halfmesh.deform(data, moves=[{"boundary": "cylinder"}])
+    assert err.value.reason == "bad_move"
+    with pytest.raises(ValueError, match="optimizer"):
+        halfmesh.deform(data, moves=motion, optimizer="fastest")
+    with pytest.raises(ValueError, match="steps"):
+        halfmesh.deform(data, moves=motion, steps=[5])
+    with pytest.raises(ValueError, match="exactly one"):
+        halfmesh.deform(data)
+    flipped = np.ascontiguousarray(data.triangles[:, ::-1])
+    with pytest.raises(halfmesh.InvariantError) as err:
+        halfmesh.deform(data.points, flipped, ([0], [[0.0, 0.0]]))
+    assert err.value.reason == "inverted_face"
+
+    def boom(step):
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        halfmesh.deform(data, moves=motion, steps=[1], progress=boom)
