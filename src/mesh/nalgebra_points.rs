@@ -107,7 +107,7 @@ mod tests {
         let pn = n.position(vn).unwrap();
         assert_eq!([pn.x, pn.y], pa);
         // An inverted face is caught the same way.
-        let cw = [[0, 4, 1], [1, 2, 4], [2, 3, 4], [3, 0, 4]];
+        let cw = faces.map(|[a, b, c]| [a, c, b]);
         assert!(Mesh::from_indexed(&points, &cw).unwrap().check().is_err());
         assert!(Mesh2::from_indexed(&arrays, &cw).unwrap().check().is_err());
     }
