@@ -48,9 +48,8 @@ fn compare(path: &Path) -> usize {
     let mut to_ours: HashMap<u32, u32> = HashMap::new();
     let mut from_ours: HashMap<u32, u32> = HashMap::new();
     for (k, t) in ours.triangles.iter().enumerate() {
-        for j in 0..3 {
+        for (j, &oi) in t.iter().enumerate() {
             let ti = theirs.indices[3 * k + j];
-            let oi = t[j];
             assert_eq!(
                 *to_ours.entry(ti).or_insert(oi),
                 oi,
