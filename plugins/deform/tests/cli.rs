@@ -149,3 +149,58 @@ fn demo_runs_without_files() {
     // The demo mesh ends better than it started (edge swaps + smoothing).
     assert!(fin["avg"].as_f64().unwrap() <= report["initial"]["avg"].as_f64().unwrap());
 }
+
+#[test]
+fn a_path_run_writes_its_frames_and_a_misspelt_key_is_refused() {
+    let out = tmp("path");
+    let o = exe()
+        .arg(bench("cylinder").join("mesh.msh"))
+        .arg(bench("cylinder").join("motion.json"))
+        .args(["--frames", "3", "--json", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let frames = report["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 3);
+    assert!(frames.iter().all(|f| f["quality"]["inverted"] == 0));
+    for f in [
+        "frames.pvd",
+        "animation.png",
+        "deformed.msh",
+        "frames/frame_0003.vtk",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let pvd = std::fs::read_to_string(out.join("frames.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 4);
+    let vtk = std::fs::read_to_string(out.join("frames/frame_0002.vtk")).unwrap();
+    assert!(vtk.contains("VECTORS velocity double") && vtk.contains("VECTORS displacement double"));
+
+    let bad = tmp("badkey");
+    let motion = bad.join("motion.json");
+    std::fs::write(
+        &motion,
+        r#"{"frame": 72, "moves": [{"boundary": "cylinder", "translate": [1, 0]}]}"#,
+    )
+    .unwrap();
+    let o = exe()
+        .arg(bench("cylinder").join("mesh.msh"))
+        .arg(&motion)
+        .arg("-o")
+        .arg(bad.join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("\"frame\""));
+    assert!(
+        !bad.join("out").exists(),
+        "nothing is written for a refused motion"
+    );
+}

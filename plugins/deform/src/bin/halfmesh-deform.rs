@@ -482,18 +482,22 @@ fn run_path(
     };
     let n_frames = run.times.len().saturating_sub(1);
     write_frame(0, &start.state, vec![[0.0; 3]; start.state.positions.len()])?;
-    // The frames coloured by IMR, as an animated PNG (frame 0 included).
+    // The frames coloured by IMR, as an animated PNG: frame 0, every
+    // `stride`-th frame and the last, so long runs stay a few megabytes.
+    let stride = n_frames.div_ceil(ANIMATION_FRAMES).max(1);
+    let shown = |k: usize| k % stride == 0 || k == n_frames;
+    let n_shown = (0..=n_frames).filter(|&k| shown(k)).count();
     let mut anim = if common.no_pictures {
         None
     } else {
         let o = halfmesh::io::render::RenderOptions {
-            width: 720,
+            width: 480,
             ..Default::default()
         };
         let mut a = AnimationWriter::create(
             &out.join("animation.png"),
             &o,
-            n_frames as u32 + 1,
+            n_shown as u32,
             ANIMATION_FPS,
             &refs,
         )
@@ -512,7 +516,7 @@ fn run_path(
     popt.rules.boundary = run.boundary_adapt;
     let mut on_frame = |f: &FrameView| -> Result<(), Failure> {
         write_frame(f.report.frame, f.mesh, velocity(f))?;
-        if let Some(a) = anim.as_mut() {
+        if let Some(a) = anim.as_mut().filter(|_| shown(f.report.frame)) {
             let title = format!(
                 "frame {} of {n_frames}, time {:.4}",
                 f.report.frame, f.report.time
@@ -545,7 +549,7 @@ fn run_path(
     if let Some(mut a) = anim {
         // A run that stopped early holds its last picture to the end.
         let last = to_mesh_data(&outcome.mesh, run.mesh);
-        while (a.frames_written() as usize) < n_frames + 1 {
+        while (a.frames_written() as usize) < n_shown {
             a.push(&last, "stopped: inverted triangles remain")
                 .map_err(invalid)?;
         }
@@ -796,7 +800,9 @@ fn execute(
 }
 
 /// Frames per second of the animation.
-const ANIMATION_FPS: u32 = 24;
+const ANIMATION_FPS: u32 = 12;
+/// Most frames the animation shows after frame 0.
+const ANIMATION_FRAMES: usize = 48;
 
 /// A per-frame progress bar on a terminal.
 fn frame_bar(n: u64) -> Option<ProgressBar> {
