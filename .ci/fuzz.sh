@@ -65,6 +65,16 @@ for f in "${targets[@]}"; do
 done
 
 cd fuzz
+# One build of every target first: a single cargo run keeps both cores busy
+# on the shared dependencies, where target-by-target builds would not.
+build_log="$(mktemp)"
+if ! cargo +nightly fuzz build >"$build_log" 2>&1; then
+    tail -n 80 "$build_log"
+    rm -f "$build_log"
+    echo "== building the fuzz targets failed" >&2
+    exit 1
+fi
+rm -f "$build_log"
 for f in "${targets[@]}"; do
     t="$(basename "$f" .rs)"
     echo "== fuzzing $t for ${FUZZ_SECONDS}s"
