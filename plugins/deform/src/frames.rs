@@ -261,14 +261,9 @@ impl Runner<'_> {
         depth: usize,
     ) -> Result<Result<(), Stuck>, DeformError> {
         let method = &self.opt.method;
-        let n = state.positions.len();
         let groups = groups_of(state, self.names);
         let targets = (self.targets_at)(&state.reference, &groups, t1)?;
-        let mut fixed = vec![false; n];
-        for &([a, b], _) in &state.boundary {
-            fixed[a as usize] = true;
-            fixed[b as usize] = true;
-        }
+        let fixed = boundary_flags(state);
         let mut moved = state.positions.clone();
         for &(v, p) in &targets {
             match moved.get_mut(v as usize) {
@@ -347,11 +342,7 @@ impl Runner<'_> {
             *state = next;
             self.count(&rep);
         }
-        let mut fixed = vec![false; state.positions.len()];
-        for &([a, b], _) in &state.boundary {
-            fixed[a as usize] = true;
-            fixed[b as usize] = true;
-        }
+        let fixed = boundary_flags(state);
         // Flipped triangles keep their slot's tag: tags only differ across
         // 2D groups, whose shared edges are not worth a constraint here.
         let imp = swap_and_smooth(
@@ -370,6 +361,16 @@ impl Runner<'_> {
         self.frame.splits += r.splits;
         self.frame.collapses += r.collapses;
     }
+}
+
+/// True for the vertices on the boundary of `m` (they do not move freely).
+fn boundary_flags(m: &AdaptMesh) -> Vec<bool> {
+    let mut fixed = vec![false; m.positions.len()];
+    for &([a, b], _) in &m.boundary {
+        fixed[a as usize] = true;
+        fixed[b as usize] = true;
+    }
+    fixed
 }
 
 fn adapt_error(e: AdaptError) -> DeformError {
