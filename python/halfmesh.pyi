@@ -167,12 +167,12 @@ class Deformed:
     triangles: npt.NDArray[np.int64]
     """The final triangles ``(m, 3)``."""
     report: dict[str, Any]
-    """The quality after every step (the CLI's report.json)."""
+    """The quality after every step, and "frames" along a path (the CLI's report.json)."""
     success: bool
     """True when no triangle is inverted."""
 
 def read(path: _Path, format: Optional[str] = None) -> MeshData:
-    """Reads .obj .gltf .glb .msh .vtk (or ``format``); raises ``IoError``."""
+    """Reads .obj .gltf .glb .msh .vtk .ply .stl (or ``format``); raises ``IoError``."""
 
 @overload
 def write(path: _Path, mesh: MeshData, *, format: Optional[str] = None) -> None: ...
@@ -188,7 +188,7 @@ def write(
     groups: Optional[Sequence[_Group]] = None,
     format: Optional[str] = None,
 ) -> None:
-    """Writes .obj .gltf .glb .msh .vtk .svg .png (or ``format``) atomically; raises ``IoError``."""
+    """Writes .obj .gltf .glb .msh .vtk .ply .stl .svg .png (or ``format``) atomically; raises ``IoError``."""
 
 def repair(
     points: _Floats,
@@ -199,6 +199,10 @@ def repair(
     non_orientable: str = "remove",
     orient_outward: bool = True,
     collapse_slivers: bool = False,
+    fill_holes: bool = False,
+    max_hole_edges: Optional[int] = None,
+    fair: bool = False,
+    remove_self_intersections: Optional[int] = None,
 ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int64], dict[str, Any]]:
     """Repairs a soup into arrays ``Mesh`` accepts; returns ``(points, faces, report)``."""
 
@@ -222,6 +226,8 @@ def deform(
     *,
     moves: Union[Sequence[Mapping[str, Any]], Mapping[str, Any], None] = None,
     groups: Union[MeshData, Mapping[str, _Ints], None] = None,
+    frames: Optional[int] = None,
+    adapt: bool = True,
     optimizer: str = "fast",
     steps: Sequence[int] = (1, 2, 3, 4),
     isotropic: bool = False,
@@ -237,6 +243,8 @@ def deform(
     *,
     moves: Union[Sequence[Mapping[str, Any]], Mapping[str, Any], None] = None,
     groups: Union[MeshData, Mapping[str, _Ints], None] = None,
+    frames: Optional[int] = None,
+    adapt: bool = True,
     optimizer: str = "fast",
     steps: Sequence[int] = (1, 2, 3, 4),
     isotropic: bool = False,
@@ -244,7 +252,11 @@ def deform(
     beta: Optional[float] = None,
     progress: Optional[Callable[[dict[str, Any]], object]] = None,
 ) -> Deformed:
-    """The four-step deformation (FEMWARP, untangling, swaps, smoothing) of ``halfmesh-deform``."""
+    """The four-step deformation (FEMWARP, untangling, swaps, smoothing) of ``halfmesh-deform``.
+
+    ``frames`` follows the motion along its path (all four steps per frame,
+    splits and collapses holding the density when ``adapt``); a single step
+    that leaves triangles inverted falls back to the path."""
 
 def from_meshio(mesh: Any) -> MeshData:
     """A ``MeshData`` from a ``meshio.Mesh`` (triangles, lines, gmsh:physical tags, field_data groups)."""

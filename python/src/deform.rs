@@ -3,11 +3,16 @@
 //! Every call into `halfmesh_deform` is in this file (options, motions,
 //! the run), so that following the plugin's API is a local change.
 
+use halfmesh::geom::QualityStats;
+use halfmesh::io::{Group, MeshData};
 use halfmesh::Mesh2;
 use halfmesh_deform::femwarp::Coefficients;
+use halfmesh_deform::frames::{follow_path, FrameReport, FrameView, PathOptions, TargetsAt};
 use halfmesh_deform::motion::{boundary_groups, Motion};
+use halfmesh_deform::path::{explicit_targets as path_targets, motion_targets};
 use halfmesh_deform::pipeline::{deform_with_progress, CoefficientChoice};
-use halfmesh_deform::report::StepReport;
+use halfmesh_deform::report::{MeshSize, Report, StepReport};
+use halfmesh_deform::topology::boundary_edges;
 use halfmesh_deform::{DeformError, Options};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -21,9 +26,12 @@ use crate::{guard, json};
 /// The outcome of ``deform``.
 ///
 /// Attributes:
-///     points: float64 ``(n, 2)``, the deformed positions (same vertex order).
-///     triangles: int64 ``(m, 3)`` (edge swaps change them; same count).
-///     report: dict, the quality after every step (the CLI's ``report.json``).
+///     points: float64 ``(n, 2)``, the deformed positions (in one step: the
+///         input's vertex order; along a path, the adapted mesh's vertices).
+///     triangles: int64 ``(m, 3)`` (edge swaps change them; along a path,
+///         splits and collapses change their count too).
+///     report: dict, the quality after every step, and ``"frames"`` (one
+///         entry per frame) along a path: the CLI's ``report.json``.
 ///     success: True when no triangle is inverted.
 #[pyclass(name = "Deformed", module = "halfmesh", get_all, frozen)]
 pub(crate) struct PyDeformed {
@@ -109,14 +117,8 @@ fn groups_of(py: Python<'_>, groups: &Bound<'_, PyAny>) -> PyResult<Vec<(String,
     Ok(out)
 }
 
-/// The motion of `moves` (a list of moves, or a whole motion.json dict)
-/// resolved on the groups.
-fn targets_of_moves(
-    py: Python<'_>,
-    moves: &Bound<'_, PyAny>,
-    positions: &[[f64; 2]],
-    groups: &[(String, Vec<u32>)],
-) -> PyResult<Vec<(u32, [f64; 2])>> {
+/// The motion of `moves` (a list of moves, or a whole motion.json dict).
+fn motion_of(py: Python<'_>, moves: &Bound<'_, PyAny>) -> PyResult<Motion> {
     let wrapped = if moves.cast::<PyList>().is_ok() {
         let d = PyDict::new(py);
         d.set_item("moves", moves)?;
@@ -128,10 +130,7 @@ fn targets_of_moves(
         .import("json")?
         .call_method1("dumps", (wrapped,))?
         .extract()?;
-    let motion = Motion::from_json(&text).map_err(|e| raise(py, "DeformError", &e, None))?;
-    motion
-        .resolve(positions, groups)
-        .map_err(|e| raise(py, "DeformError", &e, None))
+    Motion::from_json(&text).map_err(|e| raise(py, "DeformError", &e, None))
 }
 
 fn explicit_targets(targets: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<(u32, [f64; 2])>> {
@@ -164,19 +163,28 @@ fn explicit_targets(targets: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<(u32, 
 /// ``InvariantError`` otherwise); a ``MeshData`` may stand for both, and
 /// then also gives the ``groups``. The motion is either ``targets``, a pair
 /// ``(vertices, positions)`` of boundary vertices and where they go, or
-/// ``moves``, the ``"moves"`` list of a motion.json (or the whole dict:
-/// ``{"boundary": name, "translate": [dx, dy]}``, ``"rotate"``,
-/// ``"scale"``) applied to named boundary ``groups`` (a ``MeshData`` or a
-/// dict of name -> vertex indices). Boundary vertices not moved stay fixed.
+/// ``moves``, the ``"moves"`` list of a motion.json (or the whole dict,
+/// with ``"frames"`` and keyframes: ``{"boundary": name, "translate":
+/// [dx, dy]}``, ``"rotate"``, ``"scale"``, ``"keyframes"``) applied to
+/// named boundary ``groups`` (a ``MeshData`` or a dict of name -> vertex
+/// indices). Boundary vertices not moved stay fixed.
+///
+/// ``frames`` (default: the motion's own, else 1) follows the motion along
+/// its path in that many steps, each with all four steps and, when
+/// ``adapt``, splits and collapses that hold the mesh density; the result
+/// then has its own vertices and triangles. A single step that leaves
+/// triangles inverted falls back to the path, as the command line does.
 ///
 /// The command line's options: ``optimizer`` (``"fast"`` or ``"paper"``),
 /// ``steps`` (of 1 FEMWARP, 2 untangle, 3 swaps, 4 smoothing),
 /// ``isotropic``, ``alpha`` and ``beta``. ``progress`` is called with each
-/// step's report (a dict) as the step ends. The GIL is released while the
-/// steps run. Raises ``DeformError`` for a bad motion or a failed solve; a
-/// mesh left tangled is not an error (``success`` is False).
+/// step's report (a dict) as the step ends, and with each frame's report
+/// along a path. The GIL is released while the steps run. Raises
+/// ``DeformError`` for a bad motion (one that leaves the domain at some
+/// frame included) or a failed solve; a mesh left tangled is not an error
+/// (``success`` is False).
 #[pyfunction]
-#[pyo3(signature = (points, triangles=None, targets=None, *, moves=None, groups=None, optimizer="fast", steps=vec![1, 2, 3, 4], isotropic=false, alpha=None, beta=None, progress=None))]
+#[pyo3(signature = (points, triangles=None, targets=None, *, moves=None, groups=None, frames=None, adapt=true, optimizer="fast", steps=vec![1, 2, 3, 4], isotropic=false, alpha=None, beta=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn deform(
     py: Python<'_>,
@@ -185,6 +193,8 @@ pub(crate) fn deform(
     targets: Option<&Bound<'_, PyAny>>,
     moves: Option<&Bound<'_, PyAny>>,
     groups: Option<&Bound<'_, PyAny>>,
+    frames: Option<usize>,
+    adapt: bool,
     optimizer: &str,
     steps: Vec<u8>,
     isotropic: bool,
@@ -193,8 +203,11 @@ pub(crate) fn deform(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<PyDeformed> {
     let opt = options(optimizer, &steps, isotropic, alpha, beta)?;
+    if frames == Some(0) {
+        return Err(PyValueError::new_err("frames must be at least 1"));
+    }
     let data = points.cast::<PyMeshData>().ok();
-    let (positions, tris) = match (data, triangles) {
+    let input = match (data, triangles) {
         (Some(d), None) => {
             let d = d.get().to_data(py)?;
             if !d.is_planar() {
@@ -202,12 +215,16 @@ pub(crate) fn deform(
                     "the mesh is not planar (some z is not 0)",
                 ));
             }
-            (d.positions_2d(), d.triangles)
+            d
         }
-        (None, Some(t)) => (
-            arrays::planar_points(points, "points")?,
-            arrays::index_rows::<3>(t, "triangles")?,
-        ),
+        (None, Some(t)) => {
+            let p = arrays::planar_points(points, "points")?;
+            MeshData {
+                positions: p.iter().map(|q| [q[0], q[1], 0.0]).collect(),
+                triangles: arrays::index_rows::<3>(t, "triangles")?,
+                ..MeshData::default()
+            }
+        }
         (Some(_), Some(_)) => {
             return Err(PyValueError::new_err(
                 "give either a MeshData or points and triangles, not both",
@@ -215,14 +232,27 @@ pub(crate) fn deform(
         }
         (None, None) => return Err(PyValueError::new_err("deform needs triangles with points")),
     };
-    let group_source = groups.or(data.map(|d| d.as_any()));
-    let targets = match (targets, moves) {
-        (Some(t), None) => explicit_targets(t, positions.len())?,
+    let positions = input.positions_2d();
+    let named = match groups {
+        Some(g) => groups_of(py, g)?,
+        None => boundary_groups(&input),
+    };
+    let (source, targets) = match (targets, moves) {
+        (Some(t), None) => {
+            let t = explicit_targets(t, positions.len())?;
+            (Source::Targets(t.clone()), t)
+        }
         (None, Some(m)) => {
-            let g = group_source.ok_or_else(|| {
-                PyValueError::new_err("moves need groups (a MeshData or a dict of vertex arrays)")
-            })?;
-            targets_of_moves(py, m, &positions, &groups_of(py, g)?)?
+            if named.is_empty() {
+                return Err(PyValueError::new_err(
+                    "moves need groups (a MeshData or a dict of vertex arrays)",
+                ));
+            }
+            let motion = motion_of(py, m)?;
+            let t = motion
+                .resolve(&positions, &named)
+                .map_err(|e| raise(py, "DeformError", &e, None))?;
+            (Source::Motion(Box::new(motion)), t)
         }
         _ => {
             return Err(PyValueError::new_err(
@@ -230,45 +260,187 @@ pub(crate) fn deform(
             ))
         }
     };
+    let n_frames = match (&source, frames) {
+        (_, Some(n)) => n,
+        (Source::Motion(m), None) => m.frame_count(),
+        (Source::Targets(_), None) => 1,
+    };
 
+    let callback = |py: Python<'_>, json_text: Result<String, serde_json::Error>| -> PyResult<()> {
+        let Some(cb) = &progress else { return Ok(()) };
+        let text = json_text.map_err(|e| PyValueError::new_err(e.to_string()))?;
+        cb.call1(py, (json::loads(py, &text)?,)).map(drop)
+    };
     let mut callback_error: Option<PyErr> = None;
     let run = guard::run(py, || {
         // The input must be a valid, positively oriented planar mesh, as the CLI asks.
-        let mesh = Mesh2::from_indexed(&positions, &tris).map_err(Invalid::Build)?;
+        let mesh = Mesh2::from_indexed(&positions, &input.triangles).map_err(Invalid::Build)?;
         mesh.check().map_err(Invalid::Invariant)?;
         drop(mesh);
-        let mut on_step = |s: &StepReport| {
-            let Some(cb) = &progress else { return };
-            if callback_error.is_some() {
+        let mut report_to_python = |text: Result<String, serde_json::Error>| {
+            if progress.is_none() || callback_error.is_some() {
                 return;
             }
             Python::attach(|py| {
-                let r = serde_json::to_string(s)
-                    .map_err(|e| PyValueError::new_err(e.to_string()))
-                    .and_then(|t| json::loads(py, &t))
-                    .and_then(|d| cb.call1(py, (d,)));
-                if let Err(e) = r {
+                if let Err(e) = callback(py, text) {
                     callback_error = Some(e);
                 }
             });
         };
-        deform_with_progress(&positions, &tris, &targets, &opt, &mut on_step)
-            .map_err(Invalid::Deform)
+        if let Source::Motion(m) = &source {
+            // The whole path is checked before any work, as the CLI does.
+            m.check_path(
+                &positions,
+                &boundary_edges(&input.triangles),
+                &named,
+                n_frames,
+            )
+            .map_err(|e| Invalid::Deform(DeformError::Motion(e)))?;
+        }
+        let mut prior = None;
+        if n_frames == 1 {
+            let mut on_step = |s: &StepReport| report_to_python(serde_json::to_string(s));
+            let done =
+                deform_with_progress(&positions, &input.triangles, &targets, &opt, &mut on_step)
+                    .map_err(Invalid::Deform)?;
+            if done.report.success {
+                return Ok((done.positions, done.triangles, done.report));
+            }
+            prior = Some(done.report);
+        }
+        let mut on_frame = |f: &FrameView| -> Result<(), DeformError> {
+            report_to_python(serde_json::to_string(f.report));
+            Ok(())
+        };
+        along_path(
+            &input,
+            &named,
+            &source,
+            n_frames,
+            &opt,
+            adapt,
+            prior,
+            &mut on_frame,
+        )
+        .map_err(Invalid::Deform)
     })?;
     if let Some(e) = callback_error {
         return Err(e);
     }
-    let done = run.map_err(|e| match e {
+    let (points, triangles, report) = run.map_err(|e| match e {
         Invalid::Build(e) => build_error(py, &e),
         Invalid::Invariant(e) => invariant_error(py, &e),
         Invalid::Deform(e) => deform_error(py, &e),
     })?;
     Ok(PyDeformed {
-        points: arrays::float_rows(py, done.positions).into_any().unbind(),
-        triangles: arrays::int_rows(py, &done.triangles).into_any().unbind(),
-        report: json::loads(py, &done.report.to_json())?.unbind(),
-        success: done.report.success,
+        points: arrays::float_rows(py, points).into_any().unbind(),
+        triangles: arrays::int_rows(py, &triangles).into_any().unbind(),
+        report: json::loads(py, &report.to_json())?.unbind(),
+        success: report.success,
     })
+}
+
+/// Final positions, triangles and the report of a run.
+type Deformation = (Vec<[f64; 2]>, Vec<[u32; 3]>, Report);
+
+/// Where the boundary goes: a motion file's moves, or explicit targets.
+enum Source {
+    Motion(Box<Motion>),
+    Targets(Vec<(u32, [f64; 2])>),
+}
+
+/// `input` with the boundary edges of each named group as tagged line
+/// elements (tag = position in `named` + 1), which the frame loop follows
+/// through its splits and collapses. A `MeshData` input keeps its own.
+fn tagged(input: &MeshData, named: &[(String, Vec<u32>)]) -> MeshData {
+    if !input.lines.is_empty() {
+        return input.clone();
+    }
+    let mut group_of = vec![0u32; input.positions.len()];
+    for (k, (_, verts)) in named.iter().enumerate() {
+        for &v in verts {
+            if let Some(g) = group_of.get_mut(v as usize) {
+                *g = k as u32 + 1;
+            }
+        }
+    }
+    let mut out = input.clone();
+    for e in boundary_edges(&input.triangles) {
+        let (a, b) = (group_of[e[0] as usize], group_of[e[1] as usize]);
+        if a != 0 && a == b {
+            out.lines.push(e);
+            out.line_tags.push(a);
+        }
+    }
+    out.groups = named
+        .iter()
+        .enumerate()
+        .map(|(k, (name, _))| Group {
+            dim: 1,
+            tag: k as u32 + 1,
+            name: name.clone(),
+        })
+        .collect();
+    out
+}
+
+/// Follows the motion in `n` frames from `input` (the frame loop of the
+/// CLI, without its files). `prior` is a failed one-step attempt, kept in
+/// the report's steps.
+#[allow(clippy::too_many_arguments)]
+fn along_path(
+    input: &MeshData,
+    named: &[(String, Vec<u32>)],
+    source: &Source,
+    n: usize,
+    opt: &Options,
+    adapt: bool,
+    prior: Option<Report>,
+    on_frame: &mut dyn FnMut(&FrameView) -> Result<(), DeformError>,
+) -> Result<Deformation, DeformError> {
+    let mesh = tagged(input, named);
+    let start = halfmesh_deform::path::start(&mesh, &[]).map_err(DeformError::Input)?;
+    let positions = mesh.positions_2d();
+    let (times, along): (Vec<f64>, Box<TargetsAt<'_>>) = match source {
+        Source::Motion(m) => (
+            (0..=n).map(|k| m.frame_time(k, n)).collect(),
+            motion_targets(m),
+        ),
+        Source::Targets(t) => (
+            (0..=n).map(|k| k as f64 / n as f64).collect(),
+            path_targets(&positions, t),
+        ),
+    };
+    let mut popt = PathOptions {
+        method: opt.clone(),
+        adapt,
+        ..PathOptions::default()
+    };
+    popt.method.keep_snapshots = false;
+    // Explicit targets find their vertices by position: the boundary is not refined.
+    popt.rules.boundary = matches!(source, Source::Motion(_));
+    let initial = QualityStats::of(&start.state.positions, &start.state.triangles);
+    let outcome = follow_path(
+        start.state,
+        &start.names,
+        &times,
+        along.as_ref(),
+        &popt,
+        on_frame,
+    )?;
+    let frames: Vec<FrameReport> = outcome.frames;
+    let report = Report {
+        mesh: MeshSize {
+            triangles: outcome.mesh.triangles.len(),
+            vertices: outcome.mesh.positions.len(),
+        },
+        initial,
+        steps: prior.map(|r| r.steps).unwrap_or_default(),
+        frames,
+        success: outcome.success,
+        message: outcome.message,
+    };
+    Ok((outcome.mesh.positions, outcome.mesh.triangles, report))
 }
 
 /// Why a run did not start or stopped.

@@ -141,6 +141,7 @@ pub(crate) fn io_error(py: Python<'_>, e: &IoError) -> PyErr {
         | IoError::Format { path, .. }
         | IoError::Truncated { path, .. }
         | IoError::CountTooLarge { path, .. }
+        | IoError::SizeMismatch { path, .. }
         | IoError::Missing { path, .. }
         | IoError::IndexOutOfRange { path, .. }
         | IoError::NotTriangles { path, .. }

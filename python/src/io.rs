@@ -162,7 +162,7 @@ fn format_of(format: Option<&str>) -> PyResult<Option<Format>> {
         .map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
-/// Reads a mesh file (.obj .gltf .glb .msh .vtk, or ``format``) into a
+/// Reads a mesh file (.obj .gltf .glb .msh .vtk .ply .stl, or ``format``) into a
 /// ``MeshData``; raises ``IoError`` naming the file, line or element.
 #[pyfunction]
 #[pyo3(signature = (path, format=None))]
@@ -172,7 +172,7 @@ pub(crate) fn read(py: Python<'_>, path: PathBuf, format: Option<&str>) -> PyRes
     Ok(PyMeshData::from_data(py, d.map_err(|e| io_error(py, &e))?))
 }
 
-/// Writes a mesh atomically (.obj .gltf .glb .msh .vtk .svg .png, or
+/// Writes a mesh atomically (.obj .gltf .glb .msh .vtk .ply .stl .svg .png, or
 /// ``format``): either a ``MeshData`` or points and triangles with optional
 /// tags, lines and groups. Raises ``IoError``.
 #[pyfunction]

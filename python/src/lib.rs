@@ -1,10 +1,10 @@
 //! The `halfmesh` Python module: numpy arrays in, numpy arrays out.
 //!
-//! One file per part of the API: [`mesh`] (the `Mesh` class), [`io`]
-//! (`read`, `write`, `MeshData`), [`repair`], [`quality`] (`quality`,
-//! `delaunay`), [`deform`] (the only caller of `halfmesh_deform`) and the
-//! meshio bridge (`py/meshio_bridge.py`). Shared plumbing: [`arrays`]
-//! (checks and zero-copy results), [`handles`], [`errors`] and [`guard`]
+//! One file per part of the API: `mesh` (the `Mesh` class), `io`
+//! (`read`, `write`, `MeshData`), `repair`, `quality` (`quality`,
+//! `delaunay`), `deform` (the only caller of `halfmesh_deform`) and the
+//! meshio bridge (`py/meshio_bridge.py`). Shared plumbing: `arrays`
+//! (checks and zero-copy results), `handles`, `errors` and `guard`
 //! (GIL release and the panic barrier).
 
 use std::ffi::CString;

@@ -249,10 +249,7 @@ impl PyMesh {
     /// The vertex adjacency in compressed rows: ``(offsets, neighbours)``,
     /// int64, where the neighbours of row ``i`` are
     /// ``neighbours[offsets[i]:offsets[i + 1]]`` (counter-clockwise).
-    fn adjacency<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>)> {
+    fn adjacency<'py>(&self, py: Python<'py>) -> PyResult<CsrArrays<'py>> {
         let (offsets, list) = guard::run(py, || {
             with_mesh!(self, m => {
                 let rows = rows_by_slot(m);
@@ -411,3 +408,6 @@ impl PyMesh {
         Ok(self.planar_only("inverted_count")?.inverted_count())
     }
 }
+
+/// Offsets and values of a compressed-row adjacency, as numpy arrays.
+type CsrArrays<'py> = (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>);

@@ -1,7 +1,7 @@
 //! `halfmesh.repair`: a triangle soup or damaged mesh in, arrays that build
 //! a valid mesh out, with the report of every change.
 
-use halfmesh::repair::{NonOrientablePolicy, RepairOptions, WeldTolerance};
+use halfmesh::repair::{HoleOptions, NonOrientablePolicy, RepairOptions, WeldTolerance};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -20,10 +20,17 @@ use crate::{guard, json};
 /// ``"error"`` (raise). ``collapse_slivers`` collapses zero-area faces with
 /// the validated edge collapse instead of deleting them.
 ///
+/// ``fill_holes`` fills boundary loops of at most ``max_hole_edges`` edges
+/// (minimum-weight triangulation, refined to the surrounding edge length;
+/// ``fair`` also smooths the patch); giving ``max_hole_edges`` or ``fair``
+/// implies it. ``remove_self_intersections`` deletes the faces that cross
+/// and refills, for at most that many rounds.
+///
 /// Returns ``(points, faces, report)``: points of the input's width, int64
 /// faces, and the report as a dict. Raises ``RepairError``.
 #[pyfunction]
-#[pyo3(signature = (points, faces, *, weld=None, relative=false, non_orientable="remove", orient_outward=true, collapse_slivers=false))]
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (points, faces, *, weld=None, relative=false, non_orientable="remove", orient_outward=true, collapse_slivers=false, fill_holes=false, max_hole_edges=None, fair=false, remove_self_intersections=None))]
 pub(crate) fn repair<'py>(
     py: Python<'py>,
     points: &Bound<'py, PyAny>,
@@ -33,6 +40,10 @@ pub(crate) fn repair<'py>(
     non_orientable: &str,
     orient_outward: bool,
     collapse_slivers: bool,
+    fill_holes: bool,
+    max_hole_edges: Option<usize>,
+    fair: bool,
+    remove_self_intersections: Option<usize>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let p = arrays::points(points, "points")?;
     let planar = matches!(p, Points::Planar(_));
@@ -55,6 +66,13 @@ pub(crate) fn repair<'py>(
         },
         orient_outward,
         collapse_slivers,
+        // Asking for a hole option implies filling; the CLI's flags read the same way.
+        fill_holes: (fill_holes || max_hole_edges.is_some() || fair).then(|| HoleOptions {
+            max_edges: max_hole_edges.unwrap_or(HoleOptions::default().max_edges),
+            fair,
+            ..HoleOptions::default()
+        }),
+        remove_self_intersections,
     };
     let r = guard::run(py, || {
         halfmesh::repair::repair(&positions, &triangles, &options)

@@ -143,3 +143,65 @@ def test_deform_errors():
 
     with pytest.raises(RuntimeError, match="stop here"):
         halfmesh.deform(data, moves=motion, steps=[1], progress=boom)
+
+
+def test_frames_follow_the_path_like_the_cli(tmp_path):
+    """The bar 2.85 up and back in 8 frames: the CLI's frames, from Python."""
+    case = BENCH / "bar"
+    motion = {"moves": [{"boundary": "bar", "keyframes": [
+        {"time": 0.0, "translate": [0.0, 0.0]},
+        {"time": 1.0, "translate": [0.0, 2.85]},
+        {"time": 2.0, "translate": [0.0, 0.0]},
+    ]}]}
+    path = tmp_path / "motion.json"
+    path.write_text(json.dumps(motion))
+    cli = subprocess.run(
+        [str(deform_cli()), str(case / "mesh.msh"), str(path), "--frames", "8",
+         "-o", str(tmp_path / "out"), "--no-pictures", "--json"],
+        capture_output=True, text=True, check=True,
+    )
+    expected = json.loads(cli.stdout)
+    data = halfmesh.read(case / "mesh.msh")
+    seen = []
+    result = halfmesh.deform(data, moves=motion, frames=8, progress=seen.append)
+    assert result.success
+    frames = result.report["frames"]
+    assert [f["frame"] for f in frames] == list(range(1, 9))
+    assert [f["frame"] for f in seen] == list(range(1, 9))
+    assert frames[4]["time"] == pytest.approx(1.25)
+    for ours, theirs in zip(frames, expected["frames"]):
+        assert ours["triangles"] == theirs["triangles"]
+        assert_same_quality(ours["quality"], theirs["quality"])
+    # Splits and collapses change the arrays; they still build a valid mesh.
+    assert len(result.triangles) == frames[-1]["triangles"]
+    mesh = halfmesh.Mesh(result.points, result.triangles)
+    mesh.check()
+    assert halfmesh.quality(result.points, result.triangles)["inverted"] == 0
+    # Back where it started: the bar's boundary is at its initial place.
+    assert result.report["mesh"]["triangles"] == len(result.triangles)
+    # A dict of groups on bare arrays gives the same run.
+    tag = next(t for d, t, n in data.groups if d == 1 and n == "bar")
+    bar = np.unique(data.lines[data.line_tags == tag])
+    bare = halfmesh.deform(data.points[:, :2], data.triangles, moves=motion, frames=2,
+                           groups={"bar": bar}, adapt=False)
+    assert bare.success and len(bare.report["frames"]) == 2
+    assert len(bare.triangles) == len(data.triangles)
+
+
+def test_one_step_that_tangles_falls_back_to_increments():
+    data = halfmesh.read(BENCH / "bar" / "mesh.msh")
+    result = halfmesh.deform(data, moves=[{"boundary": "bar", "translate": [0.0, 2.85]}])
+    assert result.success
+    assert result.report["steps"], "the one-step attempt is kept in the report"
+    assert result.report["steps"][-1]["quality"]["inverted"] > 0
+    assert len(result.report["frames"]) == 1
+    assert result.report["frames"][0]["substeps"] > 1
+
+
+def test_a_path_that_leaves_the_domain_is_refused_before_any_work():
+    data = halfmesh.read(BENCH / "bar" / "mesh.msh")
+    with pytest.raises(halfmesh.DeformError) as err:
+        halfmesh.deform(data, moves=[{"boundary": "bar", "translate": [0.0, 10.0]}])
+    assert err.value.reason == "leaves_domain"
+    with pytest.raises(ValueError, match="frames"):
+        halfmesh.deform(data, moves=[{"boundary": "bar", "translate": [0.0, 1.0]}], frames=0)

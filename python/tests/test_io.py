@@ -31,6 +31,23 @@ BAD = {
     "unknown_element.msh": "unsupported_element",
     "huge_count.msh": "count_too_large",
     "huge_count_binary.msh": "count_too_large",
+    "hello.obj": "parse",
+    "lfs_pointer.obj": "parse",
+    "no_triangles.obj": "empty",
+    "no_triangles.msh": "empty",
+    "no_triangles.vtk": "empty",
+    "no_triangles.gltf": "empty",
+    "empty.ply": "empty",
+    "no_triangles.ply": "empty",
+    "huge_count.ply": "count_too_large",
+    "index_out_of_range.ply": "index_out_of_range",
+    "nan.ply": "non_finite",
+    "truncated_binary.ply": "truncated",
+    "empty.stl": "empty",
+    "no_triangles.stl": "empty",
+    "nan.stl": "non_finite",
+    "truncated.stl": "truncated",
+    "count_mismatch.stl": "size_mismatch",
 }
 # Files that read, but are no half-edge mesh.
 NOT_MANIFOLD = {"nonmanifold_edge.obj": "non_manifold_edge", "bowtie.obj": "non_manifold_vertex"}
@@ -77,12 +94,19 @@ def test_msh_groups():
     assert len(bar_vertices) == 246
 
 
-@pytest.mark.parametrize("ext", ["obj", "msh", "vtk", "glb", "gltf"])
+@pytest.mark.parametrize("ext", ["obj", "msh", "vtk", "glb", "gltf", "ply", "stl"])
 def test_write_read_round_trip(tmp_path, ext):
     d = halfmesh.read(BENCH / "cylinder" / "mesh.msh")
     out = tmp_path / f"copy.{ext}"
     halfmesh.write(out, d)
     back = halfmesh.read(out)
+    if ext == "stl":
+        # Binary STL stores float32 corners per triangle; reading welds them
+        # again, numbering vertices by first appearance.
+        assert back.triangles.shape == d.triangles.shape
+        np.testing.assert_allclose(back.points[back.triangles], d.points[d.triangles],
+                                   rtol=0, atol=1e-5)
+        return
     np.testing.assert_array_equal(back.triangles, d.triangles)
     np.testing.assert_allclose(back.points, d.points, rtol=0, atol=1e-6 if ext in ("glb", "gltf") else 0)
     if ext == "msh":
@@ -106,7 +130,7 @@ def test_write_arrays_and_pictures(tmp_path):
         halfmesh.write(tmp_path / "t.xyz", points, [[0, 1, 2]])
     assert err.value.reason == "unknown_format"
     with pytest.raises(ValueError, match="unknown format"):
-        halfmesh.write(tmp_path / "t.obj", points, [[0, 1, 2]], format="stl")
+        halfmesh.write(tmp_path / "t.obj", points, [[0, 1, 2]], format="xyz")
     with pytest.raises(halfmesh.IoError) as err:
         halfmesh.write(tmp_path / "bad.obj", points, [[0, 1, 5]])
     assert err.value.reason == "index_out_of_range"
