@@ -204,3 +204,81 @@ fn a_path_run_writes_its_frames_and_a_misspelt_key_is_refused() {
         "nothing is written for a refused motion"
     );
 }
+
+/// Every file of `dir` (recursively), by path relative to it.
+fn files_of(dir: &Path) -> std::collections::BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                todo.push(p);
+            } else {
+                let rel = p.strip_prefix(dir).unwrap().to_path_buf();
+                out.insert(rel, std::fs::read(&p).unwrap());
+            }
+        }
+    }
+    out
+}
+
+/// The report without its wall-clock figures.
+fn without_seconds(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(m) => {
+            m.retain(|k, _| !k.ends_with("seconds"));
+            m.values_mut().for_each(without_seconds);
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(without_seconds),
+        _ => {}
+    }
+}
+
+#[test]
+fn one_and_two_threads_write_identical_files() {
+    let run = |threads: &str, frames: &str| {
+        let out = tmp(&format!("threads{threads}-{frames}"));
+        let o = exe()
+            .env("RAYON_NUM_THREADS", threads)
+            .arg(bench("cylinder").join("mesh.msh"))
+            .arg(bench("cylinder").join("motion.json"))
+            .args(["--frames", frames, "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        files_of(&out)
+    };
+    // One step (VTK snapshots, step pictures, histogram) and a short path
+    // (frames, time series, animation).
+    for frames in ["1", "2"] {
+        let (mut one, mut two) = (run("1", frames), run("2", frames));
+        let report = PathBuf::from("report.json");
+        let mut reports = [&mut one, &mut two].map(|f| {
+            let mut v: serde_json::Value =
+                serde_json::from_slice(&f.remove(&report).unwrap()).unwrap();
+            without_seconds(&mut v);
+            v
+        });
+        assert!(one.len() >= 4, "{:?}", one.keys().collect::<Vec<_>>());
+        assert_eq!(
+            one.keys().collect::<Vec<_>>(),
+            two.keys().collect::<Vec<_>>()
+        );
+        for (name, bytes) in &one {
+            assert!(
+                bytes == &two[name],
+                "{} differs between 1 and 2 threads",
+                name.display()
+            );
+        }
+        let [a, b] = &mut reports;
+        assert_eq!(a, b);
+    }
+}
