@@ -5,7 +5,10 @@
    case, alternating, medians of RUNS runs. Rust's time is the sum of the
    steps' seconds in its report.json (the deformation itself, without reading
    and writing files); Python's is the wall time of the whole call (array
-   checks and copies, mesh validation, the steps, results to numpy).
+   checks and copies, mesh validation, the path check, the steps, results
+   to numpy). The CLI validates the mesh too, outside its steps' seconds;
+   that validation (``Mesh(points, triangles).check()``, the same Rust code)
+   is timed alone, so the second ratio compares like with like.
 2. Arrays in and out at 1M triangles (a structured grid made with numpy):
    ``Mesh(points, faces)`` (checks, one copy into Rust, the half-edge build),
    ``Mesh.to_arrays()``, and the bare crossing of ``MeshData(points, faces)``
@@ -75,18 +78,30 @@ def main():
     cli = pathlib.Path(os.environ.get("HALFMESH_DEFORM", ROOT / "target" / "release" / "halfmesh-deform"))
     data = halfmesh.read(CASE / "mesh.msh")
     motion = json.loads((CASE / "motion.json").read_text())
-    rust, python = [], []
+    rust, python, python_steps = [], [], []
     with tempfile.TemporaryDirectory() as out:
         for _ in range(runs):
             r, r_report = rust_deform(cli, out)
             p, p_report = python_deform(data, motion)
             rust.append(r)
             python.append(p)
+            python_steps.append(sum(s["seconds"] for s in p_report["steps"]))
     same = [s["quality"] for s in r_report["steps"]] == [s["quality"] for s in p_report["steps"]]
     r, p = statistics.median(rust), statistics.median(python)
+    planar = data.points[:, :2].copy()
+    v = median_time(lambda: halfmesh.Mesh(planar, data.triangles).check(), runs)
     print(f"deform particles ({len(data.triangles)} triangles), median of {runs}:")
     print(f"  rust (CLI, sum of steps)  {r:8.3f} s")
-    print(f"  python (whole call)       {p:8.3f} s   ratio {p / r:.3f}   same quality: {same}")
+    print(f"  mesh validation           {v:8.3f} s")
+    print(f"  python (whole call)       {p:8.3f} s   ratio to steps {p / r:.3f}, "
+          f"to steps + validation {p / (r + v):.3f}   same quality: {same}")
+    # The same steps timed inside both runs: the call's own cost is the
+    # difference, which the machine's noise on the steps does not hide.
+    ps = statistics.median(python_steps)
+    extra = statistics.median(a - b for a, b in zip(python, python_steps))
+    print(f"  python (sum of steps)     {ps:8.3f} s   ratio to the CLI's {ps / r:.3f}")
+    print(f"  python call outside steps {extra:8.3f} s   ({100 * extra / ps:.1f} % of its steps; "
+          f"validation and path checks the CLI also makes outside its steps)")
 
     points, faces = grid(708)
     print(f"arrays at {len(faces)} triangles, {len(points)} points, median of {runs}:")
