@@ -14,9 +14,17 @@
 //! prints seconds per step, the outputs' seconds and share of the wall time,
 //! nanoseconds per triangle, the cost of one picture and one VTK file per
 //! triangle, and the peak RSS in MB and bytes per triangle.
+//!
+//! `... --example deform_bench -- --paths [RUNS] [--mmg PYTHON]` runs the
+//! path cases (the stirrer's 360° in 72 frames and 720° in 144, the bar at
+//! 95 % in one step and 2.85 up and back in 40 frames) with the command
+//! line, and with `--mmg` (a venv with `mmgpy meshio`) the Mmg peer in the
+//! same increments, side by side.
 
 #[path = "deform_bench/end_to_end.rs"]
 mod end_to_end;
+#[path = "deform_bench/paths.rs"]
+mod paths;
 
 use std::path::PathBuf;
 
@@ -63,6 +71,10 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if let Some(k) = args.iter().position(|a| a == "--cases") {
         end_to_end::run(&args[k + 1..]);
+        return;
+    }
+    if let Some(k) = args.iter().position(|a| a == "--paths") {
+        paths::run(&args[k + 1..]);
         return;
     }
     let runs: usize = args.first().and_then(|s| s.parse().ok()).unwrap_or(5);

@@ -153,3 +153,54 @@ fn random_bodies_on_random_rigid_paths() {
         .max_tests(60)
         .quickcheck(prop as fn(u8, u8, i8, i8, i16, u8) -> TestResult);
 }
+
+/// A gear-shaped hole (12 teeth) in a box, for turns no single step survives.
+fn gear() -> MeshData {
+    let teeth = 12;
+    let corners: Vec<[f64; 2]> = (0..4 * teeth)
+        .map(|k| {
+            // Each tooth: two corners out, two in.
+            let a = k as f64 * std::f64::consts::TAU / (4 * teeth) as f64;
+            let r = if (k / 2) % 2 == 0 { 0.6 } else { 0.45 };
+            [2.0 + r * a.cos(), 2.0 + r * a.sin()]
+        })
+        .collect();
+    mesh_outlines(
+        &[
+            Outline {
+                name: "outer".into(),
+                corners: vec![[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]],
+                spacing: 0.15,
+            },
+            Outline {
+                name: "gear".into(),
+                corners,
+                spacing: 0.02,
+            },
+        ],
+        0.004,
+    )
+    .to_mesh_data()
+}
+
+#[test]
+fn gear_half_turn_as_one_motion() {
+    // One motion, one frame: the increments come from halving alone.
+    let mesh = gear();
+    let motion = Motion::from_json(
+        r#"{"moves": [{"boundary": "gear", "rotate": {"center": [2, 2], "degrees": 180}}]}"#,
+    )
+    .unwrap();
+    let initial = halfmesh::geom::QualityStats::of(&mesh.positions_2d(), &mesh.triangles);
+    let (ok, triangles, out) = run_checked(&mesh, &motion, 1);
+    assert!(ok, "the half turn is followed without an inverted triangle");
+    let q = halfmesh::geom::QualityStats::of(&out.positions_2d(), &out.triangles);
+    let n0 = mesh.triangles.len() as f64;
+    eprintln!(
+        "gear: {} -> {triangles} triangles, avg {:.4} -> {:.4}, max {:.3} -> {:.3}",
+        n0, initial.avg, q.avg, initial.max, q.max
+    );
+    assert!((triangles as f64 - n0).abs() <= 0.1 * n0);
+    assert!(q.avg <= 1.05 * initial.avg);
+    assert!(q.max <= 1.5 * initial.max);
+}
