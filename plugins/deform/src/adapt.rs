@@ -17,7 +17,9 @@
 //!   triangle of the result worse than `worst_imr`;
 //! * an edge longer than `split_above · h` (1.5) is split at its midpoint,
 //!   unless a new edge to an opposite corner would be shorter than
-//!   `split_limit · h` (0.6).
+//!   `split_limit · h` (0.6) — which is allowed only for a boundary edge
+//!   whose triangle is flat (IMR above `flat_imr`, 1.5) when the split
+//!   lowers its IMR: smoothing cannot mend a flat triangle on a wall edge.
 //!
 //! A split edge leaves halves of at least 0.75 h and a collapse no edge
 //! over 1.2 h, so neither undoes the other in the next frame.
@@ -48,6 +50,10 @@ pub struct SizeRules {
     /// Refuse a collapse that leaves a triangle with a larger IMR than this
     /// (smoothing repairs milder ones).
     pub worst_imr: f64,
+    /// A boundary edge whose split would make an edge shorter than
+    /// `split_limit` is still split when its triangle is worse than this IMR
+    /// and the split lowers it.
+    pub flat_imr: f64,
     /// Split and collapse boundary edges too (off when the motion names
     /// boundary vertices one by one, which new ones would not be).
     pub boundary: bool,
@@ -61,6 +67,7 @@ impl Default for SizeRules {
             split_above: 1.5,
             split_limit: 0.6,
             worst_imr: 20.0,
+            flat_imr: 1.5,
             boundary: true,
         }
     }
@@ -348,8 +355,14 @@ impl Work<'_> {
         let mid = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
         let (ra, rb) = (self.row(a), self.row(b));
         let h_new = 0.5 * (self.size[ra] + self.size[rb]);
-        // The corners opposite the edge get an edge to the new vertex.
+        // The corners opposite the edge get an edge to the new vertex. A
+        // short one is refused (hysteresis), unless the edge is a boundary
+        // edge whose triangle is flat and the split makes it better: a long
+        // wall edge with a near corner is what a squeezed gap leaves, and
+        // no smoothing can fix it (both wall vertices are fixed).
         let h = e.halfedge(0);
+        let mut short = false;
+        let (mut before, mut after) = (0.0f64, 0.0f64);
         for g in [h, h.twin()] {
             if m.is_boundary_halfedge(g) {
                 continue;
@@ -357,10 +370,19 @@ impl Work<'_> {
             let Some(c) = m.next(g).and_then(|n| m.tip(n)) else {
                 continue;
             };
+            let pc = self.pos(c);
             let lim = self.rules.split_limit * 0.5 * (h_new + self.size[self.row(c)]);
-            if dist(mid, self.pos(c)) < lim {
-                return false;
-            }
+            short |= dist(mid, pc) < lim;
+            let (Some(ta), Some(tb)) = (m.tip(g.twin()), m.tip(g)) else {
+                continue;
+            };
+            let (qa, qb) = (self.pos(ta), self.pos(tb));
+            before = before.max(imr(qa, qb, pc));
+            after = after.max(imr(qa, mid, pc)).max(imr(mid, qb, pc));
+        }
+        let flat_wall = m.is_boundary_edge(e) && before > self.rules.flat_imr && after < before;
+        if short && !flat_wall {
+            return false;
         }
         let Ok(nv) = self.mesh.split(e, Some(mid)) else {
             return false;
