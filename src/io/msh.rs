@@ -10,7 +10,8 @@
 //! with the first physical tag of their curve entity; points (type 15) are ignored; any
 //! other element type is an [`IoError::UnsupportedElement`]. Nodes are numbered 0.. in
 //! the order they appear in `$Nodes` (for Gmsh's usual files node tag `t` is vertex
-//! `t - 1`). Other sections (`$Periodic`, `$NodeData`, ...) are skipped.
+//! `t - 1`). `$NodeData` sections are read by [`read_msh_with_data`] (and skipped by
+//! [`read_msh`]); other sections (`$Periodic`, `$ElementData`, ...) are skipped.
 
 use super::text::{fmt_f64, fmt_point, lossy, Tokens};
 use super::{line_of, read_bytes, require_triangles, Group, IoError, MeshData};
@@ -18,19 +19,54 @@ use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// A per-node field of an MSH file (a `$NodeData` section): `components`
+/// values per vertex, vertex after vertex.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NodeData {
+    /// The field's name (the section's first string tag).
+    pub name: String,
+    /// Values per node (1 for scalars, 3 for vectors, 9 for tensors).
+    pub components: usize,
+    /// `components` values per vertex; NaN for the vertices the section does
+    /// not list (the writer leaves those out again).
+    pub values: Vec<f64>,
+}
+
 /// Reads an MSH 4.1 file (ASCII or binary).
 pub fn read_msh(path: &Path) -> Result<MeshData, IoError> {
     let bytes = read_bytes(path)?;
-    parse_msh(&bytes, path).and_then(|m| require_triangles(m, path))
+    parse_msh(&bytes, path, false).and_then(|(m, _)| require_triangles(m, path))
+}
+
+/// Reads an MSH 4.1 file with its `$NodeData` fields. When a name comes
+/// back (a field at several time steps), the last section wins.
+pub fn read_msh_with_data(path: &Path) -> Result<(MeshData, Vec<NodeData>), IoError> {
+    let bytes = read_bytes(path)?;
+    let (m, data) = parse_msh(&bytes, path, true)?;
+    Ok((require_triangles(m, path)?, data))
 }
 
 /// Parses MSH 4.1 from memory; `name` is used in error messages.
 pub fn read_msh_bytes(bytes: &[u8], name: &str) -> Result<MeshData, IoError> {
     let path = Path::new(name);
-    parse_msh(bytes, path).and_then(|m| require_triangles(m, path))
+    parse_msh(bytes, path, false).and_then(|(m, _)| require_triangles(m, path))
 }
 
-fn parse_msh(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
+/// [`read_msh_bytes`] with the `$NodeData` fields, as [`read_msh_with_data`].
+pub fn read_msh_bytes_with_data(
+    bytes: &[u8],
+    name: &str,
+) -> Result<(MeshData, Vec<NodeData>), IoError> {
+    let path = Path::new(name);
+    let (m, data) = parse_msh(bytes, path, true)?;
+    Ok((require_triangles(m, path)?, data))
+}
+
+fn parse_msh(
+    bytes: &[u8],
+    path: &Path,
+    with_data: bool,
+) -> Result<(MeshData, Vec<NodeData>), IoError> {
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(IoError::Empty {
             path: path.to_path_buf(),
@@ -58,7 +94,15 @@ fn parse_msh(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
     let data_size = t.u64("data size")?;
     match file_type {
         0 => {}
-        1 => return binary::parse(bytes, path, data_size),
+        1 => {
+            let (mesh, map) = binary::parse(bytes, path, data_size)?;
+            let data = if with_data {
+                binary_node_data(bytes, path, &map, mesh.positions.len())?
+            } else {
+                Vec::new()
+            };
+            return Ok((mesh, data));
+        }
         other => {
             return Err(t.err(format!(
                 "file type {other} (expected 0 = ASCII or 1 = binary)"
@@ -66,14 +110,15 @@ fn parse_msh(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
         }
     }
     t.expect(b"$EndMeshFormat")?;
-    ascii(t)
+    ascii(t, with_data)
 }
 
 /// Physical tags of entities: (dim, entity tag) → first physical tag.
 type EntityTags = HashMap<(u8, i64), u32>;
 
-fn ascii(mut t: Tokens<'_>) -> Result<MeshData, IoError> {
+fn ascii(mut t: Tokens<'_>, with_data: bool) -> Result<(MeshData, Vec<NodeData>), IoError> {
     let mut mesh = MeshData::default();
+    let mut data = Vec::new();
     let mut entities = EntityTags::new();
     let mut nodes: Option<NodeMap> = None;
     let mut have_elements = false;
@@ -97,6 +142,14 @@ fn ascii(mut t: Tokens<'_>) -> Result<MeshData, IoError> {
                 }
                 elements_section(&mut t, map, &entities, &mut mesh)?;
                 have_elements = true;
+            }
+            b"$NodeData" if with_data => {
+                let map = nodes.as_ref().ok_or_else(|| IoError::Missing {
+                    path: t.path.to_path_buf(),
+                    what: format!("$Nodes section (it must come before $NodeData on line {line})"),
+                })?;
+                let d = node_data_section(&mut t, map, mesh.positions.len(), false)?;
+                keep_last(&mut data, d);
             }
             w if w.starts_with(b"$") && !w.starts_with(b"$End") => {
                 let mut end = b"$End".to_vec();
@@ -123,7 +176,169 @@ fn ascii(mut t: Tokens<'_>) -> Result<MeshData, IoError> {
             what: "$Elements section".into(),
         });
     }
-    Ok(mesh)
+    Ok((mesh, data))
+}
+
+/// Adds `d`, replacing an earlier field of the same name.
+fn keep_last(data: &mut Vec<NodeData>, d: NodeData) {
+    data.retain(|x| x.name != d.name);
+    data.push(d);
+}
+
+/// One `$NodeData` section after its opening word: string tags (the
+/// first is the name), real tags (the time), integer tags (time step,
+/// components, node count), then one record per node, as text or (in a
+/// binary file) a 4-byte tag and the values as doubles.
+fn node_data_section(
+    t: &mut Tokens<'_>,
+    map: &NodeMap,
+    n_vertices: usize,
+    binary: bool,
+) -> Result<NodeData, IoError> {
+    let start = t.line;
+    let n_strings = t.count("number of string tags", 2)?;
+    let mut name = None;
+    for _ in 0..n_strings {
+        t.skip_ws();
+        let text = String::from_utf8_lossy(t.rest_of_line()).trim().to_string();
+        let unquoted = text
+            .strip_prefix('"')
+            .and_then(|x| x.strip_suffix('"'))
+            .unwrap_or(&text)
+            .to_string();
+        name.get_or_insert(unquoted);
+    }
+    let n_reals = t.count("number of real tags", 2)?;
+    for _ in 0..n_reals {
+        t.f64("real tag")?;
+    }
+    let n_ints = t.count("number of integer tags", 2)?;
+    let mut ints = Vec::with_capacity(n_ints as usize);
+    for _ in 0..n_ints {
+        ints.push(t.i64("integer tag")?);
+    }
+    if ints.len() < 3 {
+        return Err(t.err(format!(
+            "$NodeData opened on line {start} has {} integer tags (time step, components and node count expected)",
+            ints.len()
+        )));
+    }
+    let components = match ints[1] {
+        c @ (1 | 3 | 9) => c as usize,
+        c => {
+            return Err(t.err(format!(
+                "$NodeData opened on line {start}: {c} components (1, 3 or 9 expected)"
+            )))
+        }
+    };
+    let count = u64::try_from(ints[2]).map_err(|_| {
+        t.err(format!(
+            "$NodeData opened on line {start}: node count {} is negative",
+            ints[2]
+        ))
+    })?;
+    // A record is at least a tag and the values: 2 bytes each as text.
+    let min = if binary {
+        4 + 8 * components
+    } else {
+        2 * (1 + components)
+    } as u64;
+    let possible = t.remaining() / min;
+    if count > possible {
+        return Err(IoError::CountTooLarge {
+            path: t.path.to_path_buf(),
+            what: format!("nodes of the $NodeData opened on line {start}"),
+            declared: count,
+            possible,
+        });
+    }
+    let name = name.unwrap_or_else(|| format!("field{start}"));
+    let mut values = vec![f64::NAN; n_vertices * components];
+    let bad_tag = |t: &Tokens<'_>, tag: u64, line: usize| {
+        t.err_at(
+            line,
+            format!("$NodeData {name:?}: node tag {tag} is not in $Nodes"),
+        )
+    };
+    if binary {
+        // The records start after the line of the last integer tag.
+        t.rest_of_line();
+        let record = 4 + 8 * components;
+        for _ in 0..count {
+            let at = t.pos;
+            let Some(bytes) = t.s.get(at..at + record) else {
+                return Err(IoError::Truncated {
+                    path: t.path.to_path_buf(),
+                    what: format!("$NodeData {name:?}: a node record"),
+                });
+            };
+            let tag = i32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]);
+            let index = u64::try_from(tag)
+                .ok()
+                .and_then(|tag| map.get(tag))
+                .ok_or_else(|| bad_tag(t, tag.unsigned_abs().into(), t.line))?
+                as usize;
+            for c in 0..components {
+                let b = &bytes[4 + 8 * c..12 + 8 * c];
+                let v = f64::from_le_bytes(b.try_into().unwrap_or([0; 8]));
+                if !v.is_finite() {
+                    return Err(IoError::NonFinite {
+                        path: t.path.to_path_buf(),
+                        vertex: index,
+                        line: None,
+                    });
+                }
+                values[index * components + c] = v;
+            }
+            t.pos += record;
+        }
+    } else {
+        for _ in 0..count {
+            let (tag, line) = t.parse::<u64>("node tag")?;
+            let index = map.get(tag).ok_or_else(|| bad_tag(t, tag, line))? as usize;
+            for c in 0..components {
+                let (v, line) = t.f64("node value")?;
+                if !v.is_finite() {
+                    return Err(IoError::NonFinite {
+                        path: t.path.to_path_buf(),
+                        vertex: index,
+                        line: Some(line),
+                    });
+                }
+                values[index * components + c] = v;
+            }
+        }
+    }
+    t.expect(b"$EndNodeData")?;
+    Ok(NodeData {
+        name,
+        components,
+        values,
+    })
+}
+
+/// The `$NodeData` sections of a binary file: each starts on a line of its
+/// own after the mesh (the headers are text, the records binary).
+fn binary_node_data(
+    bytes: &[u8],
+    path: &Path,
+    map: &NodeMap,
+    n_vertices: usize,
+) -> Result<Vec<NodeData>, IoError> {
+    let key = b"\n$NodeData\n";
+    let Some(end) = bytes.windows(13).position(|w| w == b"\n$EndElements") else {
+        return Ok(Vec::new());
+    };
+    let mut data = Vec::new();
+    let mut from = end;
+    while let Some(k) = bytes[from..].windows(key.len()).position(|w| w == key) {
+        let mut t = Tokens::new(bytes, path);
+        t.pos = from + k + key.len();
+        let d = node_data_section(&mut t, map, n_vertices, true)?;
+        keep_last(&mut data, d);
+        from = t.pos;
+    }
+    Ok(data)
 }
 
 fn physical_names(t: &mut Tokens<'_>) -> Result<Vec<Group>, IoError> {
@@ -442,7 +657,11 @@ mod binary {
         Ok(())
     }
 
-    pub(super) fn parse(bytes: &[u8], path: &Path, data_size: u64) -> Result<MeshData, IoError> {
+    pub(super) fn parse(
+        bytes: &[u8],
+        path: &Path,
+        data_size: u64,
+    ) -> Result<(MeshData, NodeMap), IoError> {
         if data_size != 8 {
             return Err(IoError::Unsupported {
                 path: path.to_path_buf(),
@@ -493,7 +712,7 @@ mod binary {
         msh: mshio::MshFile<u64, i32, f64>,
         groups: Vec<Group>,
         path: &Path,
-    ) -> Result<MeshData, IoError> {
+    ) -> Result<(MeshData, NodeMap), IoError> {
         let missing = |what: &str| IoError::Missing {
             path: path.to_path_buf(),
             what: what.into(),
@@ -601,7 +820,7 @@ mod binary {
                 }
             }
         }
-        Ok(mesh)
+        Ok((mesh, map))
     }
 }
 
@@ -692,6 +911,12 @@ fn physical_names_text(l: &Layout<'_>) -> String {
 /// in one block (node tag = vertex index + 1), then the line and triangle elements,
 /// grouped by tag.
 pub fn msh_to_string(mesh: &MeshData) -> String {
+    msh_to_string_with_data(mesh, &[])
+}
+
+/// [`msh_to_string`] followed by one `$NodeData` section per field (time
+/// 0, time step 0), listing the nodes whose values are not NaN.
+pub fn msh_to_string_with_data(mesh: &MeshData, data: &[NodeData]) -> String {
     let l = layout(mesh);
     let mut s = String::with_capacity(64 + mesh.positions.len() * 48 + mesh.triangles.len() * 32);
     s.push_str("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
@@ -745,7 +970,66 @@ pub fn msh_to_string(mesh: &MeshData) -> String {
         }
     }
     s.push_str("$EndElements\n");
+    for d in data {
+        node_data_text(&mut s, d, mesh.positions.len());
+    }
     s
+}
+
+fn node_data_text(s: &mut String, d: &NodeData, n: usize) {
+    let c = d.components.max(1);
+    let listed = |v: usize| {
+        d.values
+            .get(v * c..(v + 1) * c)
+            .filter(|x| x.iter().all(|x| !x.is_nan()))
+    };
+    let count = (0..n).filter(|&v| listed(v).is_some()).count();
+    // Quotes and line breaks would end the name's string tag early.
+    let name: String = d
+        .name
+        .chars()
+        .map(|ch| if ch == '"' || ch == '\n' { '_' } else { ch })
+        .collect();
+    let _ = writeln!(s, "$NodeData\n1\n\"{name}\"\n1\n0\n3\n0\n{c}\n{count}");
+    for v in 0..n {
+        if let Some(x) = listed(v) {
+            let _ = write!(s, "{}", v + 1);
+            for &x in x {
+                s.push(' ');
+                fmt_f64(s, x);
+            }
+            s.push('\n');
+        }
+    }
+    s.push_str("$EndNodeData\n");
+}
+
+/// Writes `mesh` and its fields as MSH 4.1 text, atomically, never onto
+/// one of `inputs`.
+pub fn write_msh_with_data(
+    path: &Path,
+    mesh: &MeshData,
+    data: &[NodeData],
+    inputs: &[&Path],
+) -> Result<(), IoError> {
+    mesh.validate(path)?;
+    if let Some(d) = data
+        .iter()
+        .find(|d| d.components == 0 || d.values.len() != d.components * mesh.positions.len())
+    {
+        return Err(IoError::Invalid {
+            path: path.to_path_buf(),
+            msg: format!(
+                "field {:?} has {} values for {} vertices of {} components",
+                d.name,
+                d.values.len(),
+                mesh.positions.len(),
+                d.components
+            ),
+        });
+    }
+    let text = msh_to_string_with_data(mesh, data);
+    super::write_atomic(path, inputs, |w| w.write_all(text.as_bytes()))
 }
 
 /// Writes MSH 4.1 binary (little endian, 8-byte size_t, 4-byte int): the same content as
@@ -869,5 +1153,102 @@ mod tests {
         let e = read_msh_bytes(file([5_000_000_000, 9, 5_000_000_000]).as_bytes(), "d.msh")
             .unwrap_err();
         assert!(matches!(e, IoError::Parse { line: 9, .. }), "{e}");
+    }
+
+    fn data_dir() -> std::path::PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data")
+    }
+
+    #[test]
+    fn node_data_text_sparse_and_named_with_spaces() {
+        let (m, data) = read_msh_with_data(&data_dir().join("fields.msh")).unwrap();
+        assert_eq!(m.positions.len(), 9);
+        let t = &data[0];
+        assert_eq!((t.name.as_str(), t.components), ("temperature", 1));
+        assert_eq!(t.values[4], 1.75);
+        let f = &data[1];
+        assert_eq!((f.name.as_str(), f.components), ("flow velocity", 3));
+        // Node tag 9 is vertex 8; vertices the section does not list are NaN.
+        assert_eq!(&f.values[24..27], &[1.0, 0.0, 0.0]);
+        assert_eq!(&f.values[3..6], &[-1.0, 0.5, 0.0]);
+        assert!(f.values[0].is_nan());
+        // The plain reader gives the same mesh.
+        assert_eq!(read_msh(&data_dir().join("fields.msh")).unwrap(), m);
+    }
+
+    #[test]
+    fn node_data_binary_from_another_writer() {
+        // Written by meshio: 4-byte node tags, then the values as doubles.
+        let (m, data) = read_msh_with_data(&data_dir().join("fields_binary.msh")).unwrap();
+        assert_eq!(m.triangles.len(), 4);
+        let t = data.iter().find(|d| d.name == "temperature").unwrap();
+        assert_eq!(t.values, vec![1.0, 2.0, 3.0, 4.0, 2.5]);
+        let f = data.iter().find(|d| d.name == "flow").unwrap();
+        assert_eq!(&f.values[12..15], &[0.25, 0.5, 0.0]);
+    }
+
+    #[test]
+    fn node_data_round_trip() {
+        let (m, data) = read_msh_with_data(&data_dir().join("fields.msh")).unwrap();
+        let text = msh_to_string_with_data(&m, &data);
+        let (back_mesh, back) = read_msh_bytes_with_data(text.as_bytes(), "rt.msh").unwrap();
+        assert_eq!(back_mesh, m);
+        assert_eq!(back.len(), 2);
+        for (a, b) in data.iter().zip(&back) {
+            assert_eq!((&a.name, a.components), (&b.name, b.components));
+            for (x, y) in a.values.iter().zip(&b.values) {
+                assert!(x == y || (x.is_nan() && y.is_nan()), "{x} != {y}");
+            }
+        }
+    }
+
+    #[test]
+    fn bad_node_data_is_refused_with_its_place() {
+        let base = std::fs::read_to_string(data_dir().join("square.msh")).unwrap();
+        let lines = base.lines().count();
+        let with = |section: &str| {
+            read_msh_bytes_with_data(format!("{base}{section}").as_bytes(), "bad.msh").unwrap_err()
+        };
+        let e = with("$NodeData\n1\n\"t\"\n1\n0\n3\n0\n1\n1\n42 1\n$EndNodeData\n");
+        assert!(
+            matches!(e, IoError::Parse { line, .. } if line == lines + 10),
+            "{e}"
+        );
+        assert!(e.to_string().contains("node tag 42"), "{e}");
+        let e = with("$NodeData\n1\n\"t\"\n1\n0\n3\n0\n2\n1\n1 1 1\n$EndNodeData\n");
+        assert!(e.to_string().contains("2 components"), "{e}");
+        let e = with("$NodeData\n1\n\"t\"\n1\n0\n3\n0\n1\n99999\n1 1\n$EndNodeData\n");
+        assert!(matches!(e, IoError::CountTooLarge { .. }), "{e}");
+        let e = with("$NodeData\n1\n\"t\"\n1\n0\n3\n0\n1\n1\n1 nan\n$EndNodeData\n");
+        assert!(matches!(e, IoError::NonFinite { vertex: 0, .. }), "{e}");
+        let e = with("$NodeData\n1\n\"t\"\n1\n0\n2\n0\n1\n$EndNodeData\n");
+        assert!(e.to_string().contains("integer tags"), "{e}");
+        // A binary file cut inside its records.
+        let bin = std::fs::read(data_dir().join("fields_binary.msh")).unwrap();
+        let cut = bin
+            .windows(13)
+            .position(|w| w == b"$EndNodeData\n")
+            .unwrap()
+            - 10;
+        // The whole file fails in the binary mesh parser; the records alone
+        // fail in ours, with a typed error rather than a read past the end.
+        let e = read_msh_bytes_with_data(&bin[..cut], "cut.msh").unwrap_err();
+        assert!(matches!(e, IoError::Format { .. }), "{e}");
+        let mut map = NodeMap::default();
+        for tag in 1..=5 {
+            map.insert(tag, tag as u32 - 1);
+        }
+        let e = binary_node_data(&bin[..cut], Path::new("cut.msh"), &map, 5).unwrap_err();
+        assert!(
+            matches!(e, IoError::Truncated { .. } | IoError::CountTooLarge { .. }),
+            "{e}"
+        );
+        // The plain reader skips what it does not need.
+        assert!(read_msh_bytes(
+            format!("{base}$NodeData\n1\n\"t\"\n1\n0\n3\n0\n2\n1\n1 1 1\n$EndNodeData\n")
+                .as_bytes(),
+            "ok.msh"
+        )
+        .is_ok());
     }
 }

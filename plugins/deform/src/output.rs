@@ -17,7 +17,7 @@
 use halfmesh::io::histogram::{histogram_png, histogram_svg, Distribution};
 use halfmesh::io::render::{png_to_bytes, svg_to_string, RenderOptions};
 use halfmesh::io::vtk::{write_vtk, VtkExtras};
-use halfmesh::io::{write_atomic, write_guarded, IoError, MeshData};
+use halfmesh::io::{write_atomic, IoError, MeshData};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -44,6 +44,10 @@ pub struct OutputOptions {
     pub final_name: Option<String>,
     /// Files that must not be overwritten (the inputs).
     pub inputs: Vec<PathBuf>,
+    /// Vertex fields of the input, written with the final mesh when its
+    /// format holds them (MSH `$NodeData`); a one-shot run keeps the
+    /// vertices, so they are the input's values.
+    pub final_fields: Vec<crate::path::Field>,
 }
 
 /// The input mesh with the positions and triangles of `s`.
@@ -138,7 +142,12 @@ pub fn write_snapshots(
     written.extend(write_histogram(dir, snapshots, opt, &inputs, &case)?);
     if let (Some(name), Some(last)) = (&opt.final_name, snapshots.last()) {
         let path = dir.join(name);
-        write_guarded(&path, &with_snapshot(base, last), None, &inputs)?;
+        crate::path::write_final(
+            &path,
+            &with_snapshot(base, last),
+            &opt.final_fields,
+            &inputs,
+        )?;
         written.push(path);
     }
     Ok(written)

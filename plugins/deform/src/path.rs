@@ -199,3 +199,30 @@ pub fn fields_of(m: &AdaptMesh, fields: &[(String, usize)]) -> Vec<Field> {
     }
     out
 }
+
+/// Writes `mesh` to `path` in the format its extension names, with the
+/// `fields` as `$NodeData` when that is MSH (other formats have no place
+/// for them; the VTK frames carry them as point data).
+pub fn write_final(
+    path: &std::path::Path,
+    mesh: &MeshData,
+    fields: &[Field],
+    inputs: &[&std::path::Path],
+) -> Result<(), halfmesh::io::IoError> {
+    let is_msh = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("msh"));
+    if !is_msh || fields.is_empty() {
+        return halfmesh::io::write_guarded(path, mesh, None, inputs);
+    }
+    let data: Vec<halfmesh::io::msh::NodeData> = fields
+        .iter()
+        .map(|f| halfmesh::io::msh::NodeData {
+            name: f.name.clone(),
+            components: f.components,
+            values: f.values.clone(),
+        })
+        .collect();
+    halfmesh::io::msh::write_msh_with_data(path, mesh, &data, inputs)
+}

@@ -7,6 +7,18 @@ fn exe() -> Command {
     Command::new(env!("CARGO_BIN_EXE_halfmesh-deform"))
 }
 
+/// Runs `cmd`, asserting exit 0 (stderr shown otherwise).
+fn succeed(cmd: &mut Command) -> std::process::Output {
+    let o = cmd.output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
 fn bench(case: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../../shared/bench")
@@ -239,19 +251,13 @@ fn without_seconds(v: &mut serde_json::Value) {
 fn one_and_two_threads_write_identical_files() {
     let run = |threads: &str, frames: &str| {
         let out = tmp(&format!("threads{threads}-{frames}"));
-        let o = exe()
-            .env("RAYON_NUM_THREADS", threads)
-            .arg(bench("cylinder").join("mesh.msh"))
-            .arg(bench("cylinder").join("motion.json"))
-            .args(["--frames", frames, "-o"])
-            .arg(&out)
-            .output()
-            .unwrap();
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
+        succeed(
+            exe()
+                .env("RAYON_NUM_THREADS", threads)
+                .arg(bench("cylinder").join("mesh.msh"))
+                .arg(bench("cylinder").join("motion.json"))
+                .args(["--frames", frames, "-o"])
+                .arg(&out),
         );
         files_of(&out)
     };
@@ -280,5 +286,55 @@ fn one_and_two_threads_write_identical_files() {
         }
         let [a, b] = &mut reports;
         assert_eq!(a, b);
+    }
+}
+
+#[test]
+fn msh_node_data_goes_along_one_step_and_path() {
+    let mesh = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/fields.msh");
+    let (_, input) = halfmesh::io::msh::read_msh_with_data(&mesh).unwrap();
+    let dir = tmp("fields");
+    let motion = dir.join("motion.json");
+    std::fs::write(
+        &motion,
+        r#"{"moves": [{"boundary": "bottom", "translate": [0, 0.1]}]}"#,
+    )
+    .unwrap();
+    for frames in ["1", "3"] {
+        let out = dir.join(format!("out{frames}"));
+        succeed(
+            exe()
+                .arg(&mesh)
+                .arg(&motion)
+                .args(["--frames", frames, "--no-pictures", "--json", "-o"])
+                .arg(&out),
+        );
+        let path = if frames == "1" {
+            // --no-pictures writes the step meshes as VTK; the final mesh
+            // with its fields comes with the pictures run below.
+            let full = dir.join("full");
+            succeed(exe().arg(&mesh).arg(&motion).arg("-o").arg(&full));
+            full.join("deformed.msh")
+        } else {
+            let vtk = std::fs::read_to_string(out.join("frames/frame_0003.vtk")).unwrap();
+            assert!(vtk.contains("SCALARS temperature double"), "{vtk}");
+            out.join("deformed.msh")
+        };
+        let (m, data) = halfmesh::io::msh::read_msh_with_data(&path).unwrap();
+        let names: Vec<&str> = data.iter().map(|d| d.name.as_str()).collect();
+        assert_eq!(names, ["temperature", "flow velocity"]);
+        let t = &data[0];
+        assert_eq!(t.values.len(), m.positions.len());
+        if frames == "1" {
+            // One step keeps the vertices: the fields are the input's.
+            assert_eq!(t.values, input[0].values);
+        }
+        // Values stay inside the input's range (survivors keep theirs, new
+        // vertices interpolate).
+        assert!(
+            t.values.iter().all(|v| (1.0..=2.5).contains(v)),
+            "{:?}",
+            t.values
+        );
     }
 }

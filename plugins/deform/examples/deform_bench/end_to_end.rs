@@ -131,6 +131,7 @@ pub fn run(cases: &[String]) {
             svg: false,
             final_name: Some("deformed.msh".into()),
             inputs: vec![mesh_path.clone()],
+            final_fields: Vec::new(),
         };
         let written = write_snapshots(&out, &mesh, &positions, &snapshots, &oo);
         let outputs = t_out.elapsed().as_secs_f64();

@@ -379,6 +379,7 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         &run.output,
         final_name.clone(),
         inputs.clone(),
+        &fields,
     )?;
     match one_shot {
         Ok(code) => Ok(code),
@@ -391,13 +392,28 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
     }
 }
 
-/// The input mesh, and the vertex fields it carries (VTK point data).
+/// The input mesh, and the vertex fields it carries (VTK point data, MSH
+/// `$NodeData`).
 fn read_mesh(path: &Path) -> Result<(MeshData, Vec<Field>), Failure> {
-    let is_vtk = path
+    let ext = path
         .extension()
         .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("vtk"));
-    if !is_vtk {
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    if ext == "msh" {
+        let (mesh, data) = io::msh::read_msh_with_data(path).map_err(invalid)?;
+        let mut fields: Vec<Field> = data
+            .into_iter()
+            .map(|d| Field {
+                name: d.name,
+                components: d.components,
+                values: d.values,
+            })
+            .collect();
+        fields.retain(|f| !matches!(f.name.as_str(), "displacement" | "velocity"));
+        return Ok((mesh, fields));
+    }
+    if ext != "vtk" {
         return Ok((io::read(path, None).map_err(invalid)?, Vec::new()));
     }
     let (mesh, extras) = io::vtk::read_vtk(path).map_err(invalid)?;
@@ -570,7 +586,9 @@ fn run_path(
     io::write_atomic(&pvd, &refs, |w| w.write_all(text.as_bytes())).map_err(invalid)?;
     let final_mesh = to_mesh_data(&outcome.mesh, run.mesh);
     if let Some(name) = &final_name {
-        io::write_guarded(&out.join(name), &final_mesh, None, &refs).map_err(invalid)?;
+        let carried = fields_of(&outcome.mesh, &start.fields);
+        halfmesh_deform::path::write_final(&out.join(name), &final_mesh, &carried, &refs)
+            .map_err(invalid)?;
         written += 1;
     }
     let report = Report {
@@ -691,6 +709,7 @@ fn run_demo(out: &Path, common: &Common) -> Result<u8, Failure> {
         out,
         Some("deformed.msh".into()),
         Vec::new(),
+        &[],
     )
     .map(|r| r.unwrap_or(3))
 }
@@ -706,6 +725,7 @@ fn execute(
     out: &Path,
     final_name: Option<String>,
     inputs: Vec<PathBuf>,
+    fields: &[Field],
 ) -> Result<Result<u8, Report>, Failure> {
     // A failed one-shot run of a file falls back to a path (the demo's does not fail).
     let allow_fallback = !inputs.is_empty();
@@ -777,6 +797,7 @@ fn execute(
         svg: common.svg,
         final_name,
         inputs: inputs.clone(),
+        final_fields: fields.to_vec(),
     };
     let written = if common.no_pictures {
         let mut v = Vec::new();
