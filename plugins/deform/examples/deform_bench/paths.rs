@@ -6,7 +6,8 @@
 //! `cargo build --release -p halfmesh-deform --bin halfmesh-deform`), run as a
 //! user runs it: once with every default output (frames as VTK, the time
 //! series, the animation, the final mesh), once with `--no-pictures`. The
-//! method's seconds are the sum of the frames' seconds in its report.json.
+//! method's seconds are the sum of the frames' seconds in its report.json,
+//! with the steps of a one-step attempt that fell back to the path.
 //! Mmg's are the peer script's own timing of its increments. Medians of RUNS.
 
 use std::path::{Path, PathBuf};
@@ -116,8 +117,13 @@ fn run_ours(exe: &Path, case: &PathCase, dir: &Path, runs: usize) -> Result<Ours
         let (w, r2) = once(&["--no-pictures"], k)?;
         plain.push(w);
         for r in [&r, &r2] {
-            let frames = r["frames"].as_array().cloned().unwrap_or_default();
-            method.push(frames.iter().filter_map(|f| f["seconds"].as_f64()).sum());
+            // The frames, and the one-step attempt a fallback made first.
+            let secs = |k: &str| -> f64 {
+                r[k].as_array()
+                    .map(|a| a.iter().filter_map(|f| f["seconds"].as_f64()).sum())
+                    .unwrap_or(0.0)
+            };
+            method.push(secs("frames") + secs("steps"));
         }
         last = r;
     }
