@@ -12,7 +12,9 @@
 //!
 //! The snapshots are written in parallel (each file is independent and its
 //! bytes do not depend on the thread that wrote it); the list of paths keeps
-//! the snapshot order.
+//! the snapshot order. [`deform_and_write`] writes them during the run
+//! instead, on a second thread as each step ends, which hides most of their
+//! cost behind the later steps (the command line does this).
 
 use halfmesh::io::histogram::{histogram_png, histogram_svg, Distribution};
 use halfmesh::io::render::{png_to_bytes, svg_to_string, RenderOptions};
@@ -241,4 +243,157 @@ fn write_histogram(
         written.push(svg);
     }
     Ok(written)
+}
+
+/// What [`deform_and_write`] gives back: the run, and the files written
+/// (or the first write that failed).
+pub type Written = (crate::Deformed, Result<Vec<PathBuf>, IoError>);
+
+/// Runs the one-shot deformation of `base` with `targets` while a second
+/// thread writes every snapshot as it comes: the initial and moved meshes
+/// during step 1, each step's mesh during the next steps. The histogram,
+/// a differing final mesh and `deformed.<ext>` follow the run. The files
+/// are those of [`write_snapshots`], byte for byte (each depends on its
+/// snapshot alone); `progress` is called after every step.
+pub fn deform_and_write(
+    dir: &Path,
+    base: &MeshData,
+    targets: &[(u32, [f64; 2])],
+    opt: &crate::Options,
+    out: &OutputOptions,
+    progress: &mut dyn FnMut(&crate::report::StepReport),
+) -> Result<Written, crate::DeformError> {
+    use crate::pipeline::{deform_observed, StepSnapshot};
+    let initial = base.positions_2d();
+    let mut moved = initial.clone();
+    for &(v, p) in targets {
+        if let Some(q) = moved.get_mut(v as usize) {
+            *q = p;
+        }
+    }
+    let inputs: Vec<&Path> = out.inputs.iter().map(PathBuf::as_path).collect();
+    let case = case_name(&out.inputs);
+    let mut opt = opt.clone();
+    opt.keep_snapshots = true;
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        let d = deform_observed(
+            initial.as_slice(),
+            &base.triangles,
+            targets,
+            &opt,
+            progress,
+            &mut |_| {},
+        )?;
+        return Ok((d, Err(IoError::io(dir, e))));
+    }
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, StepSnapshot)>();
+    std::thread::scope(|scope| {
+        let (initial, inputs, case) = (&initial, &inputs, &case);
+        let writer = scope.spawn(move || -> Result<Vec<PathBuf>, IoError> {
+            let mut written = Vec::new();
+            let mut failed = None;
+            for (k, s) in rx {
+                if failed.is_some() {
+                    continue; // drain, so the run never blocks on a full queue
+                }
+                let snap = Snapshot {
+                    label: &s.name,
+                    positions: &s.positions,
+                    triangles: &s.triangles,
+                };
+                match write_one(dir, base, initial, k, &snap, out, inputs, case) {
+                    Ok(w) => written.extend(w),
+                    Err(e) => failed = Some(e),
+                }
+            }
+            failed.map_or(Ok(written), Err)
+        });
+        let send = |k: usize, name: &str, p: &[[f64; 2]], t: &[[u32; 3]]| {
+            // A writer that stopped early has its error; the run goes on.
+            let _ = tx.send((
+                k,
+                StepSnapshot {
+                    name: name.into(),
+                    positions: p.to_vec(),
+                    triangles: t.to_vec(),
+                },
+            ));
+        };
+        send(0, "initial", initial, &base.triangles);
+        send(1, "boundary_moved", &moved, &base.triangles);
+        let mut k = 2;
+        let run = deform_observed(
+            initial,
+            &base.triangles,
+            targets,
+            &opt,
+            progress,
+            &mut |s| {
+                send(k, &s.name, &s.positions, &s.triangles);
+                k += 1;
+            },
+        );
+        let d = match run {
+            Ok(d) => d,
+            Err(e) => {
+                drop(tx);
+                let _ = writer.join();
+                return Err(e);
+            }
+        };
+        let differs = d
+            .snapshots
+            .last()
+            .is_none_or(|s| s.positions != d.positions || s.triangles != d.triangles);
+        if differs {
+            send(k, "final", &d.positions, &d.triangles);
+        }
+        drop(tx);
+        // The histogram and the final mesh while the writer drains.
+        let mut all = vec![
+            Snapshot {
+                label: "initial",
+                positions: initial,
+                triangles: &base.triangles,
+            },
+            Snapshot {
+                label: "boundary_moved",
+                positions: &moved,
+                triangles: &base.triangles,
+            },
+        ];
+        for s in &d.snapshots {
+            all.push(Snapshot {
+                label: &s.name,
+                positions: &s.positions,
+                triangles: &s.triangles,
+            });
+        }
+        let last = Snapshot {
+            label: "final",
+            positions: &d.positions,
+            triangles: &d.triangles,
+        };
+        if differs {
+            all.push(last);
+        }
+        let tail = (|| {
+            let mut w = write_histogram(dir, &all, out, inputs, case)?;
+            if let Some(name) = &out.final_name {
+                let path = dir.join(name);
+                let mesh = with_snapshot(base, &last);
+                crate::path::write_final(&path, &mesh, &out.final_fields, inputs)?;
+                w.push(path);
+            }
+            Ok(w)
+        })();
+        let steps = writer
+            .join()
+            .unwrap_or_else(|_| Err(IoError::io(dir, std::io::Error::other("writer panicked"))));
+        let files = steps.and_then(|mut w| {
+            w.extend(tail?);
+            Ok(w)
+        });
+        Ok((d, files))
+    })
 }

@@ -181,6 +181,20 @@ pub fn deform_with_progress(
     opt: &Options,
     progress: &mut dyn FnMut(&StepReport),
 ) -> Result<Deformed, DeformError> {
+    deform_observed(positions, triangles, targets, opt, progress, &mut |_| {})
+}
+
+/// [`deform_with_progress`], also handing each snapshot to `on_snapshot`
+/// as soon as it is made (with [`Options::keep_snapshots`]), so that it can
+/// be written while the next steps run.
+pub fn deform_observed(
+    positions: &[[f64; 2]],
+    triangles: &[[u32; 3]],
+    targets: &[(u32, [f64; 2])],
+    opt: &Options,
+    progress: &mut dyn FnMut(&StepReport),
+    on_snapshot: &mut dyn FnMut(&StepSnapshot),
+) -> Result<Deformed, DeformError> {
     let n = positions.len();
     for (i, t) in triangles.iter().enumerate() {
         if let Some(&v) = t.iter().find(|&&v| v as usize >= n) {
@@ -230,13 +244,15 @@ pub fn deform_with_progress(
     let mut tris = triangles.to_vec();
     let mut message = String::new();
     let mut snapshots = Vec::new();
-    let snap = |name: &str, x: &[[f64; 2]], t: &[[u32; 3]], out: &mut Vec<StepSnapshot>| {
+    let mut snap = |name: &str, x: &[[f64; 2]], t: &[[u32; 3]], out: &mut Vec<StepSnapshot>| {
         if opt.keep_snapshots {
-            out.push(StepSnapshot {
+            let s = StepSnapshot {
                 name: name.into(),
                 positions: x.to_vec(),
                 triangles: t.to_vec(),
-            });
+            };
+            on_snapshot(&s);
+            out.push(s);
         }
     };
     if opt.steps[0] {

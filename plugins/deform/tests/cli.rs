@@ -338,3 +338,64 @@ fn msh_node_data_goes_along_one_step_and_path() {
         );
     }
 }
+
+#[test]
+fn writing_during_the_run_gives_the_files_of_writing_after_it() {
+    use halfmesh_deform::output::{
+        deform_and_write, write_snapshots, zoom_window, OutputOptions, Snapshot,
+    };
+    let case = halfmesh_deform::bench::BenchCase::load(&bench("cylinder")).unwrap();
+    let mesh = halfmesh::io::read(&bench("cylinder").join("mesh.msh"), None).unwrap();
+    let targets = case.targets();
+    let positions = mesh.positions_2d();
+    let moving: Vec<u32> = targets.iter().map(|t| t.0).collect();
+    let oo = OutputOptions {
+        zoom: zoom_window(&moving, &positions, &case.moved, 0.2),
+        final_name: Some("deformed.msh".into()),
+        ..Default::default()
+    };
+    let opt = halfmesh_deform::Options {
+        keep_snapshots: true,
+        ..Default::default()
+    };
+    // After: the run, then every snapshot in parallel.
+    let d = halfmesh_deform::deform(&positions, &mesh.triangles, &targets, &opt).unwrap();
+    let mut snaps = vec![
+        Snapshot {
+            label: "initial",
+            positions: &positions,
+            triangles: &mesh.triangles,
+        },
+        Snapshot {
+            label: "boundary_moved",
+            positions: &case.moved,
+            triangles: &mesh.triangles,
+        },
+    ];
+    for s in &d.snapshots {
+        snaps.push(Snapshot {
+            label: &s.name,
+            positions: &s.positions,
+            triangles: &s.triangles,
+        });
+    }
+    let after = tmp("after");
+    let listed_after = write_snapshots(&after, &mesh, &positions, &snaps, &oo).unwrap();
+    // During: each snapshot as the run makes it.
+    let during = tmp("during");
+    let (d2, files) = deform_and_write(&during, &mesh, &targets, &opt, &oo, &mut |_| {}).unwrap();
+    let listed_during = files.unwrap();
+    assert_eq!(d2.positions, d.positions);
+    let names = |l: &[PathBuf]| -> Vec<String> {
+        l.iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect()
+    };
+    assert_eq!(names(&listed_during), names(&listed_after));
+    assert!(listed_after.len() >= 10, "{:?}", names(&listed_after));
+    let (a, b) = (files_of(&after), files_of(&during));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    for (name, bytes) in &a {
+        assert!(bytes == &b[name], "{} differs", name.display());
+    }
+}

@@ -8,9 +8,9 @@ use halfmesh::io::render::{png_to_bytes, RenderOptions};
 use halfmesh::io::vtk::{write_vtk, VtkExtras};
 use halfmesh_deform::bench::BenchCase;
 use halfmesh_deform::output::{
-    with_snapshot, write_snapshots, zoom_window, OutputOptions, Snapshot,
+    deform_and_write, with_snapshot, zoom_window, OutputOptions, Snapshot,
 };
-use halfmesh_deform::{deform, Options};
+use halfmesh_deform::Options;
 
 /// Peak resident set of this process since the last [`reset_peak`], bytes.
 fn peak_rss() -> Option<u64> {
@@ -82,21 +82,6 @@ pub fn run(cases: &[String]) {
             keep_snapshots: true,
             ..Options::default()
         };
-        let d = match deform(&positions, &mesh.triangles, &targets, &opt) {
-            Ok(d) => d,
-            Err(e) => {
-                println!(
-                    "{name}: deformation failed after {:.2} s: {e}",
-                    t0.elapsed().as_secs_f64()
-                );
-                continue;
-            }
-        };
-        let mut steps = [0.0; 4];
-        for s in &d.report.steps {
-            steps[(s.step - 1) as usize] = s.seconds;
-        }
-        let t_out = Instant::now();
         let out = std::env::temp_dir().join(format!("deform-bench-{}-{name}", std::process::id()));
         let mut moved = positions.clone();
         for &(v, p) in &targets {
@@ -107,25 +92,6 @@ pub fn run(cases: &[String]) {
             .filter(|(v, p)| positions[*v as usize] != *p)
             .map(|(v, _)| *v)
             .collect();
-        let mut snapshots = vec![
-            Snapshot {
-                label: "initial",
-                positions: &positions,
-                triangles: &mesh.triangles,
-            },
-            Snapshot {
-                label: "boundary_moved",
-                positions: &moved,
-                triangles: &mesh.triangles,
-            },
-        ];
-        for s in &d.snapshots {
-            snapshots.push(Snapshot {
-                label: &s.name,
-                positions: &s.positions,
-                triangles: &s.triangles,
-            });
-        }
         let oo = OutputOptions {
             zoom: zoom_window(&moving, &positions, &moved, 0.2),
             svg: false,
@@ -133,12 +99,42 @@ pub fn run(cases: &[String]) {
             inputs: vec![mesh_path.clone()],
             final_fields: Vec::new(),
         };
-        let written = write_snapshots(&out, &mesh, &positions, &snapshots, &oo);
-        let outputs = t_out.elapsed().as_secs_f64();
-        let total = t0.elapsed().as_secs_f64();
+        // The steps alone first (no snapshots, no files): the baseline the
+        // outputs are measured against, so that a slower step under the
+        // writer's load counts against the outputs.
+        let t_base = Instant::now();
+        let baseline =
+            halfmesh_deform::deform(&positions, &mesh.triangles, &targets, &Options::default())
+                .map(|_| t_base.elapsed().as_secs_f64())
+                .unwrap_or(f64::NAN);
+        // As the command line does: each step's files are written by a
+        // second thread while the next steps run.
+        let t_run = Instant::now();
+        let (d, written) = match deform_and_write(&out, &mesh, &targets, &opt, &oo, &mut |_| {}) {
+            Ok(r) => r,
+            Err(e) => {
+                println!(
+                    "{name}: deformation failed after {:.2} s: {e}",
+                    t0.elapsed().as_secs_f64()
+                );
+                continue;
+            }
+        };
+        let run = t_run.elapsed().as_secs_f64();
+        let mut steps = [0.0; 4];
+        for s in &d.report.steps {
+            steps[(s.step - 1) as usize] = s.seconds;
+        }
+        // What the outputs add to the steps' own time (the rest of the run).
+        let outputs = run - steps.iter().sum::<f64>();
+        let final_snapshot = d.snapshots.last().map(|s| Snapshot {
+            label: &s.name,
+            positions: &s.positions,
+            triangles: &s.triangles,
+        });
+        let total = t0.elapsed().as_secs_f64() - baseline;
         let peak = peak_rss().filter(|_| tracked);
         let n = mesh.triangles.len() as f64;
-        let st: f64 = steps.iter().sum();
         println!(
             "{:<15} {:>9} {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.3} {:>8.0} {:>6.1}% {:>7.2} {:>8} {:>8}",
             name,
@@ -152,7 +148,7 @@ pub fn run(cases: &[String]) {
             total,
             total / n * 1e9,
             100.0 * outputs / total,
-            (st + outputs) / st,
+            run / baseline,
             peak.map_or("?".into(), |b| format!("{:.0}", b as f64 / 1e6)),
             peak.map_or("?".into(), |b| format!("{:.0}", b as f64 / n)),
         );
@@ -169,10 +165,10 @@ pub fn run(cases: &[String]) {
             )),
             Err(e) => notes.push(format!("{name}: writing the outputs failed: {e}")),
         }
-        notes.push(per_file_costs(&mesh, snapshots.last(), &out, n));
+        notes.push(per_file_costs(&mesh, final_snapshot.as_ref(), &out, n));
         let _ = std::fs::remove_dir_all(&out);
     }
-    println!("(out/st: steps + outputs over the steps alone, target <= 1.3; read excluded)");
+    println!("(out/st: the run with every output over the same run without (measured first), target <= 1.3; read excluded)");
     for n in notes {
         println!("{n}");
     }

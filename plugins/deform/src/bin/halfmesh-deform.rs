@@ -14,7 +14,7 @@ use halfmesh_deform::adapt::AdaptMesh;
 use halfmesh_deform::femwarp::Coefficients;
 use halfmesh_deform::frames::{follow_path, FrameView, PathOptions, TargetsAt};
 use halfmesh_deform::motion::{targets_from_csv, Motion, MAX_FRAMES};
-use halfmesh_deform::output::{write_snapshots, zoom_window, OutputOptions, Snapshot};
+use halfmesh_deform::output::{deform_and_write, zoom_window, OutputOptions, Snapshot};
 use halfmesh_deform::path::{
     displacement, explicit_targets, fields_of, motion_targets, to_mesh_data, velocity, Field,
 };
@@ -745,73 +745,74 @@ fn execute(
     };
     let mut opt = opt.clone();
     opt.keep_snapshots = true;
-    let Deformed {
-        positions: x,
-        triangles: tris,
-        report,
-        snapshots: steps,
-    } = deform_with_progress(positions, &mesh.triangles, targets, &opt, &mut on_step)
-        .map_err(invalid)?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
-
     let mut moved = positions.to_vec();
     for &(v, p) in targets {
         moved[v as usize] = p;
     }
-    let zoom = zoom_window(moving, positions, &moved, 0.2);
-    // Initial, boundary moved, then the mesh after every step run (the
-    // paper's figures); the final mesh closes the list.
-    let mut snapshots = vec![
-        Snapshot {
-            label: "initial",
-            positions,
-            triangles: &mesh.triangles,
-        },
-        Snapshot {
-            label: "boundary_moved",
-            positions: &moved,
-            triangles: &mesh.triangles,
-        },
-    ];
-    for s in &steps {
-        snapshots.push(Snapshot {
-            label: &s.name,
-            positions: &s.positions,
-            triangles: &s.triangles,
-        });
-    }
-    if steps
-        .last()
-        .is_none_or(|s| s.positions != x || s.triangles != tris)
-    {
-        snapshots.push(Snapshot {
-            label: "final",
-            positions: &x,
-            triangles: &tris,
-        });
-    }
     let oo = OutputOptions {
-        zoom,
+        zoom: zoom_window(moving, positions, &moved, 0.2),
         svg: common.svg,
         final_name,
         inputs: inputs.clone(),
         final_fields: fields.to_vec(),
     };
-    let written = if common.no_pictures {
+    let (report, written) = if common.no_pictures {
+        let Deformed {
+            positions: x,
+            triangles: tris,
+            report,
+            snapshots: steps,
+        } = deform_with_progress(positions, &mesh.triangles, targets, &opt, &mut on_step)
+            .map_err(invalid)?;
+        // Initial, boundary moved, then the mesh after every step run (the
+        // paper's figures); the final mesh closes the list.
+        let mut snapshots = vec![
+            Snapshot {
+                label: "initial",
+                positions,
+                triangles: &mesh.triangles,
+            },
+            Snapshot {
+                label: "boundary_moved",
+                positions: &moved,
+                triangles: &mesh.triangles,
+            },
+        ];
+        for s in &steps {
+            snapshots.push(Snapshot {
+                label: &s.name,
+                positions: &s.positions,
+                triangles: &s.triangles,
+            });
+        }
+        if steps
+            .last()
+            .is_none_or(|s| s.positions != x || s.triangles != tris)
+        {
+            snapshots.push(Snapshot {
+                label: "final",
+                positions: &x,
+                triangles: &tris,
+            });
+        }
         let mut v = Vec::new();
+        std::fs::create_dir_all(out).map_err(|e| invalid(format!("{}: {e}", out.display())))?;
         for s in &snapshots {
             let m = halfmesh_deform::output::with_snapshot(mesh, s);
             let p = out.join(format!("{}.vtk", s.label));
-            std::fs::create_dir_all(out).map_err(|e| invalid(format!("{}: {e}", out.display())))?;
             io::vtk::write_vtk(&p, &m, &Default::default(), &[]).map_err(invalid)?;
             v.push(p);
         }
-        v
+        (report, v)
     } else {
-        write_snapshots(out, mesh, positions, &snapshots, &oo).map_err(invalid)?
+        // Each step's files are written while the next steps run.
+        let (d, files) =
+            deform_and_write(out, mesh, targets, &opt, &oo, &mut on_step).map_err(invalid)?;
+        (d.report, files.map_err(invalid)?)
     };
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     if !report.success && allow_fallback {
         // The caller follows the motion in increments instead.
         return Ok(Err(report));
