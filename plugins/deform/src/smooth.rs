@@ -26,7 +26,7 @@ use halfmesh::geom::orient2d;
 
 use crate::kernels::{area2, imr_grad, imr_vertex, IMR_K};
 use crate::nlcg::{nlcg, CgRule, NlcgOptions, Objective};
-use crate::topology::{vertex_neighbors, vertex_triangles, Csr};
+use crate::topology::{vertex_triangles, Csr};
 
 /// Settings of step 4.
 #[derive(Clone, Copy, Debug)]
@@ -171,7 +171,6 @@ pub fn smooth_local_from(
     let n = x.len();
     let vt = vertex_triangles(n, tris);
     let stars = Stars::new(n, tris, &vt);
-    let nb = vertex_neighbors(n, tris, &vt);
     let mut dirty: Vec<bool> = match start {
         Some(s) if s.len() == n => (0..n).map(|v| s[v] && !fixed[v]).collect(),
         _ => fixed.iter().map(|f| !f).collect(),
@@ -215,7 +214,9 @@ pub fn smooth_local_from(
             rep.evaluations += 1;
             if let Some(gain) = newton_vertex(v, x, stars.row(v), opt.power) {
                 if gain > opt.tolerance {
-                    for &w in nb.row(v) {
+                    // The star's far edges hold every neighbour (twice over
+                    // in the interior; marking is idempotent).
+                    for &w in stars.row(v).iter().flatten() {
                         if !fixed[w as usize] {
                             dirty[w as usize] = true;
                         }
