@@ -16,9 +16,12 @@ trap 'rm -rf "$work"' EXIT
 python3 -m venv "$work/venv"
 "$work/venv/bin/pip" install --quiet --disable-pip-version-check meshio
 
-# The dev build is already there after `cargo test`; a release build would double CI time.
-cargo build --quiet --manifest-path "$root/Cargo.toml" --bin halfmesh
+# The dev build `cargo test` made (a release build would double CI time, and
+# a build of the binary alone would resolve other features and compile again).
 bin="$root/target/debug/halfmesh"
+if [ ! -x "$bin" ]; then
+  cargo build --quiet --manifest-path "$root/Cargo.toml" --bin halfmesh
+fi
 "$bin" convert "$input" "$work/out.msh"
 "$bin" convert "$input" "$work/out.vtk"
 

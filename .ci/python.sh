@@ -13,8 +13,11 @@ python3 -m venv "$work/venv"
 MATURIN_PEP517_ARGS="--profile dev" "$work/venv/bin/pip" install --quiet \
   --disable-pip-version-check ./python pytest meshio
 
-# The CLI the tests compare against: the dev build `cargo test` made.
-cargo build --quiet -p halfmesh-deform --bin halfmesh-deform
+# The CLI the tests compare against: the dev build `cargo test` made (a
+# build of it alone would resolve other features and compile it again).
+if [ ! -x target/debug/halfmesh-deform ]; then
+  cargo build --quiet -p halfmesh-deform --bin halfmesh-deform
+fi
 log="$work/pytest.log"
 set +e
 HALFMESH_DEFORM="$root/target/debug/halfmesh-deform" \
