@@ -7,9 +7,9 @@ use halfmesh::geom::QualityStats;
 use halfmesh::io::{Group, MeshData};
 use halfmesh::Mesh2;
 use halfmesh_deform::femwarp::Coefficients;
-use halfmesh_deform::frames::{follow_path, FrameReport, FrameView, PathOptions, TargetsAt};
+use halfmesh_deform::frames::{follow_path, FrameReport, FrameView, PathOptions};
 use halfmesh_deform::motion::{boundary_groups, Motion};
-use halfmesh_deform::path::{explicit_targets as path_targets, motion_targets};
+use halfmesh_deform::path::Source;
 use halfmesh_deform::pipeline::{deform_with_progress, CoefficientChoice};
 use halfmesh_deform::report::{MeshSize, Report, StepReport};
 use halfmesh_deform::topology::boundary_edges;
@@ -260,11 +260,7 @@ pub(crate) fn deform(
             ))
         }
     };
-    let n_frames = match (&source, frames) {
-        (_, Some(n)) => n,
-        (Source::Motion(m), None) => m.frame_count(),
-        (Source::Targets(_), None) => 1,
-    };
+    let n_frames = frames.unwrap_or_else(|| source.frame_count());
 
     let callback = |py: Python<'_>, json_text: Result<String, serde_json::Error>| -> PyResult<()> {
         let Some(cb) = &progress else { return Ok(()) };
@@ -343,12 +339,6 @@ pub(crate) fn deform(
 /// Final positions, triangles and the report of a run.
 type Deformation = (Vec<[f64; 2]>, Vec<[u32; 3]>, Report);
 
-/// Where the boundary goes: a motion file's moves, or explicit targets.
-enum Source {
-    Motion(Box<Motion>),
-    Targets(Vec<(u32, [f64; 2])>),
-}
-
 /// `input` with the boundary edges of each named group as tagged line
 /// elements (tag = position in `named` + 1), which the frame loop follows
 /// through its splits and collapses. A `MeshData` input keeps its own.
@@ -401,24 +391,14 @@ fn along_path(
     let mesh = tagged(input, named);
     let start = halfmesh_deform::path::start(&mesh, &[]).map_err(DeformError::Input)?;
     let positions = mesh.positions_2d();
-    let (times, along): (Vec<f64>, Box<TargetsAt<'_>>) = match source {
-        Source::Motion(m) => (
-            (0..=n).map(|k| m.frame_time(k, n)).collect(),
-            motion_targets(m),
-        ),
-        Source::Targets(t) => (
-            (0..=n).map(|k| k as f64 / n as f64).collect(),
-            path_targets(&positions, t),
-        ),
-    };
+    let (times, along) = source.schedule(&positions, n);
     let mut popt = PathOptions {
         method: opt.clone(),
         adapt,
         ..PathOptions::default()
     };
     popt.method.keep_snapshots = false;
-    // Explicit targets find their vertices by position: the boundary is not refined.
-    popt.rules.boundary = matches!(source, Source::Motion(_));
+    popt.rules.boundary = source.refines_boundary();
     let initial = QualityStats::of(&start.state.positions, &start.state.triangles);
     let outcome = follow_path(
         start.state,

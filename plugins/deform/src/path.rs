@@ -121,6 +121,48 @@ pub fn to_mesh_data(state: &AdaptMesh, input: &MeshData) -> MeshData {
     }
 }
 
+/// Where the boundary goes along a path: a motion file's moves, or
+/// explicit targets (CSV, a target mesh) reached in a straight line.
+#[derive(Clone, Debug)]
+pub enum Source {
+    /// A motion file.
+    Motion(Box<Motion>),
+    /// Explicit targets `(vertex, position)`.
+    Targets(Vec<(u32, [f64; 2])>),
+}
+
+impl Source {
+    /// Frames to follow when none are asked for: the motion's own, else 1.
+    pub fn frame_count(&self) -> usize {
+        match self {
+            Source::Motion(m) => m.frame_count(),
+            Source::Targets(_) => 1,
+        }
+    }
+
+    /// The times of `n` frames (frame 0 first) and the targets along them;
+    /// `positions` are the initial ones (explicit targets find their
+    /// vertices by them).
+    pub fn schedule(&self, positions: &[[f64; 2]], n: usize) -> (Vec<f64>, Box<TargetsAt<'_>>) {
+        match self {
+            Source::Motion(m) => (
+                (0..=n).map(|k| m.frame_time(k, n)).collect(),
+                motion_targets(m),
+            ),
+            Source::Targets(t) => (
+                (0..=n).map(|k| k as f64 / n as f64).collect(),
+                explicit_targets(positions, t),
+            ),
+        }
+    }
+
+    /// Whether the adaptation may refine the boundary: explicit targets
+    /// find their vertices by position, which new ones would not have.
+    pub fn refines_boundary(&self) -> bool {
+        matches!(self, Source::Motion(_))
+    }
+}
+
 /// Targets along `motion`'s path (see [`TargetsAt`]).
 pub fn motion_targets(motion: &Motion) -> Box<TargetsAt<'_>> {
     Box::new(move |reference, groups, t| motion.resolve_at(reference, groups, t))

@@ -16,7 +16,7 @@ use halfmesh_deform::frames::{follow_path, FrameView, PathOptions, TargetsAt};
 use halfmesh_deform::motion::{targets_from_csv, Motion, MAX_FRAMES};
 use halfmesh_deform::output::{deform_and_write, zoom_window, OutputOptions, Snapshot};
 use halfmesh_deform::path::{
-    displacement, explicit_targets, fields_of, motion_targets, to_mesh_data, velocity, Field,
+    displacement, fields_of, motion_targets, to_mesh_data, velocity, Field, Source,
 };
 use halfmesh_deform::pipeline::{deform_with_progress, CoefficientChoice, Options};
 use halfmesh_deform::report::{MeshSize, Report, StepReport};
@@ -240,14 +240,6 @@ fn groups_of(mesh: &MeshData) -> Vec<(String, Vec<u32>)> {
         .collect()
 }
 
-/// Where the boundary goes, along the path.
-enum Source {
-    /// A motion file.
-    Motion(Box<Motion>),
-    /// Explicit targets (CSV or a target mesh), reached in a straight line.
-    Targets(Vec<(u32, [f64; 2])>),
-}
-
 fn run_files(run: &RunArgs) -> Result<u8, Failure> {
     let opt = options(&run.common)?;
     let (mesh, fields) = read_mesh(&run.mesh)?;
@@ -296,11 +288,10 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
             )
         }
     };
-    let frames = match (&source, run.common.frames) {
-        (_, Some(n)) => n as usize,
-        (Source::Motion(m), None) => m.frame_count(),
-        (Source::Targets(_), None) => 1,
-    };
+    let frames = run
+        .common
+        .frames
+        .map_or_else(|| source.frame_count(), |n| n as usize);
     let (targets, moving) = match &source {
         Source::Motion(m) => {
             // The whole path is checked before any work.
@@ -339,22 +330,13 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         .map(|e| format!("deformed.{e}"));
     let inputs = vec![run.mesh.clone(), run.motion.clone()];
     let path = |prior: Option<Report>| {
-        let (times, along): (Vec<f64>, Box<TargetsAt<'_>>) = match &source {
-            Source::Motion(m) => (
-                (0..=frames).map(|k| m.frame_time(k, frames)).collect(),
-                motion_targets(m),
-            ),
-            Source::Targets(t) => (
-                (0..=frames).map(|k| k as f64 / frames as f64).collect(),
-                explicit_targets(&positions, t),
-            ),
-        };
+        let (times, along) = source.schedule(&positions, frames);
         let p = PathRun {
             mesh: &mesh,
             fields: &fields,
             times,
             targets: along,
-            boundary_adapt: matches!(source, Source::Motion(_)),
+            boundary_adapt: source.refines_boundary(),
         };
         run_path(
             &p,
