@@ -36,6 +36,8 @@ use halfmesh::geom::{imr, orient2d};
 use halfmesh::improve::delaunay::{make_delaunay_with, DelaunayOptions};
 use halfmesh::{EdgeId, HalfedgeId, Mesh2, VertexId};
 
+use crate::swap::DelaunaySwapper;
+
 /// Thresholds of [`adapt`], as multiples of the local target length.
 #[derive(Clone, Copy, Debug)]
 pub struct SizeRules {
@@ -421,6 +423,16 @@ pub enum AdaptError {
 /// validated by the core, so the result is a valid mesh whenever `m` was.
 /// Vertices keep their order; removed ones drop out and new ones follow.
 pub fn adapt(m: &AdaptMesh, rules: &SizeRules) -> Result<(AdaptMesh, AdaptReport), AdaptError> {
+    adapt_keeping_mesh(m, rules).map(|(out, rep, _)| (out, rep))
+}
+
+/// [`adapt`], also handing back its half-edge mesh (constrained Delaunay
+/// at the returned positions) as a swapper for the smoothing rounds that
+/// follow, so they need not build it again.
+pub(crate) fn adapt_keeping_mesh(
+    m: &AdaptMesh,
+    rules: &SizeRules,
+) -> Result<(AdaptMesh, AdaptReport, DelaunaySwapper), AdaptError> {
     let n = m.positions.len();
     for (what, got) in [
         ("size", m.size.len()),
@@ -503,7 +515,7 @@ pub fn adapt(m: &AdaptMesh, rules: &SizeRules) -> Result<(AdaptMesh, AdaptReport
         reference: rows.iter().map(|&r| w.reference[r]).collect(),
         data: w.data.gather(&rows),
     };
-    Ok((out, rep))
+    Ok((out, rep, DelaunaySwapper::from_mesh(w.mesh, ix.vertex_ids)))
 }
 
 /// Boundary edges (as vertex rows, in the direction of the boundary loop)

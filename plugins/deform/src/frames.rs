@@ -21,9 +21,9 @@
 
 use std::time::Instant;
 
-use halfmesh::geom::QualityStats;
+use halfmesh::geom::{orient2d, QualityStats};
 
-use crate::adapt::{adapt, AdaptError, AdaptMesh, AdaptReport, SizeRules};
+use crate::adapt::{adapt_keeping_mesh, AdaptError, AdaptMesh, AdaptReport, SizeRules};
 use crate::femwarp::{Coefficients, Femwarp, SymbolicFactor};
 use crate::motion::MotionError;
 use crate::pipeline::{swap_and_smooth, CoefficientChoice, DeformError, Options};
@@ -48,6 +48,14 @@ pub struct PathOptions {
     pub adapt: bool,
     /// How often an increment may be halved.
     pub max_halvings: usize,
+    /// Smoothing tolerance of every increment but the one that ends the
+    /// path (which converges to the method's own tolerance). The next
+    /// frame starts from this one's positions and smooths on, so converging
+    /// every intermediate frame buys little.
+    pub frame_tolerance: f64,
+    /// Over-relaxation of the smoothing's Newton steps in every increment
+    /// ([`crate::smooth::SmoothOptions::relaxation`]).
+    pub relaxation: f64,
 }
 
 impl Default for PathOptions {
@@ -57,6 +65,8 @@ impl Default for PathOptions {
             rules: SizeRules::default(),
             adapt: true,
             max_halvings: 7,
+            frame_tolerance: 1e-3,
+            relaxation: 1.3,
         }
     }
 }
@@ -132,6 +142,8 @@ struct Runner<'a> {
     field: SizeField,
     initial_triangles: usize,
     frame: FrameReport,
+    /// The path's last time: the increment that reaches it converges fully.
+    end: f64,
 }
 
 /// Follows the motion through `times` (`times[0]` is the start, where
@@ -165,6 +177,7 @@ pub fn follow_path<E: From<DeformError>>(
         field: SizeField::from_mesh(&start.positions, &start.triangles, &start.boundary),
         initial_triangles: start.triangles.len().max(1),
         frame: empty_frame(),
+        end: times.last().copied().unwrap_or(0.0),
     };
     let mut state = start;
     let mut frames = Vec::new();
@@ -317,6 +330,7 @@ impl Runner<'_> {
         }
         self.frame.substeps += 1;
         state.positions = x;
+        let mut delaunay = None;
         if self.opt.adapt || method.steps[2] {
             let rules = if self.opt.adapt {
                 self.opt.rules
@@ -338,22 +352,76 @@ impl Runner<'_> {
             for h in &mut state.size {
                 *h *= gain;
             }
-            let (next, rep) = adapt(state, &rules).map_err(adapt_error)?;
+            let (next, rep, swapper) = adapt_keeping_mesh(state, &rules).map_err(adapt_error)?;
             *state = next;
             self.count(&rep);
+            delaunay = if rep.splits > 0 && self.place_new_boundary(state, t1)? {
+                None // positions moved: the swapper's copy is stale
+            } else {
+                Some(swapper)
+            };
         }
         let fixed = boundary_flags(state);
         // Flipped triangles keep their slot's tag: tags only differ across
         // 2D groups, whose shared edges are not worth a constraint here.
+        let mut method = method.clone();
+        method.smooth.relaxation = self.opt.relaxation;
+        if t1 != self.end {
+            method.smooth.tolerance = method.smooth.tolerance.max(self.opt.frame_tolerance);
+        }
         let imp = swap_and_smooth(
             &mut state.positions,
             &mut state.triangles,
             &fixed,
             self.worst_allowed,
-            method,
+            &method,
+            delaunay,
         )?;
         self.frame.flips += imp.flips;
         Ok(Ok(()))
+    }
+
+    /// A boundary split puts its vertex at the midpoint of the edge's
+    /// current ends, a rounding away from where the motion puts the
+    /// vertex's reference position. This moves such vertices onto their
+    /// targets wherever every triangle around stays strictly
+    /// counter-clockwise (exact), so the boundary is where the motion says.
+    /// Returns whether any vertex moved.
+    fn place_new_boundary(&self, state: &mut AdaptMesh, t: f64) -> Result<bool, DeformError> {
+        let groups = groups_of(state, self.names);
+        let targets = (self.targets_at)(&state.reference, &groups, t)?;
+        let off: Vec<(u32, [f64; 2])> = targets
+            .into_iter()
+            .filter(|&(v, p)| state.positions.get(v as usize).is_some_and(|&q| q != p))
+            .collect();
+        if off.is_empty() {
+            return Ok(false);
+        }
+        let mut star: Vec<Vec<[u32; 3]>> = vec![Vec::new(); off.len()];
+        let slot: std::collections::HashMap<u32, usize> =
+            off.iter().enumerate().map(|(i, &(v, _))| (v, i)).collect();
+        for t in &state.triangles {
+            for v in t {
+                if let Some(&i) = slot.get(v) {
+                    star[i].push(*t);
+                }
+            }
+        }
+        let mut moved = false;
+        for (i, &(v, p)) in off.iter().enumerate() {
+            let old = state.positions[v as usize];
+            state.positions[v as usize] = p;
+            let x = &state.positions;
+            let ok = star[i]
+                .iter()
+                .all(|t| orient2d(x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]) > 0.0);
+            if ok {
+                moved = true;
+            } else {
+                state.positions[v as usize] = old;
+            }
+        }
+        Ok(moved)
     }
 
     fn count(&mut self, r: &AdaptReport) {

@@ -284,7 +284,7 @@ pub fn deform_observed(
         message =
             format!("{tangled} triangles remain inverted after untangling; steps 3-4 skipped");
     } else {
-        let r = swap_and_smooth(&mut x, &mut tris, &fixed, initial.max, opt)?;
+        let r = swap_and_smooth(&mut x, &mut tris, &fixed, initial.max, opt, None)?;
         if let Some((p, t)) = &r.first_swap_mesh {
             snap("swap", p, t, &mut snapshots);
         }
@@ -370,15 +370,19 @@ pub(crate) struct Improved {
 /// Steps 3–4 on an untangled mesh: Delaunay swaps and smoothing alternate
 /// until a round makes no flip (at most [`Options::max_rounds`]); the
 /// default optimizer then repairs the triangles worse than `worst_allowed`
-/// and ends with a `Σ q^max_power` pass.
+/// and ends with a `Σ q^max_power` pass. A `delaunay` swapper says the mesh
+/// is already constrained Delaunay at `x` (it was just adapted): the first
+/// round's swaps are skipped and later rounds use it.
 pub(crate) fn swap_and_smooth(
     x: &mut [[f64; 2]],
     tris: &mut Vec<[u32; 3]>,
     fixed: &[bool],
     worst_allowed: f64,
     opt: &Options,
+    delaunay: Option<DelaunaySwapper>,
 ) -> Result<Improved, DeformError> {
     let n = x.len();
+    let skip_first_swap = delaunay.is_some();
     let (swap_on, smooth_on) = (opt.steps[2], opt.steps[3]);
     let mut out = Improved {
         flips: 0,
@@ -395,11 +399,11 @@ pub(crate) fn swap_and_smooth(
     } else {
         1
     };
-    let mut swapper: Option<DelaunaySwapper> = None;
+    let mut swapper = delaunay;
     for round in 0..rounds_max {
         out.rounds += 1;
         let mut f_round = 0;
-        if swap_on {
+        if swap_on && !(round == 0 && skip_first_swap) {
             let t = Instant::now();
             // Optionally swap by quality after the first round (the
             // Delaunay criterion would undo those flips every round).

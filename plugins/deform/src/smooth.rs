@@ -40,6 +40,12 @@ pub struct SmoothOptions {
     /// paper's objective is `p = 2`). Larger `p` weighs the worst element of
     /// each star more and pulls the maximum down.
     pub power: i32,
+    /// Over-relaxation of the Newton step (local only): the step tried first
+    /// is this multiple of the Newton step, then the Newton step itself, then
+    /// halvings. Gauss–Seidel sweeps shrink long-wavelength errors slowly,
+    /// and a factor above 1 speeds that up where many sweeps add up (the
+    /// frames of a path); 1 is plain Newton.
+    pub relaxation: f64,
 }
 
 impl Default for SmoothOptions {
@@ -48,6 +54,7 @@ impl Default for SmoothOptions {
             max_iterations: 50,
             tolerance: 1e-4,
             power: 2,
+            relaxation: 1.0,
         }
     }
 }
@@ -212,7 +219,7 @@ pub fn smooth_local_from(
             let v = v as usize;
             dirty[v] = false;
             rep.evaluations += 1;
-            if let Some(gain) = newton_vertex(v, x, stars.row(v), opt.power) {
+            if let Some(gain) = newton_vertex(v, x, stars.row(v), opt.power, opt.relaxation) {
                 if gain > opt.tolerance {
                     // The star's far edges hold every neighbour (twice over
                     // in the interior; marking is idempotent).
@@ -235,7 +242,13 @@ pub fn smooth_local_from(
 /// the relative decrease achieved. The current star is valid (only
 /// positions checked by [`star_value`] are ever written), so its value
 /// comes with the derivatives.
-fn newton_vertex(v: usize, x: &mut [[f64; 2]], star: &[[u32; 2]], power: i32) -> Option<f64> {
+fn newton_vertex(
+    v: usize,
+    x: &mut [[f64; 2]],
+    star: &[[u32; 2]],
+    power: i32,
+    relaxation: f64,
+) -> Option<f64> {
     let pw = f64::from(power);
     let p = x[v];
     let mut f_start = 0.0;
@@ -266,7 +279,7 @@ fn newton_vertex(v: usize, x: &mut [[f64; 2]], star: &[[u32; 2]], power: i32) ->
         return Some(0.0);
     }
     let d = [-(c * g[0] - b * g[1]) / det, -(a * g[1] - b * g[0]) / det];
-    let mut t = 1.0;
+    let mut t = relaxation.max(1.0);
     for _ in 0..20 {
         let q = [p[0] + t * d[0], p[1] + t * d[1]];
         if let Some(fq) = star_value(q, x, star, power) {
@@ -275,7 +288,7 @@ fn newton_vertex(v: usize, x: &mut [[f64; 2]], star: &[[u32; 2]], power: i32) ->
                 return Some((f_start - fq) / f_start);
             }
         }
-        t *= 0.5;
+        t = if t > 1.0 { 1.0 } else { 0.5 * t };
     }
     Some(0.0)
 }
@@ -402,7 +415,7 @@ pub fn repair_worst(
                 for &v in &patch {
                     if !fixed[v as usize] {
                         let star = star_of(tris, &vt, v);
-                        newton_vertex(v as usize, x, &star, power);
+                        newton_vertex(v as usize, x, &star, power, 1.0);
                     }
                 }
             }

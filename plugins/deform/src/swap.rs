@@ -65,6 +65,17 @@ impl DelaunaySwapper {
         })
     }
 
+    /// A swapper over a half-edge mesh someone else built, whose vertex
+    /// `ids[i]` is row `i` of the flat arrays (as `to_indexed` gives them).
+    pub(crate) fn from_mesh(mesh: Mesh2, ids: Vec<halfmesh::VertexId>) -> Self {
+        let row_to_input = (0..ids.len() as u32).collect();
+        DelaunaySwapper {
+            mesh,
+            ids,
+            row_to_input,
+        }
+    }
+
     /// Moves the vertices to `positions` (same vertex set), flips to the
     /// constrained Delaunay triangulation and returns its triangles.
     pub fn swap(&mut self, positions: &[[f64; 2]]) -> Result<Swapped, SwapError> {
