@@ -376,6 +376,7 @@ impl Runner<'_> {
             self.worst_allowed,
             &method,
             delaunay,
+            t1 != self.end,
         )?;
         self.frame.flips += imp.flips;
         Ok(Ok(()))

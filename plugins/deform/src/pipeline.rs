@@ -24,7 +24,9 @@ use thiserror::Error;
 use crate::femwarp::{Coefficients, Femwarp, FemwarpError, SymbolicFactor};
 use crate::motion::{check_boundary, MotionError};
 use crate::report::{MeshSize, Report, StepReport};
-use crate::smooth::{repair_worst, smooth_local, smooth_local_from, smooth_paper, SmoothOptions};
+use crate::smooth::{
+    imr_value, repair_worst, smooth_local, smooth_local_from, smooth_paper, SmoothOptions,
+};
 use crate::swap::{delaunay_swaps, quality_swaps, DelaunaySwapper, SwapError};
 use crate::topology::{boundary_edges, boundary_vertices, count_inverted};
 use crate::untangle::{untangle_paper, LocalUntangler, UntangleOptions, UntangleReport};
@@ -284,7 +286,7 @@ pub fn deform_observed(
         message =
             format!("{tangled} triangles remain inverted after untangling; steps 3-4 skipped");
     } else {
-        let r = swap_and_smooth(&mut x, &mut tris, &fixed, initial.max, opt, None)?;
+        let r = swap_and_smooth(&mut x, &mut tris, &fixed, initial.max, opt, None, false)?;
         if let Some((p, t)) = &r.first_swap_mesh {
             snap("swap", p, t, &mut snapshots);
         }
@@ -372,7 +374,9 @@ pub(crate) struct Improved {
 /// default optimizer then repairs the triangles worse than `worst_allowed`
 /// and ends with a `Σ q^max_power` pass. A `delaunay` swapper says the mesh
 /// is already constrained Delaunay at `x` (it was just adapted): the first
-/// round's swaps are skipped and later rounds use it.
+/// round's swaps are skipped and later rounds use it. An `intermediate`
+/// frame of a path skips the high-power pass when no triangle is worse
+/// than `worst_allowed`.
 pub(crate) fn swap_and_smooth(
     x: &mut [[f64; 2]],
     tris: &mut Vec<[u32; 3]>,
@@ -380,6 +384,7 @@ pub(crate) fn swap_and_smooth(
     worst_allowed: f64,
     opt: &Options,
     delaunay: Option<DelaunaySwapper>,
+    intermediate: bool,
 ) -> Result<Improved, DeformError> {
     let n = x.len();
     let skip_first_swap = delaunay.is_some();
@@ -455,7 +460,18 @@ pub(crate) fn swap_and_smooth(
         out.flips += f;
         out.swap_seconds += t.elapsed().as_secs_f64();
     }
-    if smooth_on && opt.optimizer == Optimizer::Default && opt.max_power > opt.smooth.power {
+    // An intermediate frame needs the pass only where a triangle is worse
+    // than the initial worst (the next frame smooths on anyway).
+    let skip_high = intermediate
+        && tris.iter().all(|t| {
+            imr_value(x[t[0] as usize], x[t[1] as usize], x[t[2] as usize])
+                .is_some_and(|q| q <= worst_allowed)
+        });
+    if !skip_high
+        && smooth_on
+        && opt.optimizer == Optimizer::Default
+        && opt.max_power > opt.smooth.power
+    {
         // A last pass on Σ q^p with a high p pulls the worst elements down.
         let t = Instant::now();
         let hi = SmoothOptions {

@@ -131,7 +131,7 @@ fn ipow(mut a: f64, n: i32) -> f64 {
 /// IMR of the triangle `x, p, q` alone (the value of [`imr_vertex`], same
 /// arithmetic), or `None` when the floating-point area is not positive.
 #[inline]
-fn imr_value(x: [f64; 2], p: [f64; 2], q: [f64; 2]) -> Option<f64> {
+pub(crate) fn imr_value(x: [f64; 2], p: [f64; 2], q: [f64; 2]) -> Option<f64> {
     let a = 0.5 * area2(x, p, q);
     if a.is_nan() || a <= 0.0 {
         return None;
