@@ -312,7 +312,6 @@ pub fn repair_worst(
     threshold: f64,
     power: i32,
 ) -> (usize, Vec<bool>) {
-    use std::collections::HashMap;
     let n = x.len();
     let mut changed = vec![false; n];
     let tq = |x: &[[f64; 2]], t: [u32; 3]| {
@@ -328,15 +327,20 @@ pub fn repair_worst(
         return (0, changed);
     }
     bad.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-    // Directed edge (a, b) → the triangle that has it; vertex → triangles.
-    let mut owner: HashMap<(u32, u32), u32> = HashMap::with_capacity(tris.len() * 3);
+    // Vertex → triangles; the triangle that has the directed edge (a, b) is
+    // found among a's (a handful), kept current through the flips.
     let mut vt: Vec<Vec<u32>> = vec![Vec::new(); n];
     for (i, t) in tris.iter().enumerate() {
-        for k in 0..3 {
-            owner.insert((t[k], t[(k + 1) % 3]), i as u32);
-            vt[t[k] as usize].push(i as u32);
+        for &v in t {
+            vt[v as usize].push(i as u32);
         }
     }
+    let owner = |tris: &[[u32; 3]], vt: &[Vec<u32>], a: u32, b: u32| {
+        vt[a as usize].iter().copied().find(|&t| {
+            let t = tris[t as usize];
+            (0..3).any(|k| t[k] == a && t[(k + 1) % 3] == b)
+        })
+    };
     // IMRs around the quad, worst first: the same triangle slots before and
     // after a flip (the union of the four stars).
     let region = |x: &[[f64; 2]], tris: &[[u32; 3]], vt: &[Vec<u32>], patch: &[u32]| {
@@ -367,7 +371,7 @@ pub fn repair_worst(
         }
         for k in 0..3 {
             let (a, b, c) = (t1[k], t1[(k + 1) % 3], t1[(k + 2) % 3]);
-            let Some(&tj) = owner.get(&(b, a)) else {
+            let Some(tj) = owner(tris, &vt, b, a) else {
                 continue; // boundary edge
             };
             let t2 = tris[tj as usize];
@@ -377,7 +381,11 @@ pub fn repair_worst(
             let (n1, n2) = ([a, d, c], [d, b, c]);
             let ok =
                 |t: [u32; 3]| orient2d(x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]) > 0.0;
-            if !ok(n1) || !ok(n2) || owner.contains_key(&(c, d)) || owner.contains_key(&(d, c)) {
+            if !ok(n1)
+                || !ok(n2)
+                || owner(tris, &vt, c, d).is_some()
+                || owner(tris, &vt, d, c).is_some()
+            {
                 continue;
             }
             let quad = [a, b, c, d];
@@ -421,16 +429,6 @@ pub fn repair_worst(
             }
             let after = region(x, tris, &vt, &patch);
             if leximax_less(&after, &before) {
-                for t in [t1, t2] {
-                    for k in 0..3 {
-                        owner.remove(&(t[k], t[(k + 1) % 3]));
-                    }
-                }
-                for (i, t) in [(ti, n1), (tj, n2)] {
-                    for k in 0..3 {
-                        owner.insert((t[k], t[(k + 1) % 3]), i);
-                    }
-                }
                 for &v in &patch {
                     changed[v as usize] = true;
                 }
