@@ -12,6 +12,17 @@
 //! 4. **smooth** — Delaunay swaps and IMR smoothing rounds, the repair of
 //!    the worst triangles and the high-power pass (as in one-shot runs).
 //!
+//! Every increment but the one that ends the path smooths less: to a looser
+//! tolerance ([`PathOptions::frame_tolerance`]), and with the high-power pass
+//! only when a triangle is worse than the initial mesh's worst. The next
+//! increment starts from these positions and smooths on, so a full
+//! convergence in every frame would mostly be redone; the last increment
+//! converges as a one-shot run does. All increments use over-relaxed Newton
+//! steps ([`PathOptions::relaxation`]), which the sweeps of many frames add
+//! up to a faster convergence of the long-wavelength error. Measured on the
+//! stirrer's 72 frames: 4.75 s to 1.65 s for the method, final IMR average
+//! 1.043 to 1.041 times the initial, worst frame's maximum 1.03 to 1.05.
+//!
 //! An increment that cannot be untangled is halved, and each half gets the
 //! whole method, recursively, at most [`PathOptions::max_halvings`] times.
 //! Targets of moving boundary vertices come from their *reference*
@@ -49,9 +60,8 @@ pub struct PathOptions {
     /// How often an increment may be halved.
     pub max_halvings: usize,
     /// Smoothing tolerance of every increment but the one that ends the
-    /// path (which converges to the method's own tolerance). The next
-    /// frame starts from this one's positions and smooths on, so converging
-    /// every intermediate frame buys little.
+    /// path (which converges to the method's own tolerance); see the module
+    /// docs.
     pub frame_tolerance: f64,
     /// Over-relaxation of the smoothing's Newton steps in every increment
     /// ([`crate::smooth::SmoothOptions::relaxation`]).
