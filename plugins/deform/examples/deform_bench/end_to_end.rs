@@ -57,6 +57,16 @@ pub fn run(cases: &[String]) {
     let mut notes = Vec::new();
     for name in &cases {
         let dir = root.join(name);
+        // The scale cases have only mesh.msh and motion.json (no reference
+        // FEMWARP files): they run through the command line, as a user
+        // runs them, fallback to increments included.
+        if !dir.join("mesh.vtk").is_file() && dir.join("mesh.msh").is_file() {
+            match command_line_case(name, &dir) {
+                Ok(line) => notes.push(line),
+                Err(e) => println!("{name}: {e}"),
+            }
+            continue;
+        }
         let case = match BenchCase::load(&dir) {
             Ok(c) => c,
             Err(e) => {
@@ -172,6 +182,120 @@ pub fn run(cases: &[String]) {
     for n in notes {
         println!("{n}");
     }
+}
+
+/// Runs `exe args`, returning its wall seconds, standard output and peak
+/// resident set in bytes (the child's own, from `wait4`).
+fn run_measured(exe: &Path, args: &[&std::ffi::OsStr]) -> Result<(f64, Vec<u8>, u64), String> {
+    use std::io::Read;
+    let t = Instant::now();
+    let mut child = std::process::Command::new(exe)
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .map_err(|e| format!("{}: {e}", exe.display()))?;
+    let mut stdout = Vec::new();
+    if let Some(mut o) = child.stdout.take() {
+        o.read_to_end(&mut stdout).map_err(|e| e.to_string())?;
+    }
+    let mut status = 0;
+    // SAFETY: an all-zero rusage is a valid value, and wait4 reaps exactly
+    // this child, which std has not waited for.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let pid = child.id() as libc::pid_t;
+    let r = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    let wall = t.elapsed().as_secs_f64();
+    if r != pid {
+        return Err(format!(
+            "waiting for {}: {}",
+            exe.display(),
+            std::io::Error::last_os_error()
+        ));
+    }
+    // Linux gives ru_maxrss in kilobytes.
+    Ok((wall, stdout, usage.ru_maxrss.max(0) as u64 * 1024))
+}
+
+/// One scale case through `halfmesh-deform` beside this example: once with
+/// every default output, once with `--no-pictures`. Prints the table row
+/// (steps of a one-step attempt, the increments' seconds as step "path")
+/// and returns a note.
+fn command_line_case(name: &str, dir: &Path) -> Result<String, String> {
+    let exe = std::env::current_exe()
+        .ok()
+        .and_then(|e| Some(e.parent()?.parent()?.join("halfmesh-deform")))
+        .filter(|e| e.is_file())
+        .ok_or("build the command first: cargo build --release -p halfmesh-deform --bin halfmesh-deform")?;
+    let out = std::env::temp_dir().join(format!("deform-bench-{}-{name}", std::process::id()));
+    let (mesh, motion) = (dir.join("mesh.msh"), dir.join("motion.json"));
+    let base: Vec<&std::ffi::OsStr> = vec![
+        mesh.as_os_str(),
+        motion.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+        "--json".as_ref(),
+    ];
+    let (wall, stdout, peak) = run_measured(&exe, &base)?;
+    let _ = std::fs::remove_dir_all(&out);
+    let report: serde_json::Value = serde_json::from_slice(&stdout)
+        .map_err(|_| format!("{}: no report (the run failed)", exe.display()))?;
+    let mut plain_args = base.clone();
+    plain_args.push("--no-pictures".as_ref());
+    let (plain, _, _) = run_measured(&exe, &plain_args)?;
+    let _ = std::fs::remove_dir_all(&out);
+    let secs = |a: &serde_json::Value| -> f64 {
+        a.as_array()
+            .map(|a| a.iter().filter_map(|f| f["seconds"].as_f64()).sum())
+            .unwrap_or(0.0)
+    };
+    let mut steps = [0.0; 4];
+    for s in report["steps"].as_array().into_iter().flatten() {
+        if let (Some(k), Some(t)) = (s["step"].as_u64(), s["seconds"].as_f64()) {
+            if (1..=4).contains(&k) {
+                steps[k as usize - 1] += t;
+            }
+        }
+    }
+    let frames = &report["frames"];
+    let path = secs(frames);
+    let method = steps.iter().sum::<f64>() + path;
+    // Per input triangle, like the other rows (read outside the timing).
+    let n = halfmesh::io::read(&mesh, None)
+        .map(|m| m.triangles.len() as f64)
+        .map_err(|e| e.to_string())?;
+    let outputs = wall - method;
+    println!(
+        "{:<15} {:>9} {:>7} {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.3} {:>8.0} {:>6.1}% {:>7.2} {:>8.0} {:>8.0}",
+        name,
+        n,
+        "-",
+        steps[0],
+        steps[1],
+        steps[2],
+        steps[3] + path,
+        outputs,
+        wall,
+        wall / n * 1e9,
+        100.0 * outputs / wall,
+        wall / method,
+        peak as f64 / 1e6,
+        peak as f64 / n,
+    );
+    let substeps: u64 = frames
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|f| f["substeps"].as_u64())
+        .sum();
+    Ok(format!(
+        "{name}: through the command line ({}); steps 1-2 are the one-step attempt, step4 column adds the {:.3} s of {} increments (path fallback); --no-pictures {:.3} s; {}",
+        exe.display(),
+        path,
+        substeps,
+        plain,
+        report["message"].as_str().unwrap_or("")
+    ))
 }
 
 /// One picture and one VTK file of `last`, timed alone (median of three), per triangle.
