@@ -3,8 +3,9 @@
 //! * [`mesh`]: the half-edge structure ([`Mesh2`] planar, [`Mesh3`] surface)
 //!   with stable generational handles, navigation, validated local edits
 //!   ([`Mesh::flip`], [`Mesh::split`], [`Mesh::collapse`], each with a
-//!   `can_*` dry run and a typed error) and the invariant checker
-//!   ([`Mesh::check`]).
+//!   `can_*` dry run and a typed error), typed user attributes per vertex,
+//!   edge and face that follow those edits ([`mesh::attrs`]: interpolated or
+//!   inherited) and the invariant checker ([`Mesh::check`]).
 //! * [`geom`]: exact predicates (every validity decision) and the
 //!   inverse-mean-ratio quality (tolerances only here).
 //! * [`improve`]: constrained Delaunay edge flipping.

@@ -4,6 +4,7 @@
 mod common;
 
 use common::shapes::{self, face_set};
+use halfmesh::mesh::{EdgeAttr, FaceAttr, Rule, VertexAttr};
 use halfmesh::{EdgeId, HalfedgeId, Mesh, Mesh2, Mesh3, Point, VertexId};
 use quickcheck::{Gen, QuickCheck, TestResult};
 use std::cell::Cell;
@@ -278,6 +279,76 @@ fn split_then_collapse_restores_connectivity() {
         TestResult::passed()
     }
     qc(200).quickcheck(prop as fn(u8, u64, Vec<Op>, Vec<u32>) -> TestResult);
+}
+
+/// Attribute columns of every kind ride along `ops`: an interpolated copy of
+/// the positions stays equal to them (splits and collapses here put vertices
+/// on the edited edge), inherited labels only ever take values that existed,
+/// and compaction keeps every row.
+fn attributes_follow<P: Point>(m: &mut Mesh<P>, ops: &[Op], chi: i64, loops: usize) {
+    let pos: VertexAttr<[f64; 3]> = m
+        .add_vertex_attribute("pos", [f64::NAN; 3], Rule::interpolate())
+        .unwrap();
+    let id: VertexAttr<u32> = m
+        .add_vertex_attribute("id", u32::MAX, Rule::inherit())
+        .unwrap();
+    let ef: EdgeAttr<u32> = m.add_edge_attribute("label", 0).unwrap();
+    let ff: FaceAttr<u32> = m.add_face_attribute("label", u32::MAX).unwrap();
+    let ix = m.to_indexed();
+    let p3: Vec<[f64; 3]> = ix.positions.iter().map(|p| p.to_3d()).collect();
+    m.set_attr_rows(pos, &p3).unwrap();
+    let nv = ix.positions.len() as u32;
+    m.set_attr_rows(id, &(0..nv).collect::<Vec<_>>()).unwrap();
+    let ne = m.n_edges() as u32;
+    m.set_attr_rows(ef, &(1..=ne).collect::<Vec<_>>()).unwrap();
+    let nf = m.n_faces() as u32;
+    m.set_attr_rows(ff, &(0..nf).collect::<Vec<_>>()).unwrap();
+    for &op in ops {
+        apply(m, op, chi, loops);
+    }
+    let scale = p3.iter().flatten().fold(1.0f64, |s, c| s.max(c.abs()));
+    for v in m.vertices() {
+        let want = m.position(v).unwrap().to_3d();
+        let got = m.attr(pos, v).unwrap();
+        for k in 0..3 {
+            assert!(
+                (got[k] - want[k]).abs() <= 1e-12 * scale,
+                "interpolated position {got:?} != {want:?}"
+            );
+        }
+        assert!(*m.attr(id, v).unwrap() < nv);
+    }
+    assert!(m.edges().all(|e| *m.attr(ef, e).unwrap() <= ne));
+    assert!(m.faces().all(|f| *m.attr(ff, f).unwrap() < nf));
+    let c = m.compacted().unwrap();
+    assert_eq!(c.attr_rows(pos).unwrap(), m.attr_rows(pos).unwrap());
+    assert_eq!(c.attr_rows(ff).unwrap(), m.attr_rows(ff).unwrap());
+    let labels = |m: &Mesh<P>| {
+        let mut l: Vec<([u32; 2], u32)> = m
+            .edges()
+            .map(|e| {
+                let [a, b] = m.edge_vertices(e).unwrap();
+                let (a, b) = (*m.attr(id, a).unwrap(), *m.attr(id, b).unwrap());
+                ([a.min(b), a.max(b)], *m.attr(ef, e).unwrap())
+            })
+            .collect();
+        l.sort_unstable();
+        l
+    };
+    assert_eq!(labels(&c), labels(m));
+}
+
+#[test]
+fn attributes_follow_random_edits() {
+    fn prop(kind: u8, seed: u64, ops: Vec<Op>) -> TestResult {
+        match make_case(kind, seed) {
+            None => return TestResult::discard(),
+            Some(Case::Planar(mut m, chi, b)) => attributes_follow(&mut m, &ops, chi, b),
+            Some(Case::Surface(mut m, chi, b)) => attributes_follow(&mut m, &ops, chi, b),
+        }
+        TestResult::passed()
+    }
+    qc(200).quickcheck(prop as fn(u8, u64, Vec<Op>) -> TestResult);
 }
 
 #[test]

@@ -1,11 +1,14 @@
 //! Bytes → a test mesh and a sequence of flips, splits and collapses (with
 //! fuzzed handles and points, stale ones included). After every edit the
 //! invariant checker must pass; a refused edit must leave the mesh unchanged.
+//! An interpolated attribute holding each vertex's position rides along and
+//! must stay equal to it wherever the edit's point lies on the edited edge.
 #![no_main]
 
 #[path = "../../tests/common/shapes.rs"]
 mod shapes;
 
+use halfmesh::mesh::{Rule, VertexAttr};
 use halfmesh::{CollapseError, EdgeId, FlipError, HalfedgeId, Mesh, Point, SplitError};
 use libfuzzer_sys::fuzz_target;
 
@@ -55,6 +58,11 @@ fn run<P: FuzzPoint>(mut m: Mesh<P>, ops: &[u8]) {
     m.check().expect("test meshes start valid");
     let chi = m.euler_characteristic();
     let loops = m.boundary_loops().len();
+    let pos: VertexAttr<[f64; 3]> = m
+        .add_vertex_attribute("pos", [f64::NAN; 3], Rule::interpolate())
+        .expect("a fresh mesh has no attributes");
+    let rows: Vec<[f64; 3]> = m.to_indexed().positions.iter().map(|p| p.to_3d()).collect();
+    m.set_attr_rows(pos, &rows).expect("one row per vertex");
     // Every handle ever picked, so later edits can aim at deleted elements.
     let mut seen: Vec<HalfedgeId> = Vec::new();
     for op in ops.chunks_exact(5) {
@@ -75,6 +83,10 @@ fn run<P: FuzzPoint>(mut m: Mesh<P>, ops: &[u8]) {
         let before = m.to_indexed();
         let ends = m.origin(h).zip(m.tip(h));
         let pts = ends.and_then(|(u, v)| m.position(u).zip(m.position(v)));
+        let rows_before = m.attr_rows(pos).expect("live column");
+        // The vertex an edit made or moved, and whether its point was on the edge.
+        let mut edited = None;
+        let on_edge = op[3] % 4 != 3;
         let ok = match op[0] % 3 {
             0 => {
                 let dry = m.can_flip(e);
@@ -96,6 +108,7 @@ fn run<P: FuzzPoint>(mut m: Mesh<P>, ops: &[u8]) {
                 if let (Ok(v), Some(p)) = (r, at) {
                     assert_eq!(m.position(v), Some(p));
                 }
+                edited = r.ok();
                 r.is_ok()
             }
             _ => {
@@ -111,6 +124,7 @@ fn run<P: FuzzPoint>(mut m: Mesh<P>, ops: &[u8]) {
                     assert_eq!(v, t);
                     assert!(!m.contains_vertex(u));
                 }
+                edited = r.ok();
                 r.is_ok()
             }
         };
@@ -121,8 +135,25 @@ fn run<P: FuzzPoint>(mut m: Mesh<P>, ops: &[u8]) {
             // Flip, split and collapse all keep V - E + F and the boundary loops.
             assert_eq!(m.euler_characteristic(), chi);
             assert_eq!(m.boundary_loops().len(), loops);
+            if let Some(v) = edited {
+                let p = m.position(v).expect("live").to_3d();
+                if on_edge {
+                    let a = m.attr(pos, v).expect("live");
+                    for k in 0..3 {
+                        assert!((a[k] - p[k]).abs() <= 1e-9, "interpolated {a:?} at {p:?}");
+                    }
+                } else {
+                    // Off the edge the projection's value is not the point's.
+                    m.set_attr(pos, v, p);
+                }
+            }
         } else {
             assert!(m.to_indexed() == before, "a refused edit changed the mesh");
+            let rows = m.attr_rows(pos).expect("live column");
+            assert!(
+                rows.iter().flatten().map(|x| x.to_bits()).eq(rows_before.iter().flatten().map(|x| x.to_bits())),
+                "a refused edit changed an attribute"
+            );
         }
     }
 }

@@ -349,7 +349,8 @@ impl<P: Point> Mesh<P> {
     }
 
     /// A copy with dense slots (handles renumbered in slot order), with all
-    /// tags carried over. After many collapses this returns the memory of the
+    /// tags and attribute columns carried over (attribute handles stay valid
+    /// on the copy). After many collapses this returns the memory of the
     /// freed slots and restores cache-friendly order.
     ///
     /// Fails only when the mesh holds a non-finite position (see
@@ -366,6 +367,26 @@ impl<P: Point> Mesh<P> {
             if let Some(h) = m.find_ix(a + 1, b + 1) {
                 m.es.rec[(h >> 1) as usize].tag = t;
             }
+        }
+        let live: Vec<u32> = self.vs.live().collect();
+        m.vattr = self.vattr.gather(&live);
+        let live: Vec<u32> = self.fs.live().collect();
+        m.fattr = self.fattr.gather(&live);
+        if !self.eattr.is_empty() {
+            // Edge slots are renumbered by the rebuild: slot i + 1 of the
+            // copy is the old edge between the same two vertices.
+            let mut row = vec![NONE; self.vs.slots()];
+            for (i, v) in self.vs.live().enumerate() {
+                row[v as usize] = i as u32 + 1;
+            }
+            let mut old = vec![NIL; m.es.slots() - 1];
+            for e in self.es.live() {
+                let (a, b) = (self.origin_ix(2 * e), self.tip_ix(2 * e));
+                if let Some(h) = m.find_ix(row[a as usize], row[b as usize]) {
+                    old[(h >> 1) as usize - 1] = e;
+                }
+            }
+            m.eattr = self.eattr.gather(&old);
         }
         Ok(m)
     }

@@ -526,12 +526,13 @@ impl Scratch {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::mesh::{EdgeId, Mesh2, Mesh3};
 
-    /// An n×n vertex grid (2(n−1)² faces).
-    fn grid(n: u32) -> Mesh2 {
+    /// An n×n vertex grid of unit squares, each cut along its rising
+    /// diagonal (2(n−1)² faces).
+    pub(crate) fn grid(n: u32) -> Mesh2 {
         let p: Vec<[f64; 2]> = (0..n * n)
             .map(|k| [(k % n) as f64, (k / n) as f64])
             .collect();

@@ -37,6 +37,7 @@
 //! * no two edges join the same pair of vertices;
 //! * on planar meshes, every face is strictly counter-clockwise (exact).
 
+pub mod attrs;
 pub mod build;
 pub mod check;
 pub mod handles;
@@ -46,6 +47,7 @@ pub mod nalgebra_points;
 pub mod ops;
 mod store;
 
+pub use attrs::{Attr, AttributeError, EdgeAttr, FaceAttr, Lerp, Rule, VertexAttr};
 pub use build::{BuildError, Indexed};
 pub use check::InvariantError;
 pub use handles::{EdgeId, FaceId, HalfedgeId, VertexId};
@@ -234,6 +236,10 @@ pub struct Mesh<P: Point> {
     /// Half-edge face links, indexed as `rl`.
     pub(crate) fl: Vec<FaceLink>,
     pub(crate) fs: Store<FaceId, FRec>,
+    /// User attribute columns by vertex, edge and face slot (see [`attrs`]).
+    pub(crate) vattr: attrs::Columns,
+    pub(crate) eattr: attrs::Columns,
+    pub(crate) fattr: attrs::Columns,
 }
 
 impl<P: Point> Default for Mesh<P> {
@@ -278,6 +284,9 @@ impl<P: Point> Mesh<P> {
             rl,
             fl,
             fs: Store::with_capacity(nf),
+            vattr: attrs::Columns::default(),
+            eattr: attrs::Columns::default(),
+            fattr: attrs::Columns::default(),
         }
     }
 
@@ -294,6 +303,9 @@ impl<P: Point> Mesh<P> {
         self.rl.reserve(2 * ne);
         self.fl.reserve(2 * ne);
         self.fs.reserve(nf);
+        self.vattr.reserve(nv);
+        self.eattr.reserve(ne);
+        self.fattr.reserve(nf);
     }
 
     // ----- internal: slots, keys and records -----
@@ -585,6 +597,9 @@ impl<P: Point> Mesh<P> {
             + cap(&self.vtag)
             + cap(&self.rl)
             + cap(&self.fl)
+            + self.vattr.memory_bytes()
+            + self.eattr.memory_bytes()
+            + self.fattr.memory_bytes()
     }
 
     /// Euler characteristic `V − E + F`.

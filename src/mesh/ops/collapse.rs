@@ -148,6 +148,7 @@ impl<P: Point> Mesh<P> {
     /// position when `None`). The one or two faces beside the edge disappear,
     /// and each of their other two edges merge into one, which keeps the
     /// handle of the edge at `v` and its tag (or the other's when it had none).
+    /// User attributes follow the rules of [`crate::mesh::attrs`].
     // Inline (a handle check and two calls): see `Mesh::find_halfedge`.
     #[inline]
     pub fn collapse(&mut self, h: HalfedgeId, at: Option<P>) -> Result<VertexId, CollapseError> {
@@ -160,6 +161,10 @@ impl<P: Point> Mesh<P> {
 
     fn collapse_unchecked(&mut self, plan: Plan<P>) {
         let Plan { h, u, v, c, d, p } = plan;
+        if !self.vattr.is_empty() {
+            let s = self.edge_fraction(v, u, p);
+            self.vattr.mix(v, v, u, s);
+        }
         let t = h ^ 1;
         let (f0, f1) = (self.face_ix(h), self.face_ix(t));
         // Only vertices on a boundary before can be on one after (a collapse

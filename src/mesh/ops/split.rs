@@ -57,7 +57,8 @@ impl<P: Point> Mesh<P> {
     /// corner. The edge's handle now names the half from its side-0 origin to
     /// the new vertex; the other half is a new edge with the same tag. The new
     /// vertex takes the edge's tag (so a split boundary-group edge stays in its
-    /// group); new faces copy the tag of the face they were cut from.
+    /// group); new faces copy the tag of the face they were cut from. User
+    /// attributes follow the rules of [`crate::mesh::attrs`].
     // Inline (a handle check and two calls): see `Mesh::find_halfedge`.
     #[inline]
     pub fn split(&mut self, e: EdgeId, at: Option<P>) -> Result<VertexId, SplitError> {
@@ -74,8 +75,16 @@ impl<P: Point> Mesh<P> {
         let b = self.origin_ix(t);
         let tag = self.es.rec[e as usize].tag;
         let m = self.add_vertex(p, tag);
+        if !self.vattr.is_empty() {
+            let a = self.origin_ix(h);
+            let s = self.edge_fraction(a, b, p);
+            self.vattr.mix(m, a, b, s);
+        }
         // The other half: h2 = m -> b, t2 = b -> m.
         let e2 = self.add_edge(tag);
+        if !self.eattr.is_empty() {
+            self.eattr.copy(e, e2);
+        }
         let (h2, t2) = (2 * e2, 2 * e2 + 1);
         self.set_origin(h2, m);
         self.set_origin(t2, b);
@@ -95,6 +104,7 @@ impl<P: Point> Mesh<P> {
             self.set_origin(y, m);
             self.set_origin(z, c);
             let g = self.add_face(h2, self.fs.rec[f as usize].tag);
+            self.split_face_attrs(e3, f, g);
             self.link3(h, y, hp, f); // (a, m, c)
             self.link3(h2, hn, z, g); // (m, b, c)
             self.fs.rec[f as usize].he = h;
@@ -115,6 +125,7 @@ impl<P: Point> Mesh<P> {
             self.set_origin(w, m);
             self.set_origin(z, d);
             let g = self.add_face(t2, self.fs.rec[f as usize].tag);
+            self.split_face_attrs(e4, f, g);
             self.link3(t, tn, z, f); // (m, a, d)
             self.link3(t2, w, tp, g); // (b, m, d)
             self.fs.rec[f as usize].he = t;
@@ -128,6 +139,18 @@ impl<P: Point> Mesh<P> {
         let out = if self.face_ix(t) == NIL { t } else { h2 };
         self.set_out(m, out);
         m
+    }
+
+    /// Attributes of a split's new edge slot `e` (the default) and of face
+    /// slot `g` cut from `f` (a copy).
+    #[inline]
+    fn split_face_attrs(&mut self, e: u32, f: u32, g: u32) {
+        if !self.eattr.is_empty() {
+            self.eattr.reset(e);
+        }
+        if !self.fattr.is_empty() {
+            self.fattr.copy(f, g);
+        }
     }
 
     /// Sets `x.next = y` and `y.prev = x`.
