@@ -5,11 +5,13 @@
 //!
 //! **Targets.** Every vertex has a target edge length `h` (the frame loop
 //! sets it from [`crate::sizing::SizeField`]); an edge's target is the mean
-//! of its ends'. A vertex made by a split gets the mean of the edge's ends,
-//! the survivor of a collapse at the midpoint the mean of the two. Every
-//! other vertex attribute ([`VertexData`]: the reference position, the
-//! previous frame's position, user fields) follows the same rule, which is
-//! the P1 interpolation at the new point along the edited edge.
+//! of its ends'. The targets, the reference positions and every column of
+//! [`VertexData`] (the previous frame's position, user fields) live in the
+//! half-edge mesh as interpolated vertex attributes
+//! ([`halfmesh::mesh::attrs`]), so the core's split and collapse carry them:
+//! a vertex made by a split gets the mean of the edge's ends, the survivor
+//! of a collapse at the midpoint the mean of the two, one kept at its tip
+//! its own — the P1 interpolation at the new point along the edited edge.
 //!
 //! **Rules, with hysteresis** (relative to the edge target `h`):
 //! * an edge shorter than `collapse_below · h` (0.5) collapses, unless an
@@ -34,6 +36,7 @@
 
 use halfmesh::geom::{imr, orient2d};
 use halfmesh::improve::delaunay::{make_delaunay_with, DelaunayOptions};
+use halfmesh::mesh::{AttributeError, Rule, VertexAttr};
 use halfmesh::{EdgeId, HalfedgeId, Mesh2, VertexId};
 
 use crate::swap::DelaunaySwapper;
@@ -108,36 +111,6 @@ impl VertexData {
     pub fn row(&self, v: usize) -> &[f64] {
         &self.values[v * self.width..(v + 1) * self.width]
     }
-
-    /// Appends the mean of the rows `a` and `b`; returns its index.
-    fn push_mean(&mut self, a: usize, b: usize) -> usize {
-        let w = self.width;
-        for k in 0..w {
-            let m = 0.5 * (self.values[a * w + k] + self.values[b * w + k]);
-            self.values.push(m);
-        }
-        self.len() - 1
-    }
-
-    /// Sets row `a` to the mean of rows `a` and `b`.
-    fn set_mean(&mut self, a: usize, b: usize) {
-        let w = self.width;
-        for k in 0..w {
-            self.values[a * w + k] = 0.5 * (self.values[a * w + k] + self.values[b * w + k]);
-        }
-    }
-
-    /// The rows `order` in that order.
-    fn gather(&self, order: &[usize]) -> VertexData {
-        let mut values = Vec::with_capacity(order.len() * self.width);
-        for &v in order {
-            values.extend_from_slice(self.row(v));
-        }
-        VertexData {
-            width: self.width,
-            values,
-        }
-    }
 }
 
 /// A planar mesh with boundary groups and vertex data, as flat arrays.
@@ -182,27 +155,26 @@ fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
 }
 
-/// The working state: the half-edge mesh, whose vertex tags index the
-/// attribute rows (`size`, `reference`, `data`).
+/// The working state: the half-edge mesh, which carries the per-vertex
+/// values as attributes (interpolated by the core's split and collapse).
 struct Work<'a> {
     mesh: Mesh2,
-    size: Vec<f64>,
-    reference: Vec<[f64; 2]>,
-    data: VertexData,
+    size: VertexAttr<f64>,
+    reference: VertexAttr<[f64; 2]>,
     rules: &'a SizeRules,
 }
 
 impl Work<'_> {
-    fn row(&self, v: VertexId) -> usize {
-        self.mesh.vertex_tag(v).unwrap_or(0) as usize
-    }
-
     fn pos(&self, v: VertexId) -> [f64; 2] {
         self.mesh.position(v).unwrap_or([f64::NAN; 2])
     }
 
+    fn size(&self, v: VertexId) -> f64 {
+        self.mesh.attr(self.size, v).copied().unwrap_or(f64::NAN)
+    }
+
     fn target(&self, a: VertexId, b: VertexId) -> f64 {
-        0.5 * (self.size[self.row(a)] + self.size[self.row(b)])
+        0.5 * (self.size(a) + self.size(b))
     }
 
     /// The length of `e` over its target, or `None` for a stale edge.
@@ -276,7 +248,12 @@ impl Work<'_> {
         if te != ti {
             return false;
         }
-        let p = |v: VertexId| self.reference[self.row(v)];
+        let p = |v: VertexId| {
+            self.mesh
+                .attr(self.reference, v)
+                .copied()
+                .unwrap_or([f64::NAN; 2])
+        };
         orient2d(p(prev), p(u), p(next)) == 0.0
     }
 
@@ -297,18 +274,17 @@ impl Work<'_> {
             return false;
         }
         // The merged vertex's target (its attributes after the collapse).
-        let (ru, rv) = (self.row(u), self.row(v));
         let h_new = if mid {
-            0.5 * (self.size[ru] + self.size[rv])
+            0.5 * (self.size(u) + self.size(v))
         } else {
-            self.size[rv]
+            self.size(v)
         };
         // New edges from the merged vertex, and the triangles that change.
         for w in m.neighbors(u).chain(m.neighbors(v)) {
             if w == u || w == v {
                 continue;
             }
-            let lim = self.rules.collapse_limit * 0.5 * (h_new + self.size[self.row(w)]);
+            let lim = self.rules.collapse_limit * 0.5 * (h_new + self.size(w));
             if dist(at, self.pos(w)) > lim {
                 return false;
             }
@@ -325,17 +301,9 @@ impl Work<'_> {
                 return false;
             }
         }
-        if self.mesh.collapse(g, Some(at)).is_err() {
-            return false;
-        }
-        if mid {
-            self.size[rv] = h_new;
-            let r = self.reference[ru];
-            let s = &mut self.reference[rv];
-            *s = [0.5 * (s[0] + r[0]), 0.5 * (s[1] + r[1])];
-            self.data.set_mean(rv, ru);
-        }
-        true
+        // The core gives the survivor the mean of every attribute at the
+        // midpoint and keeps its own at its tip.
+        self.mesh.collapse(g, Some(at)).is_ok()
     }
 
     /// Tries to split `e` at its midpoint; true when done.
@@ -355,8 +323,7 @@ impl Work<'_> {
         };
         let (pa, pb) = (self.pos(a), self.pos(b));
         let mid = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
-        let (ra, rb) = (self.row(a), self.row(b));
-        let h_new = 0.5 * (self.size[ra] + self.size[rb]);
+        let h_new = self.target(a, b);
         // The corners opposite the edge get an edge to the new vertex. A
         // short one is refused (hysteresis), unless the edge is a boundary
         // edge whose triangle is flat and the split makes it better: a long
@@ -373,7 +340,7 @@ impl Work<'_> {
                 continue;
             };
             let pc = self.pos(c);
-            let lim = self.rules.split_limit * 0.5 * (h_new + self.size[self.row(c)]);
+            let lim = self.rules.split_limit * 0.5 * (h_new + self.size(c));
             short |= dist(mid, pc) < lim;
             let (Some(ta), Some(tb)) = (m.tip(g.twin()), m.tip(g)) else {
                 continue;
@@ -386,17 +353,8 @@ impl Work<'_> {
         if short && !flat_wall {
             return false;
         }
-        let Ok(nv) = self.mesh.split(e, Some(mid)) else {
-            return false;
-        };
-        let row = self.size.len();
-        self.size.push(h_new);
-        let (qa, qb) = (self.reference[ra], self.reference[rb]);
-        self.reference
-            .push([0.5 * (qa[0] + qb[0]), 0.5 * (qa[1] + qb[1])]);
-        self.data.push_mean(ra, rb);
-        self.mesh.set_vertex_tag(nv, row as u32);
-        true
+        // The new vertex's attributes are the means of the edge's ends.
+        self.mesh.split(e, Some(mid)).is_ok()
     }
 }
 
@@ -406,6 +364,9 @@ pub enum AdaptError {
     /// The arrays do not make a valid half-edge mesh.
     #[error("cannot build the half-edge mesh: {0}")]
     Build(#[from] halfmesh::BuildError),
+    /// The mesh refused an attribute column.
+    #[error("vertex attributes: {0}")]
+    Attribute(#[from] AttributeError),
     /// Attribute arrays and positions disagree in length.
     #[error("{what} has {got} rows, expected {expected}")]
     Length {
@@ -450,9 +411,6 @@ pub(crate) fn adapt_keeping_mesh(
     let mut mesh = Mesh2::from_indexed(&m.positions, &m.triangles)?;
     let ix = mesh.to_indexed();
     // Rows come back in handle order, which from_indexed makes the input order.
-    for (row, &v) in ix.vertex_ids.iter().enumerate() {
-        mesh.set_vertex_tag(v, row as u32);
-    }
     for (row, &f) in ix.face_ids.iter().enumerate() {
         mesh.set_face_tag(f, m.triangle_tags.get(row).copied().unwrap_or(0));
     }
@@ -461,11 +419,27 @@ pub(crate) fn adapt_keeping_mesh(
             mesh.set_edge_tag(e, tag);
         }
     }
+    // Interpolation at an edge's midpoint is the mean of its ends, exactly.
+    let attr = |mesh: &mut Mesh2, name: &str, rows: &[f64]| {
+        let a = mesh.add_vertex_attribute(name, f64::NAN, Rule::interpolate())?;
+        mesh.set_attr_rows(a, rows)?;
+        Ok::<_, AttributeError>(a)
+    };
+    let size = attr(&mut mesh, "size", &m.size)?;
+    let reference = mesh.add_vertex_attribute("reference", [f64::NAN; 2], Rule::interpolate())?;
+    mesh.set_attr_rows(reference, &m.reference)?;
+    let width = m.data.width;
+    let mut column = Vec::with_capacity(n);
+    let mut fields = Vec::with_capacity(width);
+    for k in 0..width {
+        column.clear();
+        column.extend((0..n).map(|v| m.data.values[v * width + k]));
+        fields.push(attr(&mut mesh, &format!("data {k}"), &column)?);
+    }
     let mut w = Work {
         mesh,
-        size: m.size.clone(),
-        reference: m.reference.clone(),
-        data: m.data.clone(),
+        size,
+        reference,
         rules,
     };
     // Flip first: a flip often fixes a stretched triangle that a split
@@ -504,16 +478,25 @@ pub(crate) fn adapt_keeping_mesh(
     rep.flips += make_delaunay_with(&mut w.mesh, &DelaunayOptions::default()).flips;
 
     let ix = w.mesh.to_indexed();
-    let rows: Vec<usize> = ix.vertex_tags.iter().map(|&t| t as usize).collect();
     let boundary = boundary_of(&w.mesh, &ix.vertex_ids);
+    let nv = ix.positions.len();
+    let mut data = VertexData {
+        width,
+        values: vec![0.0; nv * width],
+    };
+    for (k, &f) in fields.iter().enumerate() {
+        for (v, x) in w.mesh.attr_rows(f)?.into_iter().enumerate() {
+            data.values[v * width + k] = x;
+        }
+    }
     let out = AdaptMesh {
         positions: ix.positions,
         triangles: ix.faces,
         triangle_tags: ix.face_tags,
         boundary,
-        size: rows.iter().map(|&r| w.size[r]).collect(),
-        reference: rows.iter().map(|&r| w.reference[r]).collect(),
-        data: w.data.gather(&rows),
+        size: w.mesh.attr_rows(w.size)?,
+        reference: w.mesh.attr_rows(w.reference)?,
+        data,
     };
     Ok((out, rep, DelaunaySwapper::from_mesh(w.mesh, ix.vertex_ids)))
 }
