@@ -352,9 +352,14 @@ impl Runner<'_> {
                     ..self.opt.rules
                 }
             };
-            // Count feedback: triangles go as 1/h², so scaling the targets
-            // by √(count / initial count) pulls the count back wherever the
-            // profiles alone let it drift (shear, a gap that closes).
+            // Count feedback: the targets scale by (count / initial count)²,
+            // which pulls the count back wherever the profiles alone let it
+            // drift (shear, a gap that closes). Triangles go as 1/h², so √
+            // would only undo a drift of the field; but under the same
+            // stretch a split (above 1.5 h) comes sooner than a collapse
+            // (below 0.5 h, and refused where it makes long edges), and with
+            // √ the stirrer's 72 frames end at +19 % triangles, with the
+            // square at +7 %.
             let gain = (state.triangles.len() as f64 / self.initial_triangles as f64).powf(2.0);
             state.size = self
                 .field
