@@ -1,10 +1,12 @@
-//! A first tour of halfmesh: build a planar mesh, edit it with validated
-//! operations, check it, restore the Delaunay property and measure quality.
+//! A first tour of halfmesh: build a planar mesh, give it a field that its
+//! edits carry, edit it with validated operations, check it, restore the
+//! Delaunay property and measure quality.
 //!
 //! Run with `cargo run --release --example quickstart`.
 
 use halfmesh::geom::QualityStats;
 use halfmesh::improve::delaunay::make_delaunay;
+use halfmesh::mesh::{Rule, VertexAttr};
 use halfmesh::{FlipError, Mesh2};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -35,14 +37,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         mesh.euler_characteristic()
     );
 
+    // A temperature per vertex, linear in x: splits and collapses
+    // interpolate it along the edited edge, so it stays linear.
+    let temperature: VertexAttr<f64> =
+        mesh.add_vertex_attribute("temperature", 0.0, Rule::interpolate())?;
+    let rows: Vec<f64> = positions.iter().map(|p| 20.0 + 2.0 * p[0]).collect();
+    mesh.set_attr_rows(temperature, &rows)?;
+
     // Operations are checked first and change nothing when they fail.
     let boundary = mesh.edges().find(|&e| mesh.is_boundary_edge(e)).unwrap();
     assert_eq!(mesh.flip(boundary), Err(FlipError::Boundary));
     let interior = mesh.edges().find(|&e| !mesh.is_boundary_edge(e)).unwrap();
     let m = mesh.split(interior, None)?;
     println!(
-        "split an interior edge: new vertex of degree {}",
-        mesh.degree(m)
+        "split an interior edge: new vertex of degree {}, temperature {:.2} at x = {:.2}",
+        mesh.degree(m),
+        mesh.attr(temperature, m).copied().unwrap_or(f64::NAN),
+        mesh.position(m).map_or(f64::NAN, |p| p[0])
     );
     let h = mesh.vertex_halfedge(m).unwrap();
     let survivor = mesh.collapse(h, None)?;
