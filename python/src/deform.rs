@@ -173,7 +173,9 @@ fn explicit_targets(targets: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<(u32, 
 /// its path in that many steps, each with all four steps and, when
 /// ``adapt``, splits and collapses that hold the mesh density; the result
 /// then has its own vertices and triangles. A single step that leaves
-/// triangles inverted falls back to the path, as the command line does.
+/// triangles inverted, or ends short of the quality targets (IMR average
+/// 1.05x, maximum 1.5x the initial), falls back to the path, as the command
+/// line does; a valid single step is kept when the path fails.
 ///
 /// The command line's options: ``optimizer`` (``"fast"`` or ``"paper"``),
 /// ``steps`` (of 1 FEMWARP, 2 untangle, 3 swaps, 4 smoothing),
@@ -294,13 +296,19 @@ pub(crate) fn deform(
             .map_err(|e| Invalid::Deform(DeformError::Motion(e)))?;
         }
         let mut prior = None;
+        // A valid one-step result short of the quality targets, kept in case
+        // the increments fail (the command line's rule).
+        let mut one_step = None;
         if n_frames == 1 {
             let mut on_step = |s: &StepReport| report_to_python(serde_json::to_string(s));
             let done =
                 deform_with_progress(&positions, &input.triangles, &targets, &opt, &mut on_step)
                     .map_err(Invalid::Deform)?;
             if done.report.success {
-                return Ok((done.positions, done.triangles, done.report));
+                if done.report.quality_shortfall().is_none() {
+                    return Ok((done.positions, done.triangles, done.report));
+                }
+                one_step = Some((done.positions, done.triangles, done.report.clone()));
             }
             prior = Some(done.report);
         }
@@ -308,7 +316,7 @@ pub(crate) fn deform(
             report_to_python(serde_json::to_string(f.report));
             Ok(())
         };
-        along_path(
+        let path = along_path(
             &input,
             &named,
             &source,
@@ -318,7 +326,11 @@ pub(crate) fn deform(
             prior,
             &mut on_frame,
         )
-        .map_err(Invalid::Deform)
+        .map_err(Invalid::Deform)?;
+        Ok(match one_step {
+            Some(kept) if !path.2.success => kept,
+            _ => path,
+        })
     })?;
     if let Some(e) = callback_error {
         return Err(e);

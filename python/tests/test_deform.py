@@ -198,6 +198,21 @@ def test_one_step_that_tangles_falls_back_to_increments():
     assert result.report["frames"][0]["substeps"] > 1
 
 
+def test_one_step_short_of_the_quality_targets_gives_way_to_increments():
+    """The cylinder squeezed to 5 % of its gap: valid in one step, but its
+    stretched triangles miss the targets the increments then reach."""
+    data = halfmesh.read(BENCH / "cylinder" / "mesh.msh")
+    result = halfmesh.deform(data, moves=[{"boundary": "cylinder", "translate": [0.0, 1.42]}])
+    initial = result.report["initial"]
+    one = result.report["steps"][-1]["quality"]
+    assert one["inverted"] == 0
+    assert one["avg"] > 1.05 * initial["avg"] or one["max"] > 1.5 * initial["max"]
+    assert result.success and len(result.report["frames"]) == 1
+    final = halfmesh.quality(result.points, result.triangles)
+    assert final["avg"] <= 1.05 * initial["avg"]
+    assert final["max"] <= 1.5 * initial["max"]
+
+
 def test_a_path_that_leaves_the_domain_is_refused_before_any_work():
     data = halfmesh.read(BENCH / "bar" / "mesh.msh")
     with pytest.raises(halfmesh.DeformError) as err:

@@ -53,7 +53,36 @@ pub struct Report {
     pub message: String,
 }
 
+/// The method's quality targets against the input mesh: the final IMR
+/// average at most this multiple of the initial average…
+pub const TARGET_AVG_RATIO: f64 = 1.05;
+/// …and the final IMR maximum at most this multiple of the initial maximum.
+pub const TARGET_MAX_RATIO: f64 = 1.5;
+
 impl Report {
+    /// Why a successful one-step run should give way to following the
+    /// motion in increments: its final mesh misses [`TARGET_AVG_RATIO`] or
+    /// [`TARGET_MAX_RATIO`] (a gap squeezed in one step keeps its stretched
+    /// triangles, which the increments' splits and collapses remove).
+    /// `None` for a run that failed (the failure is its own reason), met
+    /// the targets, or did not smooth (a run of some steps only is not
+    /// meant to reach them).
+    pub fn quality_shortfall(&self) -> Option<String> {
+        let q = &self.steps.last()?.quality;
+        let i = &self.initial;
+        let smoothed = self.steps.iter().any(|s| s.step == 4);
+        if !self.success || !smoothed || i.avg <= 0.0 || i.max <= 0.0 {
+            return None;
+        }
+        let (avg, max) = (q.avg / i.avg, q.max / i.max);
+        (avg > TARGET_AVG_RATIO || max > TARGET_MAX_RATIO).then(|| {
+            format!(
+                "one step ended at IMR average {avg:.3}x and maximum {max:.3}x the initial \
+                 (targets {TARGET_AVG_RATIO}x, {TARGET_MAX_RATIO}x)"
+            )
+        })
+    }
+
     /// The report as pretty JSON.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
@@ -185,5 +214,59 @@ mod tests {
         let t = r.table();
         assert_eq!(t.lines().count(), 3);
         assert!(t.contains("1 femwarp"));
+    }
+
+    #[test]
+    fn quality_shortfall_only_for_a_valid_smoothed_run_off_target() {
+        let q = |avg: f64, max: f64| QualityStats {
+            min: 1.0,
+            avg,
+            rms: avg,
+            max,
+            std: 0.0,
+            inverted: 0,
+        };
+        let step = |step: u32, quality: QualityStats| StepReport {
+            step,
+            name: String::new(),
+            seconds: 0.0,
+            iterations: 0,
+            quality,
+            details: Default::default(),
+        };
+        let run = |steps: Vec<StepReport>, success: bool| Report {
+            mesh: MeshSize {
+                triangles: 1,
+                vertices: 3,
+            },
+            initial: q(1.0, 1.2),
+            steps,
+            frames: Vec::new(),
+            success,
+            message: String::new(),
+        };
+        let on_target = q(1.05, 1.8);
+        let too_stretched = q(1.02, 1.81);
+        let too_poor_on_average = q(1.051, 1.3);
+        assert_eq!(
+            run(vec![step(4, on_target)], true).quality_shortfall(),
+            None
+        );
+        assert!(run(vec![step(4, too_stretched)], true)
+            .quality_shortfall()
+            .is_some());
+        assert!(run(vec![step(4, too_poor_on_average)], true)
+            .quality_shortfall()
+            .is_some());
+        // A failed run, or one without smoothing, is not judged by quality.
+        assert_eq!(
+            run(vec![step(4, too_stretched)], false).quality_shortfall(),
+            None
+        );
+        assert_eq!(
+            run(vec![step(1, too_stretched), step(2, too_stretched)], true).quality_shortfall(),
+            None
+        );
+        assert_eq!(run(Vec::new(), true).quality_shortfall(), None);
     }
 }

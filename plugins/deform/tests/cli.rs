@@ -399,3 +399,41 @@ fn writing_during_the_run_gives_the_files_of_writing_after_it() {
         assert!(bytes == &b[name], "{} differs", name.display());
     }
 }
+
+/// A valid one step that squeezes a gap to a sliver misses the quality
+/// targets; the increments' collapses reach them, so their mesh is written.
+#[test]
+fn a_valid_one_step_short_of_the_quality_targets_gives_way_to_increments() {
+    let out = tmp("squeeze");
+    let motion = out.join("motion.json");
+    // The cylinder 95 % of the way to the top wall.
+    std::fs::write(
+        &motion,
+        r#"{"moves": [{"boundary": "cylinder", "translate": [0.0, 1.42]}]}"#,
+    )
+    .unwrap();
+    let o = succeed(
+        exe()
+            .arg(bench("cylinder").join("mesh.msh"))
+            .arg(&motion)
+            .arg("-o")
+            .arg(&out)
+            .args(["--json", "--no-pictures"]),
+    );
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let ratio = |q: &serde_json::Value, key: &str| {
+        q[key].as_f64().unwrap() / report["initial"][key].as_f64().unwrap()
+    };
+    // The one step stays in the report: valid, but short of the targets.
+    let one = &report["steps"].as_array().unwrap().last().unwrap()["quality"];
+    assert_eq!(one["inverted"], 0);
+    assert!(ratio(one, "avg") > 1.05 || ratio(one, "max") > 1.5);
+    let last = &report["frames"].as_array().unwrap().last().unwrap()["quality"];
+    assert_eq!(report["success"], true);
+    assert!(ratio(last, "avg") <= 1.05, "{last}");
+    assert!(ratio(last, "max") <= 1.5, "{last}");
+    let m = halfmesh::io::read(&out.join("deformed.msh"), None).unwrap();
+    let q = halfmesh::geom::QualityStats::of(&m.positions_2d(), &m.triangles);
+    assert_eq!(q.inverted, 0);
+    assert!((q.max / last["max"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+}

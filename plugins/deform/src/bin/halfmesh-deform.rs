@@ -107,6 +107,10 @@ struct Common {
     /// motion file's "frames"; 1 = one step, with a path fallback).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=MAX_FRAMES as u64))]
     frames: Option<u64>,
+    /// A valid one-step mesh stands behind this run: a failure prints
+    /// nothing (the caller writes that mesh again instead).
+    #[arg(skip)]
+    one_step_behind: bool,
     /// Along a path, keep the vertex set: no splits or collapses (swaps only).
     #[arg(long)]
     no_adapt: bool,
@@ -329,7 +333,7 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         .and_then(|e| e.to_str())
         .map(|e| format!("deformed.{e}"));
     let inputs = vec![run.mesh.clone(), run.motion.clone()];
-    let path = |prior: Option<Report>| {
+    let path = |prior: Option<Report>, common: &Common| {
         let (times, along) = source.schedule(&positions, frames);
         let p = PathRun {
             mesh: &mesh,
@@ -341,7 +345,7 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         run_path(
             &p,
             &opt,
-            &run.common,
+            common,
             &run.output,
             final_name.clone(),
             &inputs,
@@ -349,29 +353,46 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         )
     };
     if frames > 1 {
-        return path(None);
+        return path(None, &run.common);
     }
-    let one_shot = execute(
-        &mesh,
-        &positions,
-        &targets,
-        &moving_vertices,
-        &opt,
-        &run.common,
-        &run.output,
-        final_name.clone(),
-        inputs.clone(),
-        &fields,
-    )?;
-    match one_shot {
-        Ok(code) => Ok(code),
-        Err(report) => {
-            if !run.common.json {
-                println!("one step left inverted triangles: following the motion in increments");
-            }
-            path(Some(report))
+    let one_step = |fallback: bool| {
+        execute(
+            &mesh,
+            &positions,
+            &targets,
+            &moving_vertices,
+            &opt,
+            &run.common,
+            &run.output,
+            final_name.clone(),
+            inputs.clone(),
+            &fields,
+            fallback,
+        )
+    };
+    let report = match one_step(true)? {
+        Ok(code) => return Ok(code),
+        Err(report) => report,
+    };
+    let shortfall = report.quality_shortfall();
+    if !run.common.json {
+        let why = shortfall
+            .as_deref()
+            .unwrap_or("one step left inverted triangles");
+        println!("{why}: following the motion in increments");
+    }
+    let mut common = run.common.clone();
+    common.one_step_behind = shortfall.is_some();
+    let code = path(Some(report), &common)?;
+    if code != 0 && shortfall.is_some() {
+        // The increments failed where the one step had not: its valid mesh
+        // is the better result, written again over theirs.
+        if !run.common.json {
+            println!("the increments left inverted triangles: keeping the one-step mesh");
         }
+        return one_step(false).map(|r| r.unwrap_or(3));
     }
+    Ok(code)
 }
 
 /// The input mesh, and the vertex fields it carries (VTK point data, MSH
@@ -600,6 +621,9 @@ fn finish(
         w.write_all(json.as_bytes())
     })
     .map_err(invalid)?;
+    if !report.success && common.one_step_behind {
+        return Ok(3);
+    }
     if common.json {
         println!("{json}");
     } else {
@@ -692,6 +716,7 @@ fn run_demo(out: &Path, common: &Common) -> Result<u8, Failure> {
         Some("deformed.msh".into()),
         Vec::new(),
         &[],
+        false,
     )
     .map(|r| r.unwrap_or(3))
 }
@@ -708,9 +733,8 @@ fn execute(
     final_name: Option<String>,
     inputs: Vec<PathBuf>,
     fields: &[Field],
+    allow_fallback: bool,
 ) -> Result<Result<u8, Report>, Failure> {
-    // A failed one-shot run of a file falls back to a path (the demo's does not fail).
-    let allow_fallback = !inputs.is_empty();
     // The input must be a valid, positively oriented planar mesh.
     let hm = halfmesh::Mesh2::from_indexed(positions, &mesh.triangles).map_err(invalid)?;
     hm.check()
@@ -795,7 +819,7 @@ fn execute(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    if !report.success && allow_fallback {
+    if allow_fallback && (!report.success || report.quality_shortfall().is_some()) {
         // The caller follows the motion in increments instead.
         return Ok(Err(report));
     }
