@@ -126,6 +126,10 @@ pub struct AdaptMesh {
     pub boundary: Vec<([u32; 2], u32)>,
     /// Target edge length per vertex.
     pub size: Vec<f64>,
+    /// A factor per vertex that follows the edits like `size` (the frame
+    /// loop keeps there how much the initial mesh differs from the size
+    /// field's profiles); empty for none.
+    pub size_factor: Vec<f64>,
     /// Reference position of every vertex: where the motion's transforms
     /// apply (exact for boundary vertices; see the module docs).
     pub reference: Vec<[f64; 2]>,
@@ -398,9 +402,11 @@ pub(crate) fn adapt_keeping_mesh(
     for (what, got) in [
         ("size", m.size.len()),
         ("reference", m.reference.len()),
+        ("size_factor", m.size_factor.len()),
         ("data", m.data.len()),
     ] {
-        if got != n && !(what == "data" && m.data.width == 0) {
+        let optional = (what == "data" && m.data.width == 0) || (what == "size_factor" && got == 0);
+        if got != n && !optional {
             return Err(AdaptError::Length {
                 what,
                 got,
@@ -428,6 +434,11 @@ pub(crate) fn adapt_keeping_mesh(
     let size = attr(&mut mesh, "size", &m.size)?;
     let reference = mesh.add_vertex_attribute("reference", [f64::NAN; 2], Rule::interpolate())?;
     mesh.set_attr_rows(reference, &m.reference)?;
+    let factor = if m.size_factor.is_empty() {
+        None
+    } else {
+        Some(attr(&mut mesh, "size factor", &m.size_factor)?)
+    };
     let width = m.data.width;
     let mut column = Vec::with_capacity(n);
     let mut fields = Vec::with_capacity(width);
@@ -495,6 +506,10 @@ pub(crate) fn adapt_keeping_mesh(
         triangle_tags: ix.face_tags,
         boundary,
         size: w.mesh.attr_rows(w.size)?,
+        size_factor: match factor {
+            Some(f) => w.mesh.attr_rows(f)?,
+            None => Vec::new(),
+        },
         reference: w.mesh.attr_rows(w.reference)?,
         data,
     };

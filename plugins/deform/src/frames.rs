@@ -23,6 +23,21 @@
 //! stirrer's 72 frames: 4.75 s to 1.65 s for the method, final IMR average
 //! 1.043 to 1.041 times the initial, worst frame's maximum 1.03 to 1.05.
 //!
+//! **Targets.** An increment's target edge lengths are the size field's
+//! profiles at the vertices' current distances to the bodies
+//! ([`crate::sizing`]: the grading travels with them), times a factor each
+//! vertex carries from the input mesh (its mean edge over the profiles, in
+//! [½, 2], interpolated by splits and collapses: the input is then a fixed
+//! point of the adaptation), times a count control (`Runner::count_gain`:
+//! feed-forward on the targets' metric area, integral and proportional on
+//! the triangle count). Measured over eleven paths (the stirrer's turns, the
+//! bar's strokes and pitching, and shapes of our own: a triangle turned
+//! 180°, two discs orbiting, a square carried 7 down a channel, a disc
+//! squeezing a gap to 5 %), every frame's count stays within −8.4 %…+5.8 %
+//! of the input's but one: the gap squeezed in a single frame ends at
+//! −10.6 % (its gap's triangles collapse). A count feedback alone let
+//! one-frame runs end at −17 % and +18 %.
+//!
 //! An increment that cannot be untangled is halved, and each half gets the
 //! whole method, recursively, at most [`PathOptions::max_halvings`] times.
 //! Targets of moving boundary vertices come from their *reference*
@@ -36,6 +51,7 @@ use halfmesh::geom::{orient2d, QualityStats};
 
 use crate::adapt::{adapt_keeping_mesh, AdaptError, AdaptMesh, AdaptReport, SizeRules};
 use crate::femwarp::{Coefficients, Femwarp, SymbolicFactor};
+use crate::kernels::area2;
 use crate::motion::MotionError;
 use crate::pipeline::{swap_and_smooth, CoefficientChoice, DeformError, Options};
 use crate::sizing::SizeField;
@@ -137,6 +153,18 @@ pub struct PathOutcome {
     pub message: String,
 }
 
+/// `Σ area / h̄²` over the triangles, `h̄` the mean target of the corners:
+/// the number of triangles the targets `h` ask for, up to a constant.
+fn metric_area(x: &[[f64; 2]], tris: &[[u32; 3]], h: &[f64]) -> f64 {
+    tris.iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| x[v as usize]);
+            let hm = (h[t[0] as usize] + h[t[1] as usize] + h[t[2] as usize]) / 3.0;
+            0.5 * area2(a, b, c) / (hm * hm)
+        })
+        .sum()
+}
+
 /// Why an increment could not be completed.
 struct Stuck {
     inverted: usize,
@@ -151,6 +179,10 @@ struct Runner<'a> {
     symbolic: Option<SymbolicFactor>,
     field: SizeField,
     initial_triangles: usize,
+    /// [`metric_area`] of the initial mesh's targets.
+    initial_metric: f64,
+    /// The integral term of [`Runner::count_gain`].
+    integral: f64,
     frame: FrameReport,
     /// The path's last time: the increment that reaches it converges fully.
     end: f64,
@@ -178,14 +210,40 @@ pub fn follow_path<E: From<DeformError>>(
         .into());
     }
     let initial = QualityStats::of(&start.positions, &start.triangles);
+    let field = SizeField::from_mesh(&start.positions, &start.triangles, &start.boundary);
+    // Each vertex carries how far the input mesh is from the profiles
+    // there (its mean edge over the field, within [½, 2]), so that the
+    // input is a fixed point of the adaptation: at rest nothing splits or
+    // collapses (without it, the particles mesh at rest gained 1,242
+    // splits, +5.6 %, in its first frame).
+    let mut start = start;
+    let mut h0 = field.evaluate(&start.positions, &start.triangles, &start.boundary);
+    let len = crate::sizing::vertex_lengths(&start.positions, &start.triangles);
+    start.size_factor = len
+        .iter()
+        .zip(&h0)
+        .map(|(&l, &h)| {
+            if l > 0.0 && h > 0.0 {
+                (l / h).clamp(0.5, 2.0)
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    for (h, f) in h0.iter_mut().zip(&start.size_factor) {
+        *h *= f;
+    }
+    let initial_metric = metric_area(&start.positions, &start.triangles, &h0);
     let mut r = Runner {
         names,
         targets_at,
         opt,
         worst_allowed: initial.max,
         symbolic: None,
-        field: SizeField::from_mesh(&start.positions, &start.triangles, &start.boundary),
+        field,
         initial_triangles: start.triangles.len().max(1),
+        initial_metric,
+        integral: 1.0,
         frame: empty_frame(),
         end: times.last().copied().unwrap_or(0.0),
     };
@@ -352,18 +410,15 @@ impl Runner<'_> {
                     ..self.opt.rules
                 }
             };
-            // Count feedback: the targets scale by (count / initial count)²,
-            // which pulls the count back wherever the profiles alone let it
-            // drift (shear, a gap that closes). Triangles go as 1/h², so √
-            // would only undo a drift of the field; but under the same
-            // stretch a split (above 1.5 h) comes sooner than a collapse
-            // (below 0.5 h, and refused where it makes long edges), and with
-            // √ the stirrer's 72 frames end at +19 % triangles, with the
-            // square at +7 %.
-            let gain = (state.triangles.len() as f64 / self.initial_triangles as f64).powf(2.0);
             state.size = self
                 .field
                 .evaluate(&state.positions, &state.triangles, &state.boundary);
+            // The profiles at the current distances, times the factor each
+            // vertex carries from the input mesh, times the count control.
+            for (h, f) in state.size.iter_mut().zip(&state.size_factor) {
+                *h *= f;
+            }
+            let gain = self.count_gain(state);
             for h in &mut state.size {
                 *h *= gain;
             }
@@ -395,6 +450,30 @@ impl Runner<'_> {
         )?;
         self.frame.flips += imp.flips;
         Ok(Ok(()))
+    }
+
+    /// The factor on this increment's targets `state.size` (the size field
+    /// at the current positions) that holds the triangle count: a
+    /// feed-forward term, the square root of the targets' metric area
+    /// `Σ area / h²` over the initial one (the count the field itself
+    /// implies: a squeezed gap, a grading that moves), times an integral
+    /// and a proportional term on the count over the initial count (the
+    /// drift the adaptation adds, splits coming sooner than collapses under
+    /// the same stretch). Integral rate ½, proportional exponent 1; the
+    /// proportional square the loop had before overshot when an increment
+    /// changed much at once (measured on a triangle turned 180° in one
+    /// frame: 2248 → 2388 → 2182 → 2536 → 1988 triangles over its four
+    /// sub-steps; now within ±5 %).
+    fn count_gain(&mut self, state: &AdaptMesh) -> f64 {
+        let ratio = state.triangles.len() as f64 / self.initial_triangles as f64;
+        self.integral *= ratio.sqrt();
+        let metric = metric_area(&state.positions, &state.triangles, &state.size);
+        let feed = if self.initial_metric > 0.0 && metric > 0.0 {
+            (metric / self.initial_metric).sqrt()
+        } else {
+            1.0
+        };
+        feed * self.integral * ratio
     }
 
     /// A boundary split puts its vertex at the midpoint of the edge's

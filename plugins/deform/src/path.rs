@@ -92,6 +92,7 @@ pub fn start(mesh: &MeshData, fields: &[Field]) -> Result<Start, String> {
     Ok(Start {
         state: AdaptMesh {
             size: vec![0.0; n],
+            size_factor: Vec::new(),
             reference: positions.clone(),
             positions,
             triangles: mesh.triangles.clone(),

@@ -13,7 +13,9 @@
 //! quantile (90 %) of the local edge length over distance bins of `d_g`.
 //! In every frame the target is `min_g φ_g(d_g)` at the vertices' current
 //! distances, scaled once so that the initial mesh's median edge is on
-//! target. A uniform mesh gives constant profiles.
+//! target. A uniform mesh gives constant profiles. What the profiles miss
+//! of a particular mesh, the frame loop keeps as a bounded factor carried by
+//! each vertex ([`crate::frames`]), so the grading itself never smears.
 //!
 //! Distances are found by a multi-source Dijkstra over the mesh's edges that
 //! carries the nearest boundary segment from vertex to neighbour (the exact

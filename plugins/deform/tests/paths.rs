@@ -23,6 +23,18 @@ fn bench(case: &str) -> (MeshData, Motion) {
 /// Runs `motion` on `mesh` in `frames` frames, checking every frame.
 /// Returns (success, final triangles, final mesh).
 fn run_checked(mesh: &MeshData, motion: &Motion, frames: usize) -> (bool, usize, MeshData) {
+    run_counted(mesh, motion, frames, f64::INFINITY)
+}
+
+/// [`run_checked`], with every frame's triangle count within `tolerance`
+/// (a fraction) of the initial one.
+fn run_counted(
+    mesh: &MeshData,
+    motion: &Motion,
+    frames: usize,
+    tolerance: f64,
+) -> (bool, usize, MeshData) {
+    let n0 = mesh.triangles.len() as f64;
     let s = start(mesh, &[]).unwrap();
     let times: Vec<f64> = (0..=frames).map(|k| motion.frame_time(k, frames)).collect();
     let targets = motion_targets(motion);
@@ -31,6 +43,12 @@ fn run_checked(mesh: &MeshData, motion: &Motion, frames: usize) -> (bool, usize,
             .expect("a frame builds as a half-edge mesh");
         m.check().expect("every invariant holds after the frame");
         assert_eq!(m.inverted_count(), f.report.quality.inverted);
+        let n = f.report.triangles as f64;
+        assert!(
+            (n - n0).abs() <= tolerance * n0,
+            "frame {}: {n} triangles, {n0} at the start",
+            f.report.frame
+        );
         // The moving boundary sits at the motion's targets at this time.
         let groups = halfmesh_deform::frames::groups_of(f.mesh, &s.names);
         let want = motion
@@ -63,7 +81,7 @@ fn run_checked(mesh: &MeshData, motion: &Motion, frames: usize) -> (bool, usize,
 fn stirrer_full_turn_every_frame_valid_and_count_held() {
     let (mesh, motion) = bench("stirrer");
     assert_eq!(motion.frame_count(), 72);
-    let (ok, n, out) = run_checked(&mesh, &motion, 72);
+    let (ok, n, out) = run_counted(&mesh, &motion, 72, 0.1);
     assert!(ok, "the stirrer's turn must stay untangled");
     let n0 = mesh.triangles.len() as f64;
     assert!(
@@ -85,7 +103,7 @@ fn bar_up_and_back_in_forty_frames() {
     let motion = Motion::from_json(&text).unwrap();
     let frames = motion.frame_count();
     assert_eq!(frames, 40);
-    let (ok, n, _) = run_checked(&mesh, &motion, frames);
+    let (ok, n, _) = run_counted(&mesh, &motion, frames, 0.1);
     assert!(ok, "the bar at 95% of its gap and back must stay untangled");
     let n0 = mesh.triangles.len() as f64;
     assert!((n as f64 - n0).abs() <= 0.1 * n0, "{n} triangles");
@@ -192,7 +210,7 @@ fn gear_half_turn_as_one_motion() {
     )
     .unwrap();
     let initial = halfmesh::geom::QualityStats::of(&mesh.positions_2d(), &mesh.triangles);
-    let (ok, triangles, out) = run_checked(&mesh, &motion, 1);
+    let (ok, triangles, out) = run_counted(&mesh, &motion, 1, 0.1);
     assert!(ok, "the half turn is followed without an inverted triangle");
     let q = halfmesh::geom::QualityStats::of(&out.positions_2d(), &out.triangles);
     let n0 = mesh.triangles.len() as f64;
