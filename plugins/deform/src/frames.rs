@@ -210,30 +210,16 @@ pub fn follow_path<E: From<DeformError>>(
         .into());
     }
     let initial = QualityStats::of(&start.positions, &start.triangles);
-    let field = SizeField::from_mesh(&start.positions, &start.triangles, &start.boundary);
     // Each vertex carries how far the input mesh is from the profiles
     // there (its mean edge over the field, within [½, 2]), so that the
     // input is a fixed point of the adaptation: at rest nothing splits or
     // collapses (without it, the particles mesh at rest gained 1,242
     // splits, +5.6 %, in its first frame).
+    let fitted = SizeField::fit(&start.positions, &start.triangles, &start.boundary);
+    let initial_metric = metric_area(&start.positions, &start.triangles, &fitted.targets);
     let mut start = start;
-    let mut h0 = field.evaluate(&start.positions, &start.triangles, &start.boundary);
-    let len = crate::sizing::vertex_lengths(&start.positions, &start.triangles);
-    start.size_factor = len
-        .iter()
-        .zip(&h0)
-        .map(|(&l, &h)| {
-            if l > 0.0 && h > 0.0 {
-                (l / h).clamp(0.5, 2.0)
-            } else {
-                1.0
-            }
-        })
-        .collect();
-    for (h, f) in h0.iter_mut().zip(&start.size_factor) {
-        *h *= f;
-    }
-    let initial_metric = metric_area(&start.positions, &start.triangles, &h0);
+    start.size_factor = fitted.factor;
+    let field = fitted.field;
     let mut r = Runner {
         names,
         targets_at,

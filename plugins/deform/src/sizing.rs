@@ -142,6 +142,19 @@ pub fn vertex_lengths(positions: &[[f64; 2]], triangles: &[[u32; 3]]) -> Vec<f64
         .collect()
 }
 
+/// A [`SizeField`] read off a mesh, with what its profiles miss of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fitted {
+    /// The field.
+    pub field: SizeField,
+    /// Per vertex: its mean edge over the field's target there, within
+    /// [½, 2] (1 where either is zero).
+    pub factor: Vec<f64>,
+    /// Per vertex: the field's target times `factor` (the mesh's own
+    /// lengths, where the factor is not clamped).
+    pub targets: Vec<f64>,
+}
+
 impl SizeField {
     /// Reads the profiles off a mesh (positions, triangles, tagged boundary
     /// edges).
@@ -150,6 +163,16 @@ impl SizeField {
         triangles: &[[u32; 3]],
         boundary: &[([u32; 2], u32)],
     ) -> Self {
+        Self::fit(positions, triangles, boundary).field
+    }
+
+    /// [`SizeField::from_mesh`], with the factor per vertex that makes the
+    /// field's targets the mesh's own edge lengths (bounded).
+    pub fn fit(
+        positions: &[[f64; 2]],
+        triangles: &[[u32; 3]],
+        boundary: &[([u32; 2], u32)],
+    ) -> Fitted {
         let n = positions.len();
         let len = vertex_lengths(positions, triangles);
         let vt = vertex_triangles(n, triangles);
@@ -209,7 +232,26 @@ impl SizeField {
         if c.is_finite() && c > 0.0 {
             f.scale = c;
         }
-        f
+        let mut targets: Vec<f64> = h.iter().map(|&h| h * f.scale).collect();
+        let factor: Vec<f64> = len
+            .iter()
+            .zip(&targets)
+            .map(|(&l, &h)| {
+                if l > 0.0 && h > 0.0 {
+                    (l / h).clamp(0.5, 2.0)
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        for (h, k) in targets.iter_mut().zip(&factor) {
+            *h *= k;
+        }
+        Fitted {
+            field: f,
+            factor,
+            targets,
+        }
     }
 
     /// The profile of group `tag` at distance `d` (unscaled).
