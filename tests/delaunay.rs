@@ -4,7 +4,10 @@ mod common;
 
 use common::shapes::SplitMix;
 use halfmesh::geom::incircle;
-use halfmesh::improve::delaunay::{is_delaunay, make_delaunay, DelaunayOptions};
+use halfmesh::geom::orient2d;
+use halfmesh::improve::delaunay::{
+    is_delaunay, make_delaunay, make_delaunay_after_moves, DelaunayOptions,
+};
 use halfmesh::Mesh2;
 use quickcheck::{QuickCheck, TestResult};
 use spade::{DelaunayTriangulation, Point2};
@@ -126,4 +129,92 @@ fn fan_triangulation_becomes_delaunay() {
     assert_eq!(r.remaining, 0);
     assert!(is_delaunay(&m, &opt));
     m.check().unwrap();
+}
+
+/// Moves up to `k` interior vertices of `m` at random, each only as far as
+/// keeps its triangles counter-clockwise (exact), and returns them.
+fn jiggle(m: &mut Mesh2, rng: &mut SplitMix, k: usize, reach: f64) -> Vec<halfmesh::VertexId> {
+    let inner: Vec<_> = m.vertices().filter(|&v| !m.is_boundary_vertex(v)).collect();
+    let mut moved = Vec::new();
+    for _ in 0..k.min(inner.len()) {
+        let v = inner[rng.below(inner.len())];
+        let p = m.position(v).unwrap();
+        let mut d = [reach * (rng.unit() - 0.5), reach * (rng.unit() - 0.5)];
+        for _ in 0..20 {
+            let q = [p[0] + d[0], p[1] + d[1]];
+            m.set_position(v, q);
+            let ccw = m.vertex_faces(v).collect::<Vec<_>>().iter().all(|&f| {
+                let c = m.face_vertices(f).unwrap().map(|w| m.position(w).unwrap());
+                orient2d(c[0], c[1], c[2]) > 0.0
+            });
+            if ccw {
+                moved.push(v);
+                break;
+            }
+            m.set_position(v, p);
+            d = [0.5 * d[0], 0.5 * d[1]];
+        }
+    }
+    moved
+}
+
+/// After a few vertices of a Delaunay mesh move, flipping only around them
+/// gives the same triangulation as a full pass, and a Delaunay one.
+#[test]
+fn flips_after_moves_match_a_full_pass() {
+    fn prop(n: u8, k: u8, seed: u64) -> TestResult {
+        let pts = common::random_points(8 + n as usize % 200, seed);
+        let Some(dt) = common::spade_dt(&pts) else {
+            return TestResult::discard();
+        };
+        let faces = common::spade_faces(&dt);
+        let Ok(mut m) = Mesh2::from_indexed(&pts, &faces) else {
+            return TestResult::discard();
+        };
+        let mut rng = SplitMix(seed ^ 0x5eed);
+        let moved = jiggle(&mut m, &mut rng, 1 + k as usize % 12, 2.0);
+        if moved.is_empty() || !in_general_position(&m) {
+            return TestResult::discard();
+        }
+        let opt = DelaunayOptions::default();
+        let mut full = m.clone();
+        make_delaunay(&mut full);
+        let r = make_delaunay_after_moves(&mut m, moved, &opt);
+        m.check().expect("flips keep the mesh valid");
+        assert_eq!(r.remaining, 0);
+        assert!(is_delaunay(&m, &opt));
+        assert_eq!(common::mesh_edges(&m), common::mesh_edges(&full));
+        TestResult::passed()
+    }
+    QuickCheck::new()
+        .tests(150)
+        .max_tests(1500)
+        .quickcheck(prop as fn(u8, u8, u64) -> TestResult);
+}
+
+/// The seeds matter: with the moved vertices left out, nothing is tested
+/// and a mesh that needs flips keeps its non-Delaunay edges.
+#[test]
+fn flips_after_moves_start_from_the_moved_vertices() {
+    let mut seen = 0;
+    for seed in 0..40 {
+        let pts = common::random_points(300, seed);
+        let dt = common::spade_dt(&pts).unwrap();
+        let faces = common::spade_faces(&dt);
+        let mut m = Mesh2::from_indexed(&pts, &faces).unwrap();
+        let mut rng = SplitMix(seed);
+        let moved = jiggle(&mut m, &mut rng, 30, 3.0);
+        let opt = DelaunayOptions::default();
+        if is_delaunay(&m, &opt) {
+            continue;
+        }
+        seen += 1;
+        let r = make_delaunay_after_moves(&mut m, Vec::new(), &opt);
+        assert_eq!(r.flips, 0);
+        assert!(!is_delaunay(&m, &opt));
+        let r = make_delaunay_after_moves(&mut m, moved, &opt);
+        assert!(r.flips > 0);
+        assert!(is_delaunay(&m, &opt));
+    }
+    assert!(seen > 10, "only {seen} draws needed flips");
 }

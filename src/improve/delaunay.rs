@@ -99,6 +99,68 @@ pub fn make_delaunay_with(mesh: &mut Mesh2, opt: &DelaunayOptions) -> DelaunayRe
             heap.push(Candidate { angle, edge: e });
         }
     }
+    let mut report = flip_queue(mesh, heap, opt, None);
+    report.remaining = mesh
+        .edge_slots()
+        .filter(|&e| violation(mesh, e, opt).is_some())
+        .count();
+    report
+}
+
+/// [`make_delaunay_with`] for a mesh that was constrained Delaunay before
+/// the vertices `moved` moved (stale handles are skipped). An edge's
+/// in-circle test reads its two ends and the two opposite corners, so only
+/// the edges of the triangles around a moved vertex can fail it now: they
+/// seed the queue, and flips spread from them as far as they need. For a
+/// few moved vertices this costs their neighbourhoods instead of a test of
+/// every edge. Same flips as the full pass when the precondition holds;
+/// `remaining` counts the refused edges among those this call tested.
+pub fn make_delaunay_after_moves(
+    mesh: &mut Mesh2,
+    moved: impl IntoIterator<Item = crate::VertexId>,
+    opt: &DelaunayOptions,
+) -> DelaunayReport {
+    let mut seeds = Vec::new();
+    for v in moved {
+        let Some(v) = mesh.vi(v) else { continue };
+        for h in mesh.ring(v) {
+            seeds.push(h >> 1);
+            if mesh.face_ix(h) != crate::mesh::NIL {
+                seeds.push(mesh.next_ix(h) >> 1);
+            }
+        }
+    }
+    seeds.sort_unstable();
+    seeds.dedup();
+    let mut heap = BinaryHeap::new();
+    let mut queued = Vec::new();
+    for &e in &seeds {
+        if let Some(angle) = violation(mesh, e, opt) {
+            heap.push(Candidate { angle, edge: e });
+            queued.push(e);
+        }
+    }
+    let mut report = flip_queue(mesh, heap, opt, Some(&mut queued));
+    // An edge failing now was queued: it failed among the seeds, or it is
+    // a side of a flipped quad (tested after every flip); any other edge
+    // kept its corners and its Delaunay state.
+    queued.sort_unstable();
+    queued.dedup();
+    report.remaining = queued
+        .into_iter()
+        .filter(|&e| violation(mesh, e, opt).is_some())
+        .count();
+    report
+}
+
+/// The flips of [`make_delaunay_with`] from an initial queue, noting every
+/// edge queued in `queued`; `remaining` is left to the caller.
+fn flip_queue(
+    mesh: &mut Mesh2,
+    mut heap: BinaryHeap<Candidate>,
+    opt: &DelaunayOptions,
+    mut queued: Option<&mut Vec<u32>>,
+) -> DelaunayReport {
     // Flips create no edges, so the slot range is fixed.
     let mut count = vec![0u32; mesh.edge_slot_count()];
     let mut report = DelaunayReport::default();
@@ -124,14 +186,13 @@ pub fn make_delaunay_with(mesh: &mut Mesh2, opt: &DelaunayOptions) -> DelaunayRe
                 let e = k >> 1;
                 if let Some(angle) = violation(mesh, e, opt) {
                     heap.push(Candidate { angle, edge: e });
+                    if let Some(q) = queued.as_deref_mut() {
+                        q.push(e);
+                    }
                 }
             }
         }
     }
-    report.remaining = mesh
-        .edge_slots()
-        .filter(|&e| violation(mesh, e, opt).is_some())
-        .count();
     report
 }
 

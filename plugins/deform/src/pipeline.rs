@@ -27,7 +27,7 @@ use crate::report::{MeshSize, Report, StepReport};
 use crate::smooth::{
     imr_value, repair_worst, smooth_local, smooth_local_from, smooth_paper, SmoothOptions,
 };
-use crate::swap::{delaunay_swaps, quality_swaps, DelaunaySwapper, SwapError};
+use crate::swap::{quality_swaps, DelaunaySwapper, SwapError};
 use crate::topology::{boundary_edges, boundary_vertices, count_inverted};
 use crate::untangle::{untangle_paper, LocalUntangler, UntangleOptions, UntangleReport};
 
@@ -405,6 +405,9 @@ pub(crate) fn swap_and_smooth(
         1
     };
     let mut swapper = delaunay;
+    // Positions at the swapper's last triangulation: a later swap tests
+    // only the neighbourhoods of the vertices smoothing moved since.
+    let mut at_swap: Option<Vec<[f64; 2]>> = swapper.as_ref().map(|_| x.to_vec());
     for round in 0..rounds_max {
         out.rounds += 1;
         let mut f_round = 0;
@@ -416,13 +419,21 @@ pub(crate) fn swap_and_smooth(
                 swapper = None;
                 quality_swaps(x, tris)?
             } else {
-                if swapper.is_none() {
-                    swapper = Some(DelaunaySwapper::new(x, tris)?);
-                }
-                match swapper.as_mut() {
-                    Some(sw) => sw.swap(x)?,
-                    None => delaunay_swaps(x, tris)?,
-                }
+                let s = match (swapper.as_mut(), at_swap.as_deref()) {
+                    (Some(sw), Some(last)) if last.len() == n => {
+                        let moved: Vec<bool> = x.iter().zip(last).map(|(p, q)| p != q).collect();
+                        sw.swap_after_moves(x, &moved)?
+                    }
+                    (Some(sw), _) => sw.swap(x)?,
+                    (None, _) => {
+                        let mut sw = DelaunaySwapper::new(x, tris)?;
+                        let s = sw.swap(x)?;
+                        swapper = Some(sw);
+                        s
+                    }
+                };
+                at_swap = Some(x.to_vec());
+                s
             };
             changed = changed_vertices(n, tris, &s.triangles);
             *tris = s.triangles;

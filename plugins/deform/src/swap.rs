@@ -3,7 +3,7 @@
 //! angle, exact in-circle test, boundary edges kept, no inverting flip,
 //! at most 100 flips per edge).
 
-use halfmesh::improve::delaunay::{make_delaunay_with, DelaunayOptions};
+use halfmesh::improve::delaunay::{make_delaunay_after_moves, make_delaunay_with, DelaunayOptions};
 use halfmesh::Mesh2;
 use thiserror::Error;
 
@@ -88,6 +88,38 @@ impl DelaunaySwapper {
             }
         }
         let rep = make_delaunay_with(&mut self.mesh, &DelaunayOptions::default());
+        self.finish(rep)
+    }
+
+    /// [`DelaunaySwapper::swap`] after the last swap's triangulation, when
+    /// only the vertices flagged in `moved` have moved since (the others'
+    /// rows of `positions` must be where the last swap left them): only
+    /// their neighbourhoods are tested
+    /// ([`halfmesh::improve::delaunay::make_delaunay_after_moves`]).
+    pub fn swap_after_moves(
+        &mut self,
+        positions: &[[f64; 2]],
+        moved: &[bool],
+    ) -> Result<Swapped, SwapError> {
+        if positions.len() != self.ids.len() || moved.len() != self.ids.len() {
+            return Err(SwapError::VerticesChanged);
+        }
+        let mut seeds = Vec::new();
+        for ((&v, &p), _) in self.ids.iter().zip(positions).zip(moved).filter(|e| *e.1) {
+            if !self.mesh.set_position(v, p) {
+                return Err(SwapError::VerticesChanged);
+            }
+            seeds.push(v);
+        }
+        let rep = make_delaunay_after_moves(&mut self.mesh, seeds, &DelaunayOptions::default());
+        self.finish(rep)
+    }
+
+    /// The triangles after a swap, over the input's vertex rows.
+    fn finish(
+        &mut self,
+        rep: halfmesh::improve::delaunay::DelaunayReport,
+    ) -> Result<Swapped, SwapError> {
         let after = self.mesh.to_indexed();
         if after.vertex_ids != self.ids {
             // Rows come out in handle order; map them through the handles.
