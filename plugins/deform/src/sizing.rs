@@ -52,38 +52,87 @@ pub fn distances_to(
     tag: u32,
     limit: f64,
 ) -> Vec<f64> {
-    let n = positions.len();
-    let mut best = vec![(u32::MAX, f64::INFINITY); n];
-    let mut heap = BinaryHeap::new();
-    for (e, &([a, b], t)) in boundary.iter().enumerate() {
-        if t != tag {
-            continue;
-        }
-        for v in [a, b] {
-            if best[v as usize].0 == u32::MAX {
-                best[v as usize] = (e as u32, 0.0);
-                heap.push(Item(0.0, v));
-            }
-        }
-    }
-    while let Some(Item(d, v)) = heap.pop() {
-        let (e, dv) = best[v as usize];
-        if d > dv || d > limit {
-            continue;
-        }
-        let [a, b] = boundary[e as usize].0;
-        let (pa, pb) = (positions[a as usize], positions[b as usize]);
-        for &w in nb.row(v as usize) {
-            let dw = segment_distance(positions[w as usize], pa, pb);
-            if dw < best[w as usize].1 {
-                best[w as usize] = (e, dw);
-                heap.push(Item(dw, w));
-            }
+    let mut d = vec![f64::INFINITY; positions.len()];
+    Fronts::new(positions.len()).run(positions, nb, boundary, tag, limit, |v, dv| {
+        d[v] = dv;
+    });
+    d
+}
+
+/// The scratch of [`distances_to`], kept between groups: a front touches
+/// only its group's graded zone, so resetting what it touched (instead of
+/// filling a fresh array per group) keeps a group's cost to that zone.
+struct Fronts {
+    best: Vec<(u32, f64)>,
+    touched: Vec<u32>,
+    heap: BinaryHeap<Item>,
+}
+
+impl Fronts {
+    fn new(n: usize) -> Self {
+        Fronts {
+            best: vec![(u32::MAX, f64::INFINITY); n],
+            touched: Vec::new(),
+            heap: BinaryHeap::new(),
         }
     }
-    best.into_iter()
-        .map(|(_, d)| if d <= limit { d } else { f64::INFINITY })
-        .collect()
+
+    /// Calls `visit(v, d)` for every vertex within `limit` of the edges
+    /// tagged `tag` (in no particular order), then resets the scratch.
+    fn run(
+        &mut self,
+        positions: &[[f64; 2]],
+        nb: &Csr,
+        boundary: &[([u32; 2], u32)],
+        tag: u32,
+        limit: f64,
+        mut visit: impl FnMut(usize, f64),
+    ) {
+        let Fronts {
+            best,
+            touched,
+            heap,
+        } = self;
+        for (e, &([a, b], t)) in boundary.iter().enumerate() {
+            if t != tag {
+                continue;
+            }
+            for v in [a, b] {
+                if best[v as usize].0 == u32::MAX {
+                    best[v as usize] = (e as u32, 0.0);
+                    touched.push(v);
+                    heap.push(Item(0.0, v));
+                }
+            }
+        }
+        while let Some(Item(d, v)) = heap.pop() {
+            let (e, dv) = best[v as usize];
+            if d > dv || d > limit {
+                continue;
+            }
+            let [a, b] = boundary[e as usize].0;
+            let (pa, pb) = (positions[a as usize], positions[b as usize]);
+            for &w in nb.row(v as usize) {
+                let dw = segment_distance(positions[w as usize], pa, pb);
+                let bw = &mut best[w as usize];
+                if dw < bw.1 {
+                    if bw.0 == u32::MAX {
+                        touched.push(w);
+                    }
+                    *bw = (e, dw);
+                    heap.push(Item(dw, w));
+                }
+            }
+        }
+        for &v in touched.iter() {
+            let d = best[v as usize].1;
+            if d <= limit {
+                visit(v as usize, d);
+            }
+            best[v as usize] = (u32::MAX, f64::INFINITY);
+        }
+        touched.clear();
+    }
 }
 
 /// Min-heap entry by distance (ties by vertex, so the order is fixed).
@@ -288,12 +337,19 @@ impl SizeField {
         }
         let vt = vertex_triangles(n, triangles);
         let nb = vertex_neighbors(n, triangles, &vt);
-        let mut h = vec![f64::INFINITY; n];
+        // Beyond a group's level its profile is its far value, never below
+        // its value nearer in (the far value is the largest bin): every
+        // vertex starts at the least far value, and each group's front
+        // lowers the vertices within its level.
+        let far = (0..self.profiles.len())
+            .map(|g| self.profile(g, f64::INFINITY))
+            .fold(f64::INFINITY, f64::min);
+        let mut h = vec![far; n];
+        let mut fronts = Fronts::new(n);
         for (g, (tag, _, level)) in self.profiles.iter().enumerate() {
-            let d = distances_to(positions, &nb, boundary, *tag, *level);
-            for (hv, &dv) in h.iter_mut().zip(&d) {
-                *hv = hv.min(self.profile(g, dv));
-            }
+            fronts.run(positions, &nb, boundary, *tag, *level, |v, d| {
+                h[v] = h[v].min(self.profile(g, d));
+            });
         }
         for hv in &mut h {
             *hv = if hv.is_finite() {
