@@ -407,6 +407,10 @@ fn along_path(
     let mut popt = PathOptions {
         method: opt.clone(),
         adapt,
+        first_increment: prior
+            .as_ref()
+            .and_then(Report::first_substep)
+            .unwrap_or(1.0),
         ..PathOptions::default()
     };
     popt.method.keep_snapshots = false;

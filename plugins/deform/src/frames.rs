@@ -40,6 +40,10 @@
 //!
 //! An increment that cannot be untangled is halved, and each half gets the
 //! whole method, recursively, at most [`PathOptions::max_halvings`] times.
+//! The first frame may start from a smaller piece
+//! ([`PathOptions::first_increment`]): after a failed one-step attempt the
+//! command line starts at that attempt's first untangled sub-step (on
+//! `particles_200k` this skips two attempts that fail, 0.5 s).
 //! Targets of moving boundary vertices come from their *reference*
 //! positions (where the motion's transforms apply), which splits of the
 //! boundary carry exactly, so a vertex made in frame 10 is placed by the
@@ -82,6 +86,12 @@ pub struct PathOptions {
     /// Over-relaxation of the smoothing's Newton steps in every increment
     /// ([`crate::smooth::SmoothOptions::relaxation`]).
     pub relaxation: f64,
+    /// The share of the first frame its first increment tries, a power of
+    /// ½ (others are rounded to one; 1 = the whole frame). A caller that has
+    /// already seen how far the motion goes in one piece (a one-step
+    /// attempt's first untangled sub-step, [`crate::Report::first_substep`])
+    /// starts there instead of paying the same failures again.
+    pub first_increment: f64,
 }
 
 impl Default for PathOptions {
@@ -93,6 +103,7 @@ impl Default for PathOptions {
             max_halvings: 7,
             frame_tolerance: 1e-3,
             relaxation: 1.3,
+            first_increment: 1.0,
         }
     }
 }
@@ -234,6 +245,7 @@ pub fn follow_path<E: From<DeformError>>(
         end: times.last().copied().unwrap_or(0.0),
     };
     let mut state = start;
+    let first_level = halvings_of(opt.first_increment);
     let mut frames = Vec::new();
     let mut message = String::new();
     let mut success = true;
@@ -247,7 +259,10 @@ pub fn follow_path<E: From<DeformError>>(
             state.data.values[v * width] = p[0];
             state.data.values[v * width + 1] = p[1];
         }
-        let outcome = r.advance(&mut state, w[0], w[1], 0).map_err(E::from)?;
+        let first_level = if k == 0 { first_level } else { 0 };
+        let outcome = r
+            .advance(&mut state, w[0], w[1], first_level)
+            .map_err(E::from)?;
         let f = &mut r.frame;
         f.seconds = clock.elapsed().as_secs_f64();
         f.triangles = state.triangles.len();
@@ -280,6 +295,16 @@ pub fn follow_path<E: From<DeformError>>(
         success,
         message,
     })
+}
+
+/// How many halvings of a whole take it to `share` (the nearest power of
+/// ½; 0 for shares of 1 or more, or not a number).
+fn halvings_of(share: f64) -> usize {
+    if share.is_nan() || share >= 1.0 {
+        return 0;
+    }
+    let k = -share.max(f64::MIN_POSITIVE).log2();
+    k.round().clamp(0.0, 64.0) as usize
 }
 
 fn empty_frame() -> FrameReport {
@@ -318,14 +343,60 @@ pub fn groups_of(m: &AdaptMesh, names: &[(u32, String)]) -> Vec<(String, Vec<u32
 }
 
 impl Runner<'_> {
-    /// Moves `state` from time `t0` to `t1` with the whole method, halving
-    /// when untangling fails. `Err` leaves the best tangled mesh in `state`.
+    /// Moves `state` from time `t0` to `t1` with the whole method in
+    /// increments, first trying `first_level` halvings of the frame. An
+    /// increment that cannot be untangled is halved; after one that
+    /// succeeds, the next is the largest dyadic piece starting there but no
+    /// larger than the first (the right half of a halved piece, as a
+    /// recursion on halves goes). `Err` leaves the best tangled mesh in
+    /// `state`.
     fn advance(
         &mut self,
         state: &mut AdaptMesh,
         t0: f64,
         t1: f64,
-        depth: usize,
+        first_level: usize,
+    ) -> Result<Result<(), Stuck>, DeformError> {
+        let max = self.opt.max_halvings.min(62);
+        let top = first_level.min(max);
+        let units = 1u64 << max;
+        // Positions in units of the finest piece, so that every increment
+        // starts where the last one ended and the last ends at `t1` exactly.
+        let time = |p: u64| {
+            if p >= units {
+                t1
+            } else {
+                t0 + (t1 - t0) * (p as f64 / units as f64)
+            }
+        };
+        let (mut at, mut level) = (0u64, top);
+        while at < units {
+            let end = at + (units >> level);
+            match self.increment(state, time(end), level < max)? {
+                Ok(()) => {
+                    at = end;
+                    let aligned = max - (at.trailing_zeros() as usize).min(max);
+                    level = aligned.max(top);
+                }
+                Err(_) if level < max => {
+                    self.frame.failed_substeps += 1;
+                    level += 1;
+                }
+                Err(stuck) => return Ok(Err(stuck)),
+            }
+        }
+        Ok(Ok(()))
+    }
+
+    /// One increment of [`Runner::advance`], from the current positions to
+    /// the motion at `t1`: the whole method, or `Err` when triangles stay
+    /// inverted (`state` unchanged then, but for the untangler's best
+    /// positions when `can_halve` is false and the run stops).
+    fn increment(
+        &mut self,
+        state: &mut AdaptMesh,
+        t1: f64,
+        can_halve: bool,
     ) -> Result<Result<(), Stuck>, DeformError> {
         let method = &self.opt.method;
         let groups = groups_of(state, self.names);
@@ -362,7 +433,6 @@ impl Runner<'_> {
         } else {
             moved
         };
-        let can_halve = depth < self.opt.max_halvings;
         let mut inverted = count_inverted(&x, &state.triangles);
         if inverted > 0 && method.steps[1] {
             let u = LocalUntangler::new(&state.positions, &state.triangles);
@@ -371,15 +441,9 @@ impl Runner<'_> {
                 .inverted;
         }
         if inverted > 0 {
-            if can_halve {
-                self.frame.failed_substeps += 1;
-                let mid = 0.5 * (t0 + t1);
-                return match self.advance(state, t0, mid, depth + 1)? {
-                    Ok(()) => self.advance(state, mid, t1, depth + 1),
-                    stuck => Ok(stuck),
-                };
+            if !can_halve {
+                state.positions = x;
             }
-            state.positions = x;
             return Ok(Err(Stuck { inverted }));
         }
         self.frame.substeps += 1;
@@ -524,4 +588,27 @@ fn boundary_flags(m: &AdaptMesh) -> Vec<bool> {
 
 fn adapt_error(e: AdaptError) -> DeformError {
     DeformError::Input(e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::halvings_of;
+
+    #[test]
+    fn shares_round_to_the_nearest_power_of_a_half() {
+        let cases = [
+            (1.0, 0),
+            (2.0, 0),
+            (0.5, 1),
+            (0.3, 2),
+            (0.25, 2),
+            (0.01, 7),
+            (0.0, 64),
+            (-1.0, 64),
+            (f64::NAN, 0),
+        ];
+        for (share, k) in cases {
+            assert_eq!(halvings_of(share), k, "share {share}");
+        }
+    }
 }

@@ -702,6 +702,7 @@ fn warp_and_untangle_adaptive(
     let (mut done, mut h) = (0.0f64, 1.0f64);
     let mut state = init.to_vec();
     let (mut accepted, mut failed) = (0usize, 0usize);
+    let mut first_h = None;
     let mut result = None;
     while result.is_none() {
         let f = (done + h).min(1.0);
@@ -720,6 +721,7 @@ fn warp_and_untangle_adaptive(
         }
         if r.inverted == 0 {
             accepted += 1;
+            first_h.get_or_insert(h);
             done = f;
             state = x;
             if whole {
@@ -744,6 +746,9 @@ fn warp_and_untangle_adaptive(
     let mut d = serde_json::Map::new();
     d.insert("substeps".into(), accepted.into());
     d.insert("failed_substeps".into(), failed.into());
+    if let Some(h) = first_h {
+        d.insert("first_substep".into(), h.into());
+    }
     Ok(log.finish(init, x, opt, d))
 }
 

@@ -83,6 +83,22 @@ impl Report {
         })
     }
 
+    /// The share of the motion the first untangled sub-step of steps 1–2
+    /// covered (1 when the whole motion untangled at once), from the
+    /// untangling step's `first_substep` detail; `None` when no sub-step
+    /// untangled or step 2 did not run. A path that follows a failed one
+    /// step starts its increments there
+    /// ([`crate::frames::PathOptions::first_increment`]).
+    pub fn first_substep(&self) -> Option<f64> {
+        self.steps
+            .iter()
+            .find(|s| s.step == 2)?
+            .details
+            .get("first_substep")?
+            .as_f64()
+            .filter(|h| *h > 0.0 && *h <= 1.0)
+    }
+
     /// The report as pretty JSON.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))

@@ -94,6 +94,44 @@ fn stirrer_full_turn_every_frame_valid_and_count_held() {
 }
 
 #[test]
+fn a_first_increment_share_splits_the_first_frame_only() {
+    // The cylinder's motion untangles in one piece: every increment is the
+    // share asked for (rounded to a power of ½), none fails.
+    let (mesh, motion) = bench("cylinder");
+    let s = start(&mesh, &[]).unwrap();
+    let targets = motion_targets(&motion);
+    let run = |share: f64, times: &[f64]| {
+        let opt = PathOptions {
+            first_increment: share,
+            ..PathOptions::default()
+        };
+        let mut quiet = |_: &FrameView| Ok::<(), DeformError>(());
+        follow_path(
+            s.state.clone(),
+            &s.names,
+            times,
+            targets.as_ref(),
+            &opt,
+            &mut quiet,
+        )
+        .unwrap()
+    };
+    for (share, pieces) in [(1.0, 1), (0.5, 2), (0.3, 4), (0.25, 4), (0.0, 128)] {
+        let out = run(share, &[0.0, 1.0]);
+        assert!(out.success, "share {share}");
+        let f = &out.frames[0];
+        assert_eq!(
+            (f.substeps, f.failed_substeps),
+            (pieces, 0),
+            "share {share}"
+        );
+    }
+    let out = run(0.25, &[0.0, 0.5, 1.0]);
+    let pieces: Vec<usize> = out.frames.iter().map(|f| f.substeps).collect();
+    assert_eq!(pieces, [4, 1]);
+}
+
+#[test]
 fn bar_up_and_back_in_forty_frames() {
     let (mesh, _) = bench("bar");
     let text = std::fs::read_to_string(

@@ -4,9 +4,11 @@
 
 mod common;
 
+use halfmesh_deform::bench::BenchCase;
 use halfmesh_deform::{deform, Options};
 
-fn check_case(name: &str) {
+/// A bench case and its default run.
+fn run_case(name: &str) -> (BenchCase, halfmesh_deform::Deformed) {
     let case = common::load(name);
     let d = deform(
         &case.mesh.positions,
@@ -15,6 +17,11 @@ fn check_case(name: &str) {
         &Options::default(),
     )
     .unwrap();
+    (case, d)
+}
+
+fn check_case(name: &str) {
+    let (case, d) = run_case(name);
     let r = &d.report;
     assert_eq!(r.steps.len(), 4, "{name}");
     assert!(
@@ -67,6 +74,15 @@ fn cylinder_meets_the_acceptance_figures() {
 #[test]
 fn bar_meets_the_acceptance_figures() {
     check_case("bar");
+}
+
+#[test]
+fn the_first_untangled_sub_step_is_reported() {
+    // The bar does not untangle in one piece; halves do. The cylinder does.
+    for (name, share) in [("bar", 0.5), ("cylinder", 1.0)] {
+        let (_, d) = run_case(name);
+        assert_eq!(d.report.first_substep(), Some(share), "{name}");
+    }
 }
 
 #[test]

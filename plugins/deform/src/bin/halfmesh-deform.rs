@@ -529,6 +529,10 @@ fn run_path(
     let mut popt = PathOptions {
         method: opt.clone(),
         adapt: !common.no_adapt,
+        first_increment: prior
+            .as_ref()
+            .and_then(Report::first_substep)
+            .unwrap_or(1.0),
         ..PathOptions::default()
     };
     popt.method.keep_snapshots = false;
