@@ -404,17 +404,7 @@ fn along_path(
     let start = halfmesh_deform::path::start(&mesh, &[]).map_err(DeformError::Input)?;
     let positions = mesh.positions_2d();
     let (times, along) = source.schedule(&positions, n);
-    let mut popt = PathOptions {
-        method: opt.clone(),
-        adapt,
-        first_increment: prior
-            .as_ref()
-            .and_then(Report::first_substep)
-            .unwrap_or(1.0),
-        ..PathOptions::default()
-    };
-    popt.method.keep_snapshots = false;
-    popt.rules.boundary = source.refines_boundary();
+    let popt = PathOptions::following(opt, adapt, source.refines_boundary(), prior.as_ref());
     let initial = QualityStats::of(&start.state.positions, &start.state.triangles);
     let outcome = follow_path(
         start.state,

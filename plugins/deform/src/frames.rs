@@ -58,6 +58,7 @@ use crate::femwarp::{Coefficients, Femwarp, SymbolicFactor};
 use crate::kernels::area2;
 use crate::motion::MotionError;
 use crate::pipeline::{swap_and_smooth, CoefficientChoice, DeformError, Options};
+use crate::report::Report;
 use crate::sizing::SizeField;
 use crate::topology::count_inverted;
 use crate::untangle::LocalUntangler;
@@ -105,6 +106,31 @@ impl Default for PathOptions {
             relaxation: 1.3,
             first_increment: 1.0,
         }
+    }
+}
+
+impl PathOptions {
+    /// The settings a path run of the command line and the Python binding
+    /// uses: `method`'s steps without snapshots, splits and collapses when
+    /// `adapt`, boundary edges refined when `boundary` (the motion moves
+    /// whole groups rigidly), and, after a failed one-step attempt `prior`,
+    /// the first increment at the share its first untangled sub-step
+    /// covered.
+    pub fn following(
+        method: &Options,
+        adapt: bool,
+        boundary: bool,
+        prior: Option<&Report>,
+    ) -> Self {
+        let mut opt = PathOptions {
+            method: method.clone(),
+            adapt,
+            first_increment: prior.and_then(Report::first_substep).unwrap_or(1.0),
+            ..PathOptions::default()
+        };
+        opt.method.keep_snapshots = false;
+        opt.rules.boundary = boundary;
+        opt
     }
 }
 

@@ -404,10 +404,9 @@ pub(crate) fn swap_and_smooth(
     } else {
         1
     };
-    let mut swapper = delaunay;
-    // Positions at the swapper's last triangulation: a later swap tests
-    // only the neighbourhoods of the vertices smoothing moved since.
-    let mut at_swap: Option<Vec<[f64; 2]>> = swapper.as_ref().map(|_| x.to_vec());
+    // The swapper with the positions of its last triangulation: a later
+    // swap tests only the neighbourhoods of the vertices smoothing moved.
+    let mut swapper = delaunay.map(|sw| (sw, x.to_vec()));
     for round in 0..rounds_max {
         out.rounds += 1;
         let mut f_round = 0;
@@ -419,21 +418,21 @@ pub(crate) fn swap_and_smooth(
                 swapper = None;
                 quality_swaps(x, tris)?
             } else {
-                let s = match (swapper.as_mut(), at_swap.as_deref()) {
-                    (Some(sw), Some(last)) if last.len() == n => {
-                        let moved: Vec<bool> = x.iter().zip(last).map(|(p, q)| p != q).collect();
-                        sw.swap_after_moves(x, &moved)?
-                    }
-                    (Some(sw), _) => sw.swap(x)?,
-                    (None, _) => {
-                        let mut sw = DelaunaySwapper::new(x, tris)?;
-                        let s = sw.swap(x)?;
-                        swapper = Some(sw);
+                match swapper.as_mut() {
+                    Some((sw, last)) => {
+                        let moved: Vec<bool> =
+                            x.iter().zip(last.iter()).map(|(p, q)| p != q).collect();
+                        let s = sw.swap_after_moves(x, &moved)?;
+                        last.copy_from_slice(x);
                         s
                     }
-                };
-                at_swap = Some(x.to_vec());
-                s
+                    None => {
+                        let mut sw = DelaunaySwapper::new(x, tris)?;
+                        let s = sw.swap(x)?;
+                        swapper = Some((sw, x.to_vec()));
+                        s
+                    }
+                }
             };
             changed = changed_vertices(n, tris, &s.triangles);
             *tris = s.triangles;

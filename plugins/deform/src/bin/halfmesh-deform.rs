@@ -526,17 +526,7 @@ fn run_path(
         Some(a)
     };
     let bar = frame_bar(n_frames as u64);
-    let mut popt = PathOptions {
-        method: opt.clone(),
-        adapt: !common.no_adapt,
-        first_increment: prior
-            .as_ref()
-            .and_then(Report::first_substep)
-            .unwrap_or(1.0),
-        ..PathOptions::default()
-    };
-    popt.method.keep_snapshots = false;
-    popt.rules.boundary = run.boundary_adapt;
+    let popt = PathOptions::following(opt, !common.no_adapt, run.boundary_adapt, prior.as_ref());
     let mut on_frame = |f: &FrameView| -> Result<(), Failure> {
         write_frame(f.report.frame, f.mesh, velocity(f))?;
         if let Some(a) = anim.as_mut().filter(|_| shown(f.report.frame)) {
