@@ -10,7 +10,7 @@ use halfmesh_deform::femwarp::Coefficients;
 use halfmesh_deform::frames::{follow_path, FrameReport, FrameView, PathOptions};
 use halfmesh_deform::motion::{boundary_groups, Motion};
 use halfmesh_deform::path::Source;
-use halfmesh_deform::pipeline::{deform_with_progress, CoefficientChoice};
+use halfmesh_deform::pipeline::{deform_with_progress, CoefficientChoice, HeadStart};
 use halfmesh_deform::report::{MeshSize, Report, StepReport};
 use halfmesh_deform::topology::boundary_edges;
 use halfmesh_deform::{DeformError, Options};
@@ -295,7 +295,7 @@ pub(crate) fn deform(
             )
             .map_err(|e| Invalid::Deform(DeformError::Motion(e)))?;
         }
-        let mut prior = None;
+        let (mut prior, mut head) = (None, None);
         // A valid one-step result short of the quality targets, kept in case
         // the increments fail (the command line's rule).
         let mut one_step = None;
@@ -311,6 +311,7 @@ pub(crate) fn deform(
                 one_step = Some((done.positions, done.triangles, done.report.clone()));
             }
             prior = Some(done.report);
+            head = done.head_start;
         }
         let mut on_frame = |f: &FrameView| -> Result<(), DeformError> {
             report_to_python(serde_json::to_string(f.report));
@@ -324,6 +325,7 @@ pub(crate) fn deform(
             &opt,
             adapt,
             prior,
+            head,
             &mut on_frame,
         )
         .map_err(Invalid::Deform)?;
@@ -388,7 +390,8 @@ fn tagged(input: &MeshData, named: &[(String, Vec<u32>)]) -> MeshData {
 
 /// Follows the motion in `n` frames from `input` (the frame loop of the
 /// CLI, without its files). `prior` is a failed one-step attempt, kept in
-/// the report's steps.
+/// the report's steps; `head` is where its sub-steps got to, from where
+/// the increments go on.
 #[allow(clippy::too_many_arguments)]
 fn along_path(
     input: &MeshData,
@@ -398,13 +401,15 @@ fn along_path(
     opt: &Options,
     adapt: bool,
     prior: Option<Report>,
+    head: Option<HeadStart>,
     on_frame: &mut dyn FnMut(&FrameView) -> Result<(), DeformError>,
 ) -> Result<Deformation, DeformError> {
     let mesh = tagged(input, named);
     let start = halfmesh_deform::path::start(&mesh, &[]).map_err(DeformError::Input)?;
     let positions = mesh.positions_2d();
     let (times, along) = source.schedule(&positions, n);
-    let popt = PathOptions::following(opt, adapt, source.refines_boundary(), prior.as_ref());
+    let mut popt = PathOptions::following(opt, adapt, source.refines_boundary(), prior.as_ref());
+    popt.head_start = head.map(std::sync::Arc::new);
     let initial = QualityStats::of(&start.state.positions, &start.state.triangles);
     let outcome = follow_path(
         start.state,

@@ -43,12 +43,18 @@
 //! The first frame may start from a smaller piece
 //! ([`PathOptions::first_increment`]): after a failed one-step attempt the
 //! command line starts at that attempt's first untangled sub-step (on
-//! `particles_200k` this skips two attempts that fail, 0.5 s).
+//! `particles_200k` this skips two attempts that fail, 0.5 s), and from
+//! the furthest state its sub-steps untangled ([`PathOptions::head_start`]:
+//! that state is settled by adaptation and smoothing as an increment
+//! ending there would be, and the increments go on from it). On
+//! `particles_1m` the one step gets a quarter of the way: two of the eight
+//! increments are not redone (89 s to 74 s end to end).
 //! Targets of moving boundary vertices come from their *reference*
 //! positions (where the motion's transforms apply), which splits of the
 //! boundary carry exactly, so a vertex made in frame 10 is placed by the
 //! motion as precisely as one of the input.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use halfmesh::geom::{orient2d, QualityStats};
@@ -57,7 +63,7 @@ use crate::adapt::{adapt_keeping_mesh, AdaptError, AdaptMesh, AdaptReport, SizeR
 use crate::femwarp::{Coefficients, Femwarp, SymbolicFactor};
 use crate::kernels::area2;
 use crate::motion::MotionError;
-use crate::pipeline::{swap_and_smooth, CoefficientChoice, DeformError, Options};
+use crate::pipeline::{swap_and_smooth, CoefficientChoice, DeformError, HeadStart, Options};
 use crate::report::Report;
 use crate::sizing::SizeField;
 use crate::topology::count_inverted;
@@ -93,6 +99,15 @@ pub struct PathOptions {
     /// attempt's first untangled sub-step, [`crate::Report::first_substep`])
     /// starts there instead of paying the same failures again.
     pub first_increment: f64,
+    /// Where a failed one-step attempt got to ([`crate::Deformed::head_start`]):
+    /// the first frame starts from these untangled positions, at their
+    /// share of it, with the adaptation and smoothing of an increment that
+    /// ends there. Used only where it is that state of this path: the start
+    /// mesh's triangles none inverted (exact), its boundary vertices at the
+    /// path's targets for that time (a linear interpolation of the
+    /// boundary, as the one step's sub-steps are, is not a rotation's path),
+    /// and the share a multiple of the finest increment; otherwise ignored.
+    pub head_start: Option<Arc<HeadStart>>,
 }
 
 impl Default for PathOptions {
@@ -105,6 +120,7 @@ impl Default for PathOptions {
             frame_tolerance: 1e-3,
             relaxation: 1.3,
             first_increment: 1.0,
+            head_start: None,
         }
     }
 }
@@ -285,9 +301,13 @@ pub fn follow_path<E: From<DeformError>>(
             state.data.values[v * width] = p[0];
             state.data.values[v * width + 1] = p[1];
         }
-        let first_level = if k == 0 { first_level } else { 0 };
+        let (first_level, head) = if k == 0 {
+            (first_level, opt.head_start.as_deref())
+        } else {
+            (0, None)
+        };
         let outcome = r
-            .advance(&mut state, w[0], w[1], first_level)
+            .advance(&mut state, w[0], w[1], first_level, head)
             .map_err(E::from)?;
         let f = &mut r.frame;
         f.seconds = clock.elapsed().as_secs_f64();
@@ -382,6 +402,7 @@ impl Runner<'_> {
         t0: f64,
         t1: f64,
         first_level: usize,
+        head: Option<&HeadStart>,
     ) -> Result<Result<(), Stuck>, DeformError> {
         let max = self.opt.max_halvings.min(62);
         let top = first_level.min(max);
@@ -396,6 +417,13 @@ impl Runner<'_> {
             }
         };
         let (mut at, mut level) = (0u64, top);
+        if let Some(h) = head {
+            if let Some(p) = self.head_units(state, h, units, &time)? {
+                self.settle(state, h.positions.clone(), time(p))?;
+                at = p;
+                level = (max - (p.trailing_zeros() as usize).min(max)).max(top);
+            }
+        }
         while at < units {
             let end = at + (units >> level);
             match self.increment(state, time(end), level < max)? {
@@ -412,6 +440,52 @@ impl Runner<'_> {
             }
         }
         Ok(Ok(()))
+    }
+
+    /// Where `head` is on the first frame, in units of `units` finest
+    /// pieces (`time` of them), if it is a state of this path (see
+    /// [`PathOptions::head_start`]).
+    fn head_units(
+        &self,
+        state: &AdaptMesh,
+        head: &HeadStart,
+        units: u64,
+        time: &dyn Fn(u64) -> f64,
+    ) -> Result<Option<u64>, DeformError> {
+        let p = head.share * units as f64;
+        if !(p > 0.0 && p < units as f64 && p.fract() == 0.0)
+            || head.positions.len() != state.positions.len()
+            || count_inverted(&head.positions, &state.triangles) > 0
+        {
+            return Ok(None);
+        }
+        let p = p as u64;
+        let groups = groups_of(state, self.names);
+        let mut want: Vec<Option<[f64; 2]>> = boundary_flags(state)
+            .iter()
+            .zip(&state.positions)
+            .map(|(&b, &q)| b.then_some(q))
+            .collect();
+        for (v, q) in (self.targets_at)(&state.reference, &groups, time(p))? {
+            if let Some(w) = want.get_mut(v as usize) {
+                *w = Some(q);
+            }
+        }
+        // Rounding apart, as the interpolation and the motion compute it.
+        let (lo, hi) = state.positions.iter().fold(
+            ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+            |(lo, hi), q| {
+                (
+                    [lo[0].min(q[0]), lo[1].min(q[1])],
+                    [hi[0].max(q[0]), hi[1].max(q[1])],
+                )
+            },
+        );
+        let tol = 1e-9 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        let on_path = want.iter().zip(&head.positions).all(|(w, q)| {
+            w.is_none_or(|w| (w[0] - q[0]).abs() <= tol && (w[1] - q[1]).abs() <= tol)
+        });
+        Ok(on_path.then_some(p))
     }
 
     /// One increment of [`Runner::advance`], from the current positions to
@@ -472,6 +546,19 @@ impl Runner<'_> {
             }
             return Ok(Err(Stuck { inverted }));
         }
+        self.settle(state, x, t1)?;
+        Ok(Ok(()))
+    }
+
+    /// The rest of an increment whose untangled positions `x` have the
+    /// boundary at the motion's time `t1`: adaptation, swaps and smoothing.
+    fn settle(
+        &mut self,
+        state: &mut AdaptMesh,
+        x: Vec<[f64; 2]>,
+        t1: f64,
+    ) -> Result<(), DeformError> {
+        let method = &self.opt.method;
         self.frame.substeps += 1;
         state.positions = x;
         let mut delaunay = None;
@@ -525,7 +612,7 @@ impl Runner<'_> {
             t1 != self.end,
         )?;
         self.frame.flips += imp.flips;
-        Ok(Ok(()))
+        Ok(())
     }
 
     /// The factor on this increment's targets `state.size` (the size field

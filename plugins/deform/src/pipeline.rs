@@ -150,6 +150,22 @@ pub struct Deformed {
     pub report: Report,
     /// The mesh after each step run, when [`Options::keep_snapshots`] is set.
     pub snapshots: Vec<StepSnapshot>,
+    /// When untangling failed part of the way: the furthest untangled
+    /// sub-step, from which increments can go on
+    /// ([`crate::frames::PathOptions::head_start`]).
+    pub head_start: Option<HeadStart>,
+}
+
+/// An untangled state part of the way through a motion that failed as a
+/// whole: the positions of every vertex (the input's triangles, the
+/// boundary at `share` of the way from its start to its targets, by linear
+/// interpolation) after the default optimizer's last accepted sub-step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeadStart {
+    /// How far the boundary went: a dyadic fraction in (0, 1).
+    pub share: f64,
+    /// Positions, in the input's vertex order.
+    pub positions: Vec<[f64; 2]>,
 }
 
 /// The mesh after one step.
@@ -246,6 +262,7 @@ pub fn deform_observed(
     let mut tris = triangles.to_vec();
     let mut message = String::new();
     let mut snapshots = Vec::new();
+    let mut head_start = None;
     let mut snap = |name: &str, x: &[[f64; 2]], t: &[[u32; 3]], out: &mut Vec<StepSnapshot>| {
         if opt.keep_snapshots {
             let s = StepSnapshot {
@@ -258,19 +275,25 @@ pub fn deform_observed(
         }
     };
     if opt.steps[0] {
-        if opt.keep_snapshots {
-            // The single-step FEMWARP state the step-1 report describes
-            // (recomputed: only pictures need it).
-            let warped = Femwarp::new(positions, triangles, &fixed, coef)?.solve(&moved)?;
-            snap("femwarp", &warped, triangles, &mut snapshots);
-        }
-        let (s1, s2, best) = match opt.optimizer {
-            Optimizer::Default => {
-                warp_and_untangle_adaptive(positions, triangles, &fixed, &moved, coef, opt)?
+        // The single-step FEMWARP state the step-1 report describes: the
+        // first solve of either fallback.
+        let mut first = |x: &[[f64; 2]]| snap("femwarp", x, triangles, &mut snapshots);
+        let on_first: OnFirst = opt.keep_snapshots.then_some(&mut first);
+        let Warped {
+            femwarp: s1,
+            untangle: s2,
+            positions: best,
+            head,
+        } = match opt.optimizer {
+            Optimizer::Default => warp_and_untangle_adaptive(
+                positions, triangles, &fixed, &moved, coef, opt, on_first,
+            )?,
+            Optimizer::Paper => {
+                warp_and_untangle(positions, triangles, &fixed, &moved, coef, opt, on_first)?
             }
-            Optimizer::Paper => warp_and_untangle(positions, triangles, &fixed, &moved, coef, opt)?,
         };
         x = best;
+        head_start = head;
         push(s1, &mut steps);
         if let Some(s2) = s2 {
             push(s2, &mut steps);
@@ -329,6 +352,9 @@ pub fn deform_observed(
     if success && message.is_empty() {
         message = "no inverted triangle".into();
     }
+    if success {
+        head_start = None;
+    }
     let report = Report {
         mesh: MeshSize {
             triangles: tris.len(),
@@ -345,6 +371,7 @@ pub fn deform_observed(
         triangles: tris,
         report,
         snapshots,
+        head_start,
     })
 }
 
@@ -517,7 +544,18 @@ fn changed_vertices(n: usize, old: &[[u32; 3]], new: &[[u32; 3]]) -> Vec<bool> {
 }
 
 /// FEMWARP report, untangling report, best positions.
-type WarpOutcome = (StepReport, Option<StepReport>, Vec<[f64; 2]>);
+/// Shown the positions of the first FEMWARP solve (the single-step one).
+type OnFirst<'a> = Option<&'a mut dyn FnMut(&[[f64; 2]])>;
+
+/// What steps 1–2 hand on.
+struct Warped {
+    femwarp: StepReport,
+    untangle: Option<StepReport>,
+    /// The best positions found.
+    positions: Vec<[f64; 2]>,
+    /// The furthest untangled sub-step, when the whole motion was not.
+    head: Option<HeadStart>,
+}
 
 /// Positions a fraction `f` of the way from `init` to `moved`.
 fn partway(init: &[[f64; 2]], moved: &[[f64; 2]], f: f64) -> Vec<[f64; 2]> {
@@ -539,10 +577,17 @@ struct WarpLog<'a> {
     untangle_time: f64,
     untangle_it: usize,
     first: Option<(QualityStats, serde_json::Map<String, serde_json::Value>)>,
+    /// Shown the first solve's positions (the single-step FEMWARP).
+    on_first: OnFirst<'a>,
 }
 
 impl<'a> WarpLog<'a> {
-    fn new(tris: &'a [[u32; 3]], fixed: &'a [bool], coef: Coefficients) -> Self {
+    fn new(
+        tris: &'a [[u32; 3]],
+        fixed: &'a [bool],
+        coef: Coefficients,
+        on_first: OnFirst<'a>,
+    ) -> Self {
         WarpLog {
             tris,
             fixed,
@@ -552,6 +597,7 @@ impl<'a> WarpLog<'a> {
             untangle_time: 0.0,
             untangle_it: 0,
             first: None,
+            on_first,
         }
     }
 
@@ -581,6 +627,9 @@ impl<'a> WarpLog<'a> {
             d.insert("assemble_seconds".into(), op.timings.assemble.into());
             d.insert("factor_seconds".into(), op.timings.factor.into());
             self.first = Some((QualityStats::of(&x, self.tris), d));
+            if let Some(f) = self.on_first.take() {
+                f(&x);
+            }
         }
         Ok(x)
     }
@@ -603,7 +652,8 @@ impl<'a> WarpLog<'a> {
         x: Vec<[f64; 2]>,
         opt: &Options,
         details: serde_json::Map<String, serde_json::Value>,
-    ) -> WarpOutcome {
+        head: Option<HeadStart>,
+    ) -> Warped {
         let (q1, d1) = self
             .first
             .unwrap_or_else(|| (QualityStats::of(init, self.tris), Default::default()));
@@ -623,22 +673,28 @@ impl<'a> WarpLog<'a> {
             quality: QualityStats::of(&x, self.tris),
             details,
         });
-        (s1, s2, x)
+        Warped {
+            femwarp: s1,
+            untangle: s2,
+            positions: x,
+            head,
+        }
     }
 }
 
 /// Steps 1 and 2 of the paper optimizer with its sub-step fallback: `k`
 /// equal sub-steps, `k` doubled while untangling fails. Returns the reports
 /// and the best positions found (fewest inverted triangles).
-fn warp_and_untangle(
+fn warp_and_untangle<'a>(
     init: &[[f64; 2]],
-    tris: &[[u32; 3]],
-    fixed: &[bool],
+    tris: &'a [[u32; 3]],
+    fixed: &'a [bool],
     moved: &[[f64; 2]],
     coef: Coefficients,
     opt: &Options,
-) -> Result<WarpOutcome, DeformError> {
-    let mut log = WarpLog::new(tris, fixed, coef);
+    on_first: OnFirst<'a>,
+) -> Result<Warped, DeformError> {
+    let mut log = WarpLog::new(tris, fixed, coef, on_first);
     let mut best: Option<(usize, Vec<[f64; 2]>, usize)> = None;
     let mut k = 1usize;
     loop {
@@ -673,7 +729,7 @@ fn warp_and_untangle(
     let (_, x, k) = best.unwrap_or((usize::MAX, init.to_vec(), 1));
     let mut d = serde_json::Map::new();
     d.insert("substeps".into(), k.into());
-    Ok(log.finish(init, x, opt, d))
+    Ok(log.finish(init, x, opt, d, None))
 }
 
 /// Steps 1 and 2 of the default optimizer, with an adaptive sub-step
@@ -684,15 +740,16 @@ fn warp_and_untangle(
 /// (the paper optimizer's fallback), the untangled prefix of the motion is
 /// never redone. Same outputs as [`warp_and_untangle`]; the step-2 details
 /// say how many sub-steps were accepted and how many attempts failed.
-fn warp_and_untangle_adaptive(
+fn warp_and_untangle_adaptive<'a>(
     init: &[[f64; 2]],
-    tris: &[[u32; 3]],
-    fixed: &[bool],
+    tris: &'a [[u32; 3]],
+    fixed: &'a [bool],
     moved: &[[f64; 2]],
     coef: Coefficients,
     opt: &Options,
-) -> Result<WarpOutcome, DeformError> {
-    let mut log = WarpLog::new(tris, fixed, coef);
+    on_first: OnFirst<'a>,
+) -> Result<Warped, DeformError> {
+    let mut log = WarpLog::new(tris, fixed, coef, on_first);
     // Fewest inverted among the attempts that reached the whole motion
     // (the boundary at its targets): what is returned if all fail.
     let mut best_full: Option<(usize, Vec<[f64; 2]>)> = None;
@@ -741,14 +798,18 @@ fn warp_and_untangle_adaptive(
             }
         }
     }
-    let (_, x) = result.unwrap_or((usize::MAX, init.to_vec()));
+    let (left, x) = result.unwrap_or((usize::MAX, init.to_vec()));
+    let head = (left > 0 && done > 0.0 && done < 1.0).then_some(HeadStart {
+        share: done,
+        positions: state,
+    });
     let mut d = serde_json::Map::new();
     d.insert("substeps".into(), accepted.into());
     d.insert("failed_substeps".into(), failed.into());
     if let Some(h) = first_h {
         d.insert("first_substep".into(), h.into());
     }
-    Ok(log.finish(init, x, opt, d))
+    Ok(log.finish(init, x, opt, d, head))
 }
 
 #[cfg(test)]

@@ -3,6 +3,7 @@
 //! targets, the triangle count held.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use halfmesh::geom::orient2d;
 use halfmesh::io::MeshData;
@@ -10,6 +11,7 @@ use halfmesh_deform::demo::{mesh_outlines, Outline};
 use halfmesh_deform::frames::{follow_path, FrameView, PathOptions};
 use halfmesh_deform::motion::Motion;
 use halfmesh_deform::path::{motion_targets, start, to_mesh_data};
+use halfmesh_deform::pipeline::HeadStart;
 use halfmesh_deform::DeformError;
 use quickcheck::{QuickCheck, TestResult};
 
@@ -129,6 +131,72 @@ fn a_first_increment_share_splits_the_first_frame_only() {
     let out = run(0.25, &[0.0, 0.5, 1.0]);
     let pieces: Vec<usize> = out.frames.iter().map(|f| f.substeps).collect();
     assert_eq!(pieces, [4, 1]);
+}
+
+#[test]
+fn a_head_start_on_the_path_skips_the_increments_it_covers() {
+    // An untangled state at half the cylinder's motion (warp and untangle
+    // only, to the path's own targets at time ½), handed to the loop with
+    // increments of ¼: it settles that state and runs the two quarters
+    // left. Off the path, or at a share no increment ends at, it is
+    // ignored and the four quarters run.
+    let (mesh, motion) = bench("cylinder");
+    let s = start(&mesh, &[]).unwrap();
+    let targets = motion_targets(&motion);
+    let groups = halfmesh_deform::frames::groups_of(&s.state, &s.names);
+    let half = motion.resolve_at(&s.state.reference, &groups, 0.5).unwrap();
+    let warp_only = halfmesh_deform::Options {
+        steps: [true, true, false, false],
+        ..Default::default()
+    };
+    let d =
+        halfmesh_deform::deform(&s.state.positions, &s.state.triangles, &half, &warp_only).unwrap();
+    assert!(d.report.success);
+    let run = |head: Option<HeadStart>| {
+        let opt = PathOptions {
+            first_increment: 0.25,
+            head_start: head.map(Arc::new),
+            ..PathOptions::default()
+        };
+        let mut quiet = |_: &FrameView| Ok::<(), DeformError>(());
+        let out = follow_path(
+            s.state.clone(),
+            &s.names,
+            &[0.0, 1.0],
+            targets.as_ref(),
+            &opt,
+            &mut quiet,
+        )
+        .unwrap();
+        assert!(out.success);
+        assert_eq!(out.frames[0].failed_substeps, 0);
+        let groups = halfmesh_deform::frames::groups_of(&out.mesh, &s.names);
+        for (v, p) in motion
+            .resolve_at(&out.mesh.reference, &groups, 1.0)
+            .unwrap()
+        {
+            assert_eq!(
+                out.mesh.positions[v as usize], p,
+                "vertex {v} off its target"
+            );
+        }
+        out.frames[0].substeps
+    };
+    let on_path = HeadStart {
+        share: 0.5,
+        positions: d.positions.clone(),
+    };
+    assert_eq!(run(Some(on_path.clone())), 3);
+    assert_eq!(run(None), 4);
+    let mut off = on_path.clone();
+    let &(v, _) = half.first().unwrap();
+    off.positions[v as usize][1] += 1e-6;
+    assert_eq!(run(Some(off)), 4, "a boundary vertex off the path");
+    let odd = HeadStart {
+        share: 0.3,
+        ..on_path
+    };
+    assert_eq!(run(Some(odd)), 4, "a share no increment ends at");
 }
 
 #[test]

@@ -124,3 +124,59 @@ fn a_motion_too_large_to_untangle_fails_honestly_at_the_targets() {
         }
     }
 }
+
+#[test]
+fn a_failed_one_step_hands_on_its_furthest_untangled_sub_step() {
+    // The bar moved 2.88 of its 3.0 gap: sub-steps untangle part of it.
+    let case = common::load("bar");
+    let init = &case.mesh.positions;
+    let targets: Vec<(u32, [f64; 2])> = case
+        .targets()
+        .iter()
+        .map(|&(v, p)| {
+            let o = init[v as usize];
+            (v, [o[0] + 1.2 * (p[0] - o[0]), o[1] + 1.2 * (p[1] - o[1])])
+        })
+        .collect();
+    let opt = Options {
+        max_substeps: 8,
+        ..Options::default()
+    };
+    let d = deform(init, &case.mesh.triangles, &targets, &opt).unwrap();
+    assert!(!d.report.success);
+    let h = d.head_start.expect("a partial state");
+    assert!(h.share > 0.0 && h.share < 1.0, "share {}", h.share);
+    assert_eq!(
+        (h.share * 8.0).fract(),
+        0.0,
+        "a multiple of the finest sub-step"
+    );
+    assert_eq!(
+        halfmesh_deform::topology::count_inverted(&h.positions, &case.mesh.triangles),
+        0
+    );
+    let fixed = halfmesh_deform::topology::boundary_vertices(init.len(), &case.mesh.triangles);
+    let mut want: Vec<Option<[f64; 2]>> = (0..init.len())
+        .map(|v| fixed[v].then_some(init[v]))
+        .collect();
+    for &(v, p) in &targets {
+        let o = init[v as usize];
+        want[v as usize] = Some([
+            o[0] + h.share * (p[0] - o[0]),
+            o[1] + h.share * (p[1] - o[1]),
+        ]);
+    }
+    for (v, w) in want.iter().enumerate() {
+        if let Some(w) = w {
+            assert_eq!(h.positions[v], *w, "boundary vertex {v}");
+        }
+    }
+    // A run that succeeds, or the paper optimizer's, hands on nothing.
+    let (_, ok) = run_case("bar");
+    assert!(ok.report.success && ok.head_start.is_none());
+    let mut paper = Options::paper();
+    paper.max_substeps = 8;
+    paper.untangle.max_iterations = 50;
+    let p = deform(init, &case.mesh.triangles, &targets, &paper).unwrap();
+    assert!(p.head_start.is_none());
+}

@@ -18,13 +18,14 @@ use halfmesh_deform::output::{deform_and_write, zoom_window, OutputOptions, Snap
 use halfmesh_deform::path::{
     displacement, fields_of, motion_targets, to_mesh_data, velocity, Field, Source,
 };
-use halfmesh_deform::pipeline::{deform_with_progress, CoefficientChoice, Options};
+use halfmesh_deform::pipeline::{deform_with_progress, CoefficientChoice, HeadStart, Options};
 use halfmesh_deform::report::{MeshSize, Report, StepReport};
 use halfmesh_deform::{demo, Deformed};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Arc;
 use std::time::Duration;
 
 #[derive(Parser)]
@@ -333,7 +334,7 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         .and_then(|e| e.to_str())
         .map(|e| format!("deformed.{e}"));
     let inputs = vec![run.mesh.clone(), run.motion.clone()];
-    let path = |prior: Option<Report>, common: &Common| {
+    let path = |prior: Option<Failed>, common: &Common| {
         let (times, along) = source.schedule(&positions, frames);
         let p = PathRun {
             mesh: &mesh,
@@ -370,11 +371,11 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
             fallback,
         )
     };
-    let report = match one_step(true)? {
+    let failed = match one_step(true)? {
         Ok(code) => return Ok(code),
-        Err(report) => report,
+        Err(failed) => failed,
     };
-    let shortfall = report.quality_shortfall();
+    let shortfall = failed.0.quality_shortfall();
     if !run.common.json {
         let why = shortfall
             .as_deref()
@@ -383,7 +384,7 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
     }
     let mut common = run.common.clone();
     common.one_step_behind = shortfall.is_some();
-    let code = path(Some(report), &common)?;
+    let code = path(Some(failed), &common)?;
     if code != 0 && shortfall.is_some() {
         // The increments failed where the one step had not: its valid mesh
         // is the better result, written again over theirs.
@@ -450,8 +451,9 @@ struct PathRun<'a> {
 }
 
 /// Runs the frame loop, writing every frame as it comes (VTK), then the
-/// time series, the final mesh and the report. `prior` is the report of a
-/// one-shot attempt that failed, kept in the new report's steps.
+/// time series, the final mesh and the report. `prior` is a one-shot
+/// attempt that failed: its report is kept in the new report's steps, and
+/// the increments go on from where it got to.
 fn run_path(
     run: &PathRun,
     opt: &Options,
@@ -459,13 +461,16 @@ fn run_path(
     out: &Path,
     final_name: Option<String>,
     inputs: &[PathBuf],
-    prior: Option<Report>,
+    prior: Option<Failed>,
 ) -> Result<u8, Failure> {
     let start = halfmesh_deform::path::start(run.mesh, run.fields).map_err(invalid)?;
-    let hm = halfmesh::Mesh2::from_indexed(&start.state.positions, &start.state.triangles)
-        .map_err(invalid)?;
-    hm.check()
-        .map_err(|e| invalid(format!("the input mesh is invalid: {e}")))?;
+    if prior.is_none() {
+        // (A one-step attempt has checked the same mesh.)
+        let hm = halfmesh::Mesh2::from_indexed(&start.state.positions, &start.state.triangles)
+            .map_err(invalid)?;
+        hm.check()
+            .map_err(|e| invalid(format!("the input mesh is invalid: {e}")))?;
+    }
     let frames_dir = out.join("frames");
     std::fs::create_dir_all(&frames_dir)
         .map_err(|e| invalid(format!("{}: {e}", frames_dir.display())))?;
@@ -526,7 +531,10 @@ fn run_path(
         Some(a)
     };
     let bar = frame_bar(n_frames as u64);
-    let popt = PathOptions::following(opt, !common.no_adapt, run.boundary_adapt, prior.as_ref());
+    let (prior, head) = prior.unzip();
+    let mut popt =
+        PathOptions::following(opt, !common.no_adapt, run.boundary_adapt, prior.as_ref());
+    popt.head_start = head.flatten().map(Arc::new);
     let mut on_frame = |f: &FrameView| -> Result<(), Failure> {
         write_frame(f.report.frame, f.mesh, velocity(f))?;
         if let Some(a) = anim.as_mut().filter(|_| shown(f.report.frame)) {
@@ -728,7 +736,7 @@ fn execute(
     inputs: Vec<PathBuf>,
     fields: &[Field],
     allow_fallback: bool,
-) -> Result<Result<u8, Report>, Failure> {
+) -> Result<Result<u8, Failed>, Failure> {
     // The input must be a valid, positively oriented planar mesh.
     let hm = halfmesh::Mesh2::from_indexed(positions, &mesh.triangles).map_err(invalid)?;
     hm.check()
@@ -756,12 +764,13 @@ fn execute(
         inputs: inputs.clone(),
         final_fields: fields.to_vec(),
     };
-    let (report, written) = if common.no_pictures {
+    let (report, written, head) = if common.no_pictures {
         let Deformed {
             positions: x,
             triangles: tris,
             report,
             snapshots: steps,
+            head_start,
         } = deform_with_progress(positions, &mesh.triangles, targets, &opt, &mut on_step)
             .map_err(invalid)?;
         // Initial, boundary moved, then the mesh after every step run (the
@@ -803,23 +812,27 @@ fn execute(
             io::vtk::write_vtk(&p, &m, &Default::default(), &[]).map_err(invalid)?;
             v.push(p);
         }
-        (report, v)
+        (report, v, head_start)
     } else {
         // Each step's files are written while the next steps run.
         let (d, files) =
             deform_and_write(out, mesh, targets, &opt, &oo, &mut on_step).map_err(invalid)?;
-        (d.report, files.map_err(invalid)?)
+        (d.report, files.map_err(invalid)?, d.head_start)
     };
     if let Some(b) = bar {
         b.finish_and_clear();
     }
     if allow_fallback && (!report.success || report.quality_shortfall().is_some()) {
         // The caller follows the motion in increments instead.
-        return Ok(Err(report));
+        return Ok(Err((report, head)));
     }
     let refs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     finish(&report, out, &refs, common, written.len()).map(Ok)
 }
+
+/// A one-step attempt that failed: its report, and where its untangled
+/// sub-steps got to.
+type Failed = (Report, Option<HeadStart>);
 
 /// Frames per second of the animation.
 const ANIMATION_FPS: u32 = 12;
