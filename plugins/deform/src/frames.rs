@@ -588,11 +588,14 @@ impl Runner<'_> {
             let (next, rep, swapper) = adapt_keeping_mesh(state, &rules).map_err(adapt_error)?;
             *state = next;
             self.count(&rep);
-            delaunay = if rep.splits > 0 && self.place_new_boundary(state, t1)? {
-                None // positions moved: the swapper's copy is stale
-            } else {
-                Some(swapper)
-            };
+            // The adapted mesh is Delaunay where the adaptation left the
+            // vertices: the swaps after placing new boundary vertices test
+            // only around those that moved.
+            let adapted = state.positions.clone();
+            if rep.splits > 0 {
+                self.place_new_boundary(state, t1)?;
+            }
+            delaunay = Some((swapper, adapted));
         }
         let fixed = boundary_flags(state);
         // Flipped triangles keep their slot's tag: tags only differ across
@@ -644,8 +647,7 @@ impl Runner<'_> {
     /// vertex's reference position. This moves such vertices onto their
     /// targets wherever every triangle around stays strictly
     /// counter-clockwise (exact), so the boundary is where the motion says.
-    /// Returns whether any vertex moved.
-    fn place_new_boundary(&self, state: &mut AdaptMesh, t: f64) -> Result<bool, DeformError> {
+    fn place_new_boundary(&self, state: &mut AdaptMesh, t: f64) -> Result<(), DeformError> {
         let groups = groups_of(state, self.names);
         let targets = (self.targets_at)(&state.reference, &groups, t)?;
         let off: Vec<(u32, [f64; 2])> = targets
@@ -653,19 +655,20 @@ impl Runner<'_> {
             .filter(|&(v, p)| state.positions.get(v as usize).is_some_and(|&q| q != p))
             .collect();
         if off.is_empty() {
-            return Ok(false);
+            return Ok(());
         }
         let mut star: Vec<Vec<[u32; 3]>> = vec![Vec::new(); off.len()];
-        let slot: std::collections::HashMap<u32, usize> =
-            off.iter().enumerate().map(|(i, &(v, _))| (v, i)).collect();
+        let mut slot = vec![u32::MAX; state.positions.len()];
+        for (i, &(v, _)) in off.iter().enumerate() {
+            slot[v as usize] = i as u32;
+        }
         for t in &state.triangles {
-            for v in t {
-                if let Some(&i) = slot.get(v) {
-                    star[i].push(*t);
+            for &v in t {
+                if let Some(s) = star.get_mut(slot[v as usize] as usize) {
+                    s.push(*t);
                 }
             }
         }
-        let mut moved = false;
         for (i, &(v, p)) in off.iter().enumerate() {
             let old = state.positions[v as usize];
             state.positions[v as usize] = p;
@@ -673,13 +676,11 @@ impl Runner<'_> {
             let ok = star[i]
                 .iter()
                 .all(|t| orient2d(x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]) > 0.0);
-            if ok {
-                moved = true;
-            } else {
+            if !ok {
                 state.positions[v as usize] = old;
             }
         }
-        Ok(moved)
+        Ok(())
     }
 
     fn count(&mut self, r: &AdaptReport) {

@@ -399,9 +399,11 @@ pub(crate) struct Improved {
 /// Steps 3–4 on an untangled mesh: Delaunay swaps and smoothing alternate
 /// until a round makes no flip (at most [`Options::max_rounds`]); the
 /// default optimizer then repairs the triangles worse than `worst_allowed`
-/// and ends with a `Σ q^max_power` pass. A `delaunay` swapper says the mesh
-/// is already constrained Delaunay at `x` (it was just adapted): the first
-/// round's swaps are skipped and later rounds use it. An `intermediate`
+/// and ends with a `Σ q^max_power` pass. A `delaunay` swapper comes with
+/// the positions at which its mesh is constrained Delaunay (it was just
+/// adapted): the first round's swaps are skipped when those are `x`, and
+/// test only around the vertices that moved since otherwise; later rounds
+/// use it too. An `intermediate`
 /// frame of a path skips the high-power pass when no triangle is worse
 /// than `worst_allowed`.
 pub(crate) fn swap_and_smooth(
@@ -410,11 +412,13 @@ pub(crate) fn swap_and_smooth(
     fixed: &[bool],
     worst_allowed: f64,
     opt: &Options,
-    delaunay: Option<DelaunaySwapper>,
+    delaunay: Option<(DelaunaySwapper, Vec<[f64; 2]>)>,
     intermediate: bool,
 ) -> Result<Improved, DeformError> {
     let n = x.len();
-    let skip_first_swap = delaunay.is_some();
+    let skip_first_swap = delaunay
+        .as_ref()
+        .is_some_and(|(_, at)| at.as_slice() == &*x);
     let (swap_on, smooth_on) = (opt.steps[2], opt.steps[3]);
     let mut out = Improved {
         flips: 0,
@@ -433,7 +437,7 @@ pub(crate) fn swap_and_smooth(
     };
     // The swapper with the positions of its last triangulation: a later
     // swap tests only the neighbourhoods of the vertices smoothing moved.
-    let mut swapper = delaunay.map(|sw| (sw, x.to_vec()));
+    let mut swapper = delaunay;
     for round in 0..rounds_max {
         out.rounds += 1;
         let mut f_round = 0;
