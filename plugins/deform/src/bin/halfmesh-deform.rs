@@ -738,8 +738,10 @@ fn execute(
     allow_fallback: bool,
 ) -> Result<Result<u8, Failed>, Failure> {
     // The input must be a valid, positively oriented planar mesh.
-    let hm = halfmesh::Mesh2::from_indexed(positions, &mesh.triangles).map_err(invalid)?;
-    hm.check()
+    // (Dropped at once: at 1M triangles the half-edge mesh holds 135 MB.)
+    halfmesh::Mesh2::from_indexed(positions, &mesh.triangles)
+        .map_err(invalid)?
+        .check()
         .map_err(|e| invalid(format!("the input mesh is invalid: {e}")))?;
 
     let bar = progress_bar();
