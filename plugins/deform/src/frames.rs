@@ -48,7 +48,8 @@
 //! that state is settled by adaptation and smoothing as an increment
 //! ending there would be, and the increments go on from it). On
 //! `particles_1m` the one step gets a quarter of the way: two of the eight
-//! increments are not redone (89 s to 74 s end to end).
+//! increments are not redone (the whole command with its default outputs,
+//! 85 s to 76 s; `particles_200k` 9.4 s to 7.3 s).
 //! Targets of moving boundary vertices come from their *reference*
 //! positions (where the motion's transforms apply), which splits of the
 //! boundary carry exactly, so a vertex made in frame 10 is placed by the
@@ -159,7 +160,8 @@ pub struct FrameReport {
     pub time: f64,
     /// Wall seconds of the frame's method (no output).
     pub seconds: f64,
-    /// Increments it took (1 unless halved).
+    /// Increments it took (1 unless halved; settling a head start,
+    /// [`PathOptions::head_start`], counts as one).
     pub substeps: usize,
     /// Increments given up and halved.
     pub failed_substeps: usize,
