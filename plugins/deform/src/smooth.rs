@@ -26,7 +26,6 @@ use halfmesh::geom::orient2d;
 
 use crate::kernels::{area2, imr_grad, imr_vertex, IMR_K};
 use crate::nlcg::{nlcg, CgRule, NlcgOptions, Objective};
-use crate::topology::{vertex_triangles, Csr};
 
 /// Settings of step 4.
 #[derive(Clone, Copy, Debug)]
@@ -76,32 +75,25 @@ fn oriented(t: [u32; 3], v: usize) -> (usize, usize) {
 }
 
 /// For every vertex, the opposite edges of its star triangles, each
-/// counter-clockwise after the vertex (so `(v, a, b)` is the triangle):
-/// built once per call so the hot loops never search a triangle for `v`.
-struct Stars {
-    start: Vec<u32>,
-    edges: Vec<[u32; 2]>,
-}
+/// counter-clockwise after the vertex (so `(v, a, b)` is the triangle), in
+/// triangle order: built once per call so the hot loops never search a
+/// triangle for `v`.
+struct Stars(halfmesh::csr::Csr<[u32; 2]>);
 
 impl Stars {
-    fn new(n: usize, tris: &[[u32; 3]], vt: &Csr) -> Self {
-        let edges = (0..n)
-            .flat_map(|v| {
-                vt.row(v).iter().map(move |&ti| {
-                    let (a, b) = oriented(tris[ti as usize], v);
-                    [a as u32, b as u32]
-                })
-            })
-            .collect();
-        Stars {
-            start: vt.start.clone(),
-            edges,
-        }
+    /// In one counting pass over the corners (`None` for a triangle naming
+    /// a vertex `>= n`, which callers have ruled out).
+    fn new(n: usize, tris: &[[u32; 3]]) -> Self {
+        let rows = halfmesh::csr::Csr::corners_by_vertex(n, tris, |f, k| {
+            let t = tris[f];
+            [t[(k + 1) % 3], t[(k + 2) % 3]]
+        });
+        Stars(rows.unwrap_or_else(|| halfmesh::csr::Csr::empty(n)))
     }
 
     #[inline]
     fn row(&self, v: usize) -> &[[u32; 2]] {
-        &self.edges[self.start[v] as usize..self.start[v + 1] as usize]
+        self.0.row(v)
     }
 }
 
@@ -176,8 +168,7 @@ pub fn smooth_local_from(
     start: Option<&[bool]>,
 ) -> SmoothReport {
     let n = x.len();
-    let vt = vertex_triangles(n, tris);
-    let stars = Stars::new(n, tris, &vt);
+    let stars = Stars::new(n, tris);
     let mut dirty: Vec<bool> = match start {
         Some(s) if s.len() == n => (0..n).map(|v| s[v] && !fixed[v]).collect(),
         _ => fixed.iter().map(|f| !f).collect(),
