@@ -408,8 +408,7 @@ fn along_path(
     let start = halfmesh_deform::path::start(&mesh, &[]).map_err(DeformError::Input)?;
     let positions = mesh.positions_2d();
     let (times, along) = source.schedule(&positions, n);
-    let mut popt = PathOptions::following(opt, adapt, source.refines_boundary(), prior.as_ref());
-    popt.head_start = head.map(std::sync::Arc::new);
+    let popt = PathOptions::following(opt, adapt, source.refines_boundary(), prior.as_ref(), head);
     let initial = QualityStats::of(&start.state.positions, &start.state.triangles);
     let outcome = follow_path(
         start.state,

@@ -63,7 +63,7 @@ use halfmesh::geom::{orient2d, QualityStats};
 use crate::adapt::{adapt_keeping_mesh, AdaptError, AdaptMesh, AdaptReport, SizeRules};
 use crate::femwarp::{Coefficients, Femwarp, SymbolicFactor};
 use crate::kernels::area2;
-use crate::motion::MotionError;
+use crate::motion::{bbox_diagonal, MotionError};
 use crate::pipeline::{swap_and_smooth, CoefficientChoice, DeformError, HeadStart, Options};
 use crate::report::Report;
 use crate::sizing::SizeField;
@@ -132,17 +132,19 @@ impl PathOptions {
     /// `adapt`, boundary edges refined when `boundary` (the motion moves
     /// whole groups rigidly), and, after a failed one-step attempt `prior`,
     /// the first increment at the share its first untangled sub-step
-    /// covered.
+    /// covered, and the first frame from `head`, where its sub-steps got to.
     pub fn following(
         method: &Options,
         adapt: bool,
         boundary: bool,
         prior: Option<&Report>,
+        head: Option<HeadStart>,
     ) -> Self {
         let mut opt = PathOptions {
             method: method.clone(),
             adapt,
             first_increment: prior.and_then(Report::first_substep).unwrap_or(1.0),
+            head_start: head.map(Arc::new),
             ..PathOptions::default()
         };
         opt.method.keep_snapshots = false;
@@ -473,17 +475,9 @@ impl Runner<'_> {
                 *w = Some(q);
             }
         }
-        // Rounding apart, as the interpolation and the motion compute it.
-        let (lo, hi) = state.positions.iter().fold(
-            ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
-            |(lo, hi), q| {
-                (
-                    [lo[0].min(q[0]), lo[1].min(q[1])],
-                    [hi[0].max(q[0]), hi[1].max(q[1])],
-                )
-            },
-        );
-        let tol = 1e-9 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        // Rounding apart, as the interpolation and the motion compute it
+        // (half the diagonal is within the mesh's largest side).
+        let tol = 0.5e-9 * bbox_diagonal(&state.positions);
         let on_path = want.iter().zip(&head.positions).all(|(w, q)| {
             w.is_none_or(|w| (w[0] - q[0]).abs() <= tol && (w[1] - q[1]).abs() <= tol)
         });

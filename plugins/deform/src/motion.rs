@@ -226,7 +226,8 @@ pub fn boundary_groups(mesh: &halfmesh::io::MeshData) -> Vec<(String, Vec<u32>)>
         .collect()
 }
 
-fn bbox_diagonal(p: &[[f64; 2]]) -> f64 {
+/// The diagonal of the bounding box of `p` (0 when empty).
+pub(crate) fn bbox_diagonal(p: &[[f64; 2]]) -> f64 {
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for q in p {
         for k in 0..2 {

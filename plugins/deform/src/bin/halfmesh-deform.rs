@@ -25,7 +25,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::Arc;
 use std::time::Duration;
 
 #[derive(Parser)]
@@ -532,9 +531,13 @@ fn run_path(
     };
     let bar = frame_bar(n_frames as u64);
     let (prior, head) = prior.unzip();
-    let mut popt =
-        PathOptions::following(opt, !common.no_adapt, run.boundary_adapt, prior.as_ref());
-    popt.head_start = head.flatten().map(Arc::new);
+    let popt = PathOptions::following(
+        opt,
+        !common.no_adapt,
+        run.boundary_adapt,
+        prior.as_ref(),
+        head.flatten(),
+    );
     let mut on_frame = |f: &FrameView| -> Result<(), Failure> {
         write_frame(f.report.frame, f.mesh, velocity(f))?;
         if let Some(a) = anim.as_mut().filter(|_| shown(f.report.frame)) {
