@@ -187,12 +187,13 @@ impl Work<'_> {
         Some(dist(self.pos(a), self.pos(b)) / self.target(a, b))
     }
 
-    /// Tries to collapse `e`; true when done.
-    fn try_collapse(&mut self, e: EdgeId) -> bool {
+    /// Tries to collapse `e` when it is shorter than `below` times its
+    /// target; true when done.
+    fn try_collapse(&mut self, e: EdgeId, below: f64) -> bool {
         let Some(r) = self.ratio(e) else {
             return false;
         };
-        if r >= self.rules.collapse_below {
+        if r >= below {
             return false;
         }
         let Some([a, b]) = self.mesh.edge_vertices(e) else {
@@ -310,12 +311,13 @@ impl Work<'_> {
         self.mesh.collapse(g, Some(at)).is_ok()
     }
 
-    /// Tries to split `e` at its midpoint; true when done.
-    fn try_split(&mut self, e: EdgeId) -> bool {
+    /// Tries to split `e` at its midpoint when it is longer than `above`
+    /// times its target; true when done.
+    fn try_split(&mut self, e: EdgeId, above: f64) -> bool {
         let Some(r) = self.ratio(e) else {
             return false;
         };
-        if r <= self.rules.split_above {
+        if r <= above {
             return false;
         }
         let m = &self.mesh;
@@ -362,6 +364,82 @@ impl Work<'_> {
     }
 }
 
+/// The triangle counts an adaptation must end within, and how far from its
+/// targets an edge may be to be edited for it.
+///
+/// The threshold passes leave a count that hysteresis skews: in one large
+/// increment the stretched side splits at 1.5 h while the squeezed side
+/// collapses only below 0.5 h (measured: an L-shaped body carried into a
+/// corner in one frame ended at −10.5 %, a coarse disc carried across its
+/// box at +11.3 %). Past the band, the edges furthest from their targets on
+/// the side that restores the count are edited too — collapses of edges
+/// shorter than `collapse_below` times their target, shortest first, or
+/// splits of edges longer than `split_above` times it, longest first — under
+/// the same validity, length and quality rules, until the count is back
+/// within the band. Such edits move lengths toward their targets, never
+/// away.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CountBand {
+    /// Fewest triangles.
+    pub lo: usize,
+    /// Most triangles.
+    pub hi: usize,
+    /// Edges shorter than this times their target may collapse to lower the
+    /// count.
+    pub collapse_below: f64,
+    /// Edges longer than this times their target may split to raise it.
+    pub split_above: f64,
+}
+
+impl Work<'_> {
+    /// Edges whose length over target passes `keep`, in that ratio's
+    /// order (longest first when `longest_first`); ties by handle keep the
+    /// run deterministic.
+    fn ranked(&self, keep: impl Fn(f64) -> bool, longest_first: bool) -> Vec<EdgeId> {
+        let mut edges: Vec<(f64, EdgeId)> = self
+            .mesh
+            .edges()
+            .filter_map(|e| self.ratio(e).map(|r| (r, e)))
+            .filter(|&(r, _)| keep(r))
+            .collect();
+        edges.sort_unstable_by(|x, y| {
+            let by = if longest_first {
+                y.0.total_cmp(&x.0)
+            } else {
+                x.0.total_cmp(&y.0)
+            };
+            by.then(x.1.cmp(&y.1))
+        });
+        edges.into_iter().map(|(_, e)| e).collect()
+    }
+
+    /// Collapses edges shorter than `below` times their target, shortest
+    /// first, until at most `stop_at` triangles are left; the collapses.
+    fn collapse_pass(&mut self, below: f64, stop_at: usize) -> usize {
+        let mut done = 0;
+        for e in self.ranked(|r| r < below, false) {
+            if self.mesh.n_faces() <= stop_at {
+                break;
+            }
+            done += usize::from(self.try_collapse(e, below));
+        }
+        done
+    }
+
+    /// Splits edges longer than `above` times their target, longest
+    /// first, until at least `stop_at` triangles are there; the splits.
+    fn split_pass(&mut self, above: f64, stop_at: usize) -> usize {
+        let mut done = 0;
+        for e in self.ranked(|r| r > above, true) {
+            if self.mesh.n_faces() >= stop_at {
+                break;
+            }
+            done += usize::from(self.try_split(e, above));
+        }
+        done
+    }
+}
+
 /// Errors of [`adapt`].
 #[derive(Debug, thiserror::Error)]
 pub enum AdaptError {
@@ -384,19 +462,32 @@ pub enum AdaptError {
 }
 
 /// Delaunay flips, one pass of collapses (shortest first), one of splits
-/// (longest first), then Delaunay flips again, on `m` (see the module docs). Every operation is
+/// (longest first), then Delaunay flips again, on `m` (see the module
+/// docs). Every operation is
 /// validated by the core, so the result is a valid mesh whenever `m` was.
 /// Vertices keep their order; removed ones drop out and new ones follow.
 pub fn adapt(m: &AdaptMesh, rules: &SizeRules) -> Result<(AdaptMesh, AdaptReport), AdaptError> {
-    adapt_keeping_mesh(m, rules).map(|(out, rep, _)| (out, rep))
+    adapt_keeping_mesh(m, rules, None).map(|(out, rep, _)| (out, rep))
+}
+
+/// [`adapt`], then the count brought within `band` as [`CountBand`] says.
+pub fn adapt_within(
+    m: &AdaptMesh,
+    rules: &SizeRules,
+    band: CountBand,
+) -> Result<(AdaptMesh, AdaptReport), AdaptError> {
+    adapt_keeping_mesh(m, rules, Some(band)).map(|(out, rep, _)| (out, rep))
 }
 
 /// [`adapt`], also handing back its half-edge mesh (constrained Delaunay
 /// at the returned positions) as a swapper for the smoothing rounds that
-/// follow, so they need not build it again.
+/// follow, so they need not build it again. With a `band` `[lo, hi]` of
+/// triangle counts, a count the threshold passes leave outside it is
+/// brought back by [`CountBand`]'s rules.
 pub(crate) fn adapt_keeping_mesh(
     m: &AdaptMesh,
     rules: &SizeRules,
+    band: Option<CountBand>,
 ) -> Result<(AdaptMesh, AdaptReport, DelaunaySwapper), AdaptError> {
     let n = m.positions.len();
     for (what, got) in [
@@ -459,31 +550,14 @@ pub(crate) fn adapt_keeping_mesh(
         flips: make_delaunay_with(&mut w.mesh, &DelaunayOptions::default()).flips,
         ..AdaptReport::default()
     };
-    let mut by_ratio: Vec<(f64, EdgeId)> = w
-        .mesh
-        .edges()
-        .filter_map(|e| w.ratio(e).map(|r| (r, e)))
-        .collect();
-    // Ties by handle keep the run deterministic.
-    by_ratio.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    for &(r, e) in &by_ratio {
-        if r >= rules.collapse_below {
-            break;
-        }
-        if w.try_collapse(e) {
-            rep.collapses += 1;
-        }
-    }
-    let mut long: Vec<(f64, EdgeId)> = w
-        .mesh
-        .edges()
-        .filter_map(|e| w.ratio(e).map(|r| (r, e)))
-        .filter(|&(r, _)| r > rules.split_above)
-        .collect();
-    long.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
-    for &(_, e) in &long {
-        if w.try_split(e) {
-            rep.splits += 1;
+    rep.collapses += w.collapse_pass(rules.collapse_below, 0);
+    rep.splits += w.split_pass(rules.split_above, usize::MAX);
+    if let Some(band) = band {
+        let count = w.mesh.n_faces();
+        if count > band.hi {
+            rep.collapses += w.collapse_pass(band.collapse_below, band.hi);
+        } else if count < band.lo {
+            rep.splits += w.split_pass(band.split_above, band.lo);
         }
     }
     rep.flips += make_delaunay_with(&mut w.mesh, &DelaunayOptions::default()).flips;

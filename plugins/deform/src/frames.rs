@@ -30,13 +30,18 @@
 //! [½, 2], interpolated by splits and collapses: the input is then a fixed
 //! point of the adaptation), times a count control (`Runner::count_gain`:
 //! feed-forward on the targets' metric area, integral and proportional on
-//! the triangle count). Measured over eleven paths (the stirrer's turns, the
-//! bar's strokes and pitching, and shapes of our own: a triangle turned
-//! 180°, two discs orbiting, a square carried 7 down a channel, a disc
-//! squeezing a gap to 5 %), every frame's count stays within −8.4 %…+5.8 %
-//! of the input's but one: the gap squeezed in a single frame ends at
-//! −10.6 % (its gap's triangles collapse). A count feedback alone let
-//! one-frame runs end at −17 % and +18 %.
+//! the triangle count), and every adaptation ends with its count within
+//! ±6 % of the input's ([`crate::adapt::CountBand`]: past it, the edges
+//! furthest from their targets on the side that restores the count are
+//! edited too). The control alone left one-frame runs at −10.6 % (a disc
+//! squeezing a gap to 5 %), −10.5 % (an L-shaped body carried into a
+//! corner) and +11.3 % (a coarse disc carried across its box), since one
+//! large increment splits its stretched side long before its squeezed side
+//! collapses; with the band they end at −2.4 %, +2.9 % and +5.3 %. Over
+//! the stirrer's turns, the bar's strokes and pitching, a triangle turned
+//! 180°, two discs orbiting, a square carried down a channel, a star
+//! walking a square while it turns and three discs closing on each other
+//! and back, every frame stays within −6.0 %…+5.8 %.
 //!
 //! An increment that cannot be untangled is halved, and each half gets the
 //! whole method, recursively, at most [`PathOptions::max_halvings`] times.
@@ -60,7 +65,7 @@ use std::time::Instant;
 
 use halfmesh::geom::{orient2d, QualityStats};
 
-use crate::adapt::{adapt_keeping_mesh, AdaptError, AdaptMesh, AdaptReport, SizeRules};
+use crate::adapt::{adapt_keeping_mesh, AdaptError, AdaptMesh, AdaptReport, CountBand, SizeRules};
 use crate::femwarp::{Coefficients, Femwarp, SymbolicFactor};
 use crate::kernels::area2;
 use crate::motion::{bbox_diagonal, MotionError};
@@ -581,7 +586,9 @@ impl Runner<'_> {
             for h in &mut state.size {
                 *h *= gain;
             }
-            let (next, rep, swapper) = adapt_keeping_mesh(state, &rules).map_err(adapt_error)?;
+            let band = self.opt.adapt.then(|| self.band());
+            let (next, rep, swapper) =
+                adapt_keeping_mesh(state, &rules, band).map_err(adapt_error)?;
             *state = next;
             self.count(&rep);
             // The adapted mesh is Delaunay where the adaptation left the
@@ -677,6 +684,18 @@ impl Runner<'_> {
             }
         }
         Ok(())
+    }
+
+    /// The count band every adaptation ends within: ±6 % of the input's
+    /// triangles, inside the ±10 % the loop promises.
+    fn band(&self) -> CountBand {
+        let n = self.initial_triangles as f64;
+        CountBand {
+            lo: (0.94 * n).ceil() as usize,
+            hi: (1.06 * n).floor() as usize,
+            collapse_below: 0.9,
+            split_above: 1.1,
+        }
     }
 
     fn count(&mut self, r: &AdaptReport) {

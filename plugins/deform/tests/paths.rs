@@ -22,14 +22,9 @@ fn bench(case: &str) -> (MeshData, Motion) {
     (mesh, Motion::from_json(&text).unwrap())
 }
 
-/// Runs `motion` on `mesh` in `frames` frames, checking every frame.
-/// Returns (success, final triangles, final mesh).
-fn run_checked(mesh: &MeshData, motion: &Motion, frames: usize) -> (bool, usize, MeshData) {
-    run_counted(mesh, motion, frames, f64::INFINITY)
-}
-
-/// [`run_checked`], with every frame's triangle count within `tolerance`
-/// (a fraction) of the initial one.
+/// Runs `motion` on `mesh` in `frames` frames, checking every frame, with
+/// every frame's triangle count within `tolerance` (a fraction) of the
+/// initial one. Returns (success, final triangles, final mesh).
 fn run_counted(
     mesh: &MeshData,
     motion: &Motion,
@@ -261,7 +256,9 @@ fn random_bodies_on_random_rigid_paths() {
         {
             return TestResult::discard();
         }
-        let (ok, _, out) = run_checked(&mesh, &motion, frames);
+        // Every frame (checked or not) keeps its count within the ±10 % the
+        // loop promises.
+        let (ok, _, out) = run_counted(&mesh, &motion, frames, 0.1);
         if ok {
             // Every triangle of the result is strictly counter-clockwise.
             let p = out.positions_2d();
@@ -276,6 +273,43 @@ fn random_bodies_on_random_rigid_paths() {
         .tests(12)
         .max_tests(60)
         .quickcheck(prop as fn(u8, u8, i8, i8, i16, u8) -> TestResult);
+}
+
+#[test]
+fn a_graded_mesh_carried_into_a_corner_in_one_frame_keeps_its_count() {
+    // Fine at the body, coarse at the walls: carried into the corner, the
+    // body's fine zone is squeezed against the walls (collapses) while the
+    // zone it leaves is stretched (splits), unevenly in one large step.
+    let square = |c: [f64; 2], r: f64| {
+        vec![
+            [c[0] - r, c[1] - r],
+            [c[0] + r, c[1] - r],
+            [c[0] + r, c[1] + r],
+            [c[0] - r, c[1] + r],
+        ]
+    };
+    let mesh = mesh_outlines(
+        &[
+            Outline {
+                name: "outer".into(),
+                corners: square([0.0, 0.0], 2.0),
+                spacing: 0.3,
+            },
+            Outline {
+                name: "body".into(),
+                corners: square([0.0, 0.0], 0.5),
+                spacing: 0.03,
+            },
+        ],
+        0.05,
+    )
+    .to_mesh_data();
+    let motion =
+        Motion::from_json(r#"{"moves": [{"boundary": "body", "translate": [1.3, 1.3]}]}"#).unwrap();
+    let (ok, n, _) = run_counted(&mesh, &motion, 1, 0.06);
+    assert!(ok, "carried into the corner without an inverted triangle");
+    let n0 = mesh.triangles.len();
+    eprintln!("corner: {n0} -> {n} triangles");
 }
 
 /// A gear-shaped hole (12 teeth) in a box, for turns no single step survives.
