@@ -184,6 +184,10 @@ pub struct FrameReport {
     pub vertices: usize,
     /// IMR statistics at the end of the frame.
     pub quality: QualityStats,
+    /// The share of edges whose length is within [½, 2] of its target
+    /// (the mean of its ends' target lengths in the frame's last
+    /// adaptation); `None` when the loop does not adapt.
+    pub on_size: Option<f64>,
 }
 
 /// A frame as handed to the caller: its report, the mesh, and the time
@@ -323,6 +327,14 @@ pub fn follow_path<E: From<DeformError>>(
         f.triangles = state.triangles.len();
         f.vertices = state.positions.len();
         f.quality = QualityStats::of(&state.positions, &state.triangles);
+        f.on_size = (opt.adapt && state.size.len() == state.positions.len()).then(|| {
+            on_size(
+                &state.positions,
+                &state.triangles,
+                &state.boundary,
+                &state.size,
+            )
+        });
         frames.push(r.frame.clone());
         on_frame(&FrameView {
             report: &r.frame,
@@ -375,6 +387,39 @@ fn empty_frame() -> FrameReport {
         triangles: 0,
         vertices: 0,
         quality: QualityStats::of(&[], &[]),
+        on_size: None,
+    }
+}
+
+/// The share of the mesh's edges whose length is within [½, 2] of its
+/// target, the mean of its ends' `size`.
+pub fn on_size(
+    x: &[[f64; 2]],
+    triangles: &[[u32; 3]],
+    boundary: &[([u32; 2], u32)],
+    size: &[f64],
+) -> f64 {
+    // Triangle sides count an interior edge twice and a boundary edge
+    // once; the boundary list adds each boundary edge a second time.
+    let within = |a: u32, b: u32| {
+        let (pa, pb) = (x[a as usize], x[b as usize]);
+        let len = ((pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2)).sqrt();
+        let h = 0.5 * (size[a as usize] + size[b as usize]);
+        usize::from((0.5 * h..=2.0 * h).contains(&len))
+    };
+    let sides = triangles
+        .iter()
+        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]);
+    let all = sides.chain(boundary.iter().map(|&([a, b], _)| (a, b)));
+    let (mut edges, mut good) = (0usize, 0usize);
+    for (a, b) in all {
+        edges += 1;
+        good += within(a, b);
+    }
+    if edges == 0 {
+        1.0
+    } else {
+        good as f64 / edges as f64
     }
 }
 

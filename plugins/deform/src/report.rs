@@ -190,6 +190,18 @@ impl Report {
             out.push_str(line.trim_end());
             out.push('\n');
         }
+        let shares = self
+            .frames
+            .iter()
+            .filter_map(|f| f.on_size.map(|s| (s, f.frame)));
+        if let Some((low, at)) = shares.min_by(|a, b| a.0.total_cmp(&b.0)) {
+            let last = self.frames.last().and_then(|f| f.on_size).unwrap_or(low);
+            out.push_str(&format!(
+                "edges within [1/2, 2] of their target length: {:.2} % in the final frame, {:.2} % at worst (frame {at})\n",
+                100.0 * last,
+                100.0 * low
+            ));
+        }
         out
     }
 }

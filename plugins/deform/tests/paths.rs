@@ -24,13 +24,15 @@ fn bench(case: &str) -> (MeshData, Motion) {
 
 /// Runs `motion` on `mesh` in `frames` frames, checking every frame, with
 /// every frame's triangle count within `tolerance` (a fraction) of the
-/// initial one. Returns (success, final triangles, final mesh).
+/// initial one. Returns (success, final triangles, final mesh, the lowest
+/// share of edges on size over the frames).
 fn run_counted(
     mesh: &MeshData,
     motion: &Motion,
     frames: usize,
     tolerance: f64,
-) -> (bool, usize, MeshData) {
+) -> (bool, usize, MeshData, f64) {
+    let mut lowest = 1.0f64;
     let n0 = mesh.triangles.len() as f64;
     let s = start(mesh, &[]).unwrap();
     let times: Vec<f64> = (0..=frames).map(|k| motion.frame_time(k, frames)).collect();
@@ -46,6 +48,8 @@ fn run_counted(
             "frame {}: {n} triangles, {n0} at the start",
             f.report.frame
         );
+        let share = f.report.on_size.expect("the loop adapts");
+        lowest = lowest.min(share);
         // The moving boundary sits at the motion's targets at this time.
         let groups = halfmesh_deform::frames::groups_of(f.mesh, &s.names);
         let want = motion
@@ -71,15 +75,20 @@ fn run_counted(
             assert_eq!(f.quality.inverted, 0, "frame {}", f.frame);
         }
     }
-    (out.success, out.mesh.triangles.len(), data)
+    (out.success, out.mesh.triangles.len(), data, lowest)
 }
 
 #[test]
 fn stirrer_full_turn_every_frame_valid_and_count_held() {
     let (mesh, motion) = bench("stirrer");
     assert_eq!(motion.frame_count(), 72);
-    let (ok, n, out) = run_counted(&mesh, &motion, 72, 0.1);
+    let (ok, n, out, on_size) = run_counted(&mesh, &motion, 72, 0.1);
     assert!(ok, "the stirrer's turn must stay untangled");
+    assert!(
+        on_size >= 0.99,
+        "a frame has only {:.2} % of its edges within [1/2, 2] of their target",
+        100.0 * on_size
+    );
     let n0 = mesh.triangles.len() as f64;
     assert!(
         (n as f64 - n0).abs() <= 0.1 * n0,
@@ -204,7 +213,8 @@ fn bar_up_and_back_in_forty_frames() {
     let motion = Motion::from_json(&text).unwrap();
     let frames = motion.frame_count();
     assert_eq!(frames, 40);
-    let (ok, n, _) = run_counted(&mesh, &motion, frames, 0.1);
+    let (ok, n, _, on_size) = run_counted(&mesh, &motion, frames, 0.1);
+    assert!(on_size >= 0.99, "{on_size}");
     assert!(ok, "the bar at 95% of its gap and back must stay untangled");
     let n0 = mesh.triangles.len() as f64;
     assert!((n as f64 - n0).abs() <= 0.1 * n0, "{n} triangles");
@@ -258,7 +268,7 @@ fn random_bodies_on_random_rigid_paths() {
         }
         // Every frame (checked or not) keeps its count within the ±10 % the
         // loop promises.
-        let (ok, _, out) = run_counted(&mesh, &motion, frames, 0.1);
+        let (ok, _, out, _) = run_counted(&mesh, &motion, frames, 0.1);
         if ok {
             // Every triangle of the result is strictly counter-clockwise.
             let p = out.positions_2d();
@@ -306,7 +316,10 @@ fn a_graded_mesh_carried_into_a_corner_in_one_frame_keeps_its_count() {
     .to_mesh_data();
     let motion =
         Motion::from_json(r#"{"moves": [{"boundary": "body", "translate": [1.3, 1.3]}]}"#).unwrap();
-    let (ok, n, _) = run_counted(&mesh, &motion, 1, 0.06);
+    let (ok, n, _, on_size) = run_counted(&mesh, &motion, 1, 0.06);
+    // The gap over the body, squeezed 7.5× in one step, keeps a few short
+    // edges between wall and body vertices (98.7 % on size).
+    assert!(on_size >= 0.98, "{on_size}");
     assert!(ok, "carried into the corner without an inverted triangle");
     let n0 = mesh.triangles.len();
     eprintln!("corner: {n0} -> {n} triangles");
@@ -350,7 +363,7 @@ fn gear_half_turn_as_one_motion() {
     )
     .unwrap();
     let initial = halfmesh::geom::QualityStats::of(&mesh.positions_2d(), &mesh.triangles);
-    let (ok, triangles, out) = run_counted(&mesh, &motion, 1, 0.1);
+    let (ok, triangles, out, _) = run_counted(&mesh, &motion, 1, 0.1);
     assert!(ok, "the half turn is followed without an inverted triangle");
     let q = halfmesh::geom::QualityStats::of(&out.positions_2d(), &out.triangles);
     let n0 = mesh.triangles.len() as f64;

@@ -79,6 +79,9 @@ struct Ours {
     avg_ratio: f64,
     max_ratio: f64,
     worst_frame_ratio: f64,
+    /// The lowest share of edges within [½, 2] of their target over the
+    /// frames.
+    on_size: f64,
     success: bool,
 }
 
@@ -151,6 +154,10 @@ fn run_ours(exe: &Path, case: &PathCase, dir: &Path, runs: usize) -> Result<Ours
             .map(|x| f(&x["quality"], "max"))
             .fold(0.0, f64::max)
             / f(initial, "max"),
+        on_size: frames
+            .iter()
+            .filter_map(|x| x["on_size"].as_f64())
+            .fold(f64::NAN, f64::min),
         success: last["success"].as_bool().unwrap_or(false),
     })
 }
@@ -250,15 +257,24 @@ pub fn run(args: &[String]) {
     let _ = std::fs::create_dir_all(&dir);
     println!("path cases, medians of {runs}; ours: {}", exe.display());
     println!(
-        "{:<16} {:>6} {:>8} {:>8} {:>8} {:>13} {:>7} {:>7} {:>7}  ok",
-        "case", "frames", "method", "no-pics", "default", "tris end/ini", "avg", "max", "worst"
+        "{:<16} {:>6} {:>8} {:>8} {:>8} {:>13} {:>7} {:>7} {:>7} {:>7}  ok",
+        "case",
+        "frames",
+        "method",
+        "no-pics",
+        "default",
+        "tris end/ini",
+        "avg",
+        "max",
+        "worst",
+        "on size"
     );
     let mut mmg_lines = Vec::new();
     for case in cases(&bench, &manifest.join("examples")) {
         match run_ours(&exe, &case, &dir, runs) {
             Ok(o) => {
                 println!(
-                    "{:<16} {:>6} {:>7.3}s {:>7.3}s {:>7.3}s {:>6}/{:<6} {:>6.3}x {:>6.3}x {:>6.3}x  {}",
+                    "{:<16} {:>6} {:>7.3}s {:>7.3}s {:>7.3}s {:>6}/{:<6} {:>6.3}x {:>6.3}x {:>6.3}x {:>6.2}%  {}",
                     case.name,
                     o.frames,
                     o.method,
@@ -269,6 +285,7 @@ pub fn run(args: &[String]) {
                     o.avg_ratio,
                     o.max_ratio,
                     o.worst_frame_ratio,
+                    100.0 * o.on_size,
                     if o.success { "yes" } else { "NO" }
                 );
                 if let Some(py) = &python {
@@ -293,7 +310,10 @@ pub fn run(args: &[String]) {
         "(method: sum of the frames' seconds; no-pics / default: the whole command's wall time;"
     );
     println!(
-        " avg, max: final IMR over the initial; worst: the worst frame's maximum over the initial)"
+        " avg, max: final IMR over the initial; worst: the worst frame's maximum over the initial;"
+    );
+    println!(
+        " on size: the lowest share over the frames of edges within [1/2, 2] of their target)"
     );
     if python.is_some() {
         println!("Mmg 5.8 (mmgpy), K Laplacian increments + remesh each, its own timing:");
