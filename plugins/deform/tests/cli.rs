@@ -437,3 +437,35 @@ fn a_valid_one_step_short_of_the_quality_targets_gives_way_to_increments() {
     assert_eq!(q.inverted, 0);
     assert!((q.max / last["max"].as_f64().unwrap() - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn a_whole_turn_in_one_frame_is_named_on_stderr() {
+    // The cylinder turned 360° about its centre: one frame sees only its
+    // end (the start), so the command says how to follow the turn.
+    let dir = tmp("turn");
+    let motion = dir.join("motion.json");
+    std::fs::write(
+        &motion,
+        r#"{"moves": [{"boundary": "cylinder", "rotate": {"center": [2.5, 2], "degrees": 360}}]}"#,
+    )
+    .unwrap();
+    let run = |extra: &[&str]| {
+        let o = succeed(
+            exe()
+                .arg(bench("cylinder").join("mesh.msh"))
+                .arg(&motion)
+                .arg("-o")
+                .arg(dir.join("out"))
+                .arg("--no-pictures")
+                .args(extra),
+        );
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let one = run(&[]);
+    assert!(
+        one.contains("cylinder turns 360° in one frame") && one.contains("\"frames\""),
+        "{one}"
+    );
+    let four = run(&["--frames", "4"]);
+    assert!(!four.contains("note:"), "{four}");
+}

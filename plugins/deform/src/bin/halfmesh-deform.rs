@@ -13,7 +13,7 @@ use halfmesh::io::{self, MeshData};
 use halfmesh_deform::adapt::AdaptMesh;
 use halfmesh_deform::femwarp::Coefficients;
 use halfmesh_deform::frames::{follow_path, FrameView, PathOptions, TargetsAt};
-use halfmesh_deform::motion::{targets_from_csv, Motion, MAX_FRAMES};
+use halfmesh_deform::motion::{targets_from_csv, Motion, MovePath, Transform, MAX_FRAMES};
 use halfmesh_deform::output::{deform_and_write, zoom_window, OutputOptions, Snapshot};
 use halfmesh_deform::path::{
     displacement, fields_of, motion_targets, to_mesh_data, velocity, Field, Source,
@@ -296,6 +296,22 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         .common
         .frames
         .map_or_else(|| source.frame_count(), |n| n as usize);
+    if let (Source::Motion(m), 1) = (&source, frames) {
+        for mv in &m.moves {
+            if let MovePath::Steady(Transform::Rigid(p)) = &mv.path {
+                // One frame sees only the end, which a whole number of
+                // turns puts back at the start.
+                if p.degrees.abs() >= 360.0 {
+                    eprintln!(
+                        "halfmesh-deform: note: {} turns {}° in one frame, which ends where a turn of {}° does; give \"frames\" (or --frames) to follow the turn",
+                        mv.boundary,
+                        p.degrees,
+                        p.degrees % 360.0
+                    );
+                }
+            }
+        }
+    }
     let (targets, moving) = match &source {
         Source::Motion(m) => {
             // The whole path is checked before any work.
