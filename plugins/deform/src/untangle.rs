@@ -318,8 +318,9 @@ impl<'a> LocalUntangler<'a> {
 
     /// [`untangle_local`] of `x` (same vertex count as `init`); with
     /// `give_up_on_growth`, stops after the first round if it left more
-    /// inverted triangles than there were at the start (for callers with a
-    /// fallback, such as the pipeline's sub-steps).
+    /// inverted triangles than there were at the start, or after the
+    /// second if it has not halved them (for callers with a fallback, such
+    /// as the pipeline's sub-steps).
     pub(crate) fn attempt(
         &self,
         x: &mut [[f64; 2]],
@@ -354,6 +355,7 @@ fn untangle_region(
     let mut tri_mark = vec![false; tris.len()];
     let mut rings = opt.rings.max(1);
     let mut last_inverted = usize::MAX;
+    let mut rounds = 0;
     while iterations < opt.max_iterations {
         let inverted = count_inverted(x, tris);
         if inverted == 0 {
@@ -363,6 +365,13 @@ fn untangle_region(
         // never led to success on the bench (the motion is too large for
         // one step): give the attempt up early when the caller can retry.
         if give_up_on_growth && iterations > 0 && inverted > start_inverted {
+            break;
+        }
+        // Two rounds that have not halved the count: successful attempts
+        // on the bench halve it in two (bar 70 → 10, cylinder 19 → 0,
+        // particles 125 → 7), while the failing ones of the bar moved 95 %
+        // of its gap (125 → 91, 132 → 75) grind on to the limit.
+        if give_up_on_growth && rounds == 2 && 2 * inverted > start_inverted {
             break;
         }
         // Widen the region when a round made no progress.
@@ -429,6 +438,7 @@ fn untangle_region(
         let mut stop = StopWhenValid { inner: obj };
         let r = nlcg(&mut stop, x, &free, &nl);
         iterations += r.iterations.max(1);
+        rounds += 1;
         if rings > n {
             break;
         }
@@ -475,6 +485,31 @@ mod tests {
             assert_eq!(count_inverted(&x, &tris), 0);
             assert_eq!(&x[1..], &x0[1..]);
         }
+    }
+
+    #[test]
+    fn an_attempt_with_a_fallback_gives_up_when_two_rounds_do_not_halve() {
+        // Every vertex fixed: nothing can move, the count stays. With a
+        // fallback the attempt stops after its second round; without, it
+        // widens its region until the whole mesh is in it.
+        let (init, mut x0, tris, mut fixed) = fan();
+        x0[0] = [0.0, 0.0];
+        x0[1] = [-0.5, 0.2];
+        fixed[0] = true;
+        let before = count_inverted(&x0, &tris);
+        assert!(before > 0);
+        let u = LocalUntangler::new(&init, &tris);
+        let opt = UntangleOptions {
+            rings: 1,
+            ..UntangleOptions::default()
+        };
+        let mut x = x0.clone();
+        let quick = u.attempt(&mut x, &fixed, &opt, true);
+        assert_eq!((quick.iterations, quick.inverted), (2, before));
+        let mut x = x0.clone();
+        let slow = u.attempt(&mut x, &fixed, &opt, false);
+        assert_eq!(slow.inverted, before);
+        assert!(slow.iterations > 2, "{slow:?}");
     }
 
     #[test]
