@@ -469,3 +469,39 @@ fn a_whole_turn_in_one_frame_is_named_on_stderr() {
     let four = run(&["--frames", "4"]);
     assert!(!four.contains("note:"), "{four}");
 }
+
+#[test]
+fn an_input_mesh_the_half_edge_structure_refuses_is_named_with_its_face() {
+    // The cylinder's mesh as OBJ with its first triangle given twice.
+    let dir = tmp("dupface");
+    let mesh = halfmesh::io::read(&bench("cylinder").join("mesh.msh"), None).unwrap();
+    let mut text = String::new();
+    for p in &mesh.positions {
+        text.push_str(&format!("v {} {} 0\n", p[0], p[1]));
+    }
+    let mut faces = mesh.triangles.clone();
+    faces.insert(1, faces[0]);
+    for t in &faces {
+        text.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
+    }
+    let obj = dir.join("twice.obj");
+    std::fs::write(&obj, text).unwrap();
+    let motion = dir.join("motion.json");
+    std::fs::write(&motion, r#"{"moves": []}"#).unwrap();
+    for extra in [&[][..], &["--frames", "2"][..]] {
+        let o = exe()
+            .arg(&obj)
+            .arg(&motion)
+            .arg("-o")
+            .arg(dir.join("out"))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("twice.obj") && err.contains("face 1 duplicates face 0"),
+            "{err}"
+        );
+    }
+}

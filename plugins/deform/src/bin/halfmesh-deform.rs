@@ -482,9 +482,8 @@ fn run_path(
     if prior.is_none() {
         // (A one-step attempt has checked the same mesh.)
         let hm = halfmesh::Mesh2::from_indexed(&start.state.positions, &start.state.triangles)
-            .map_err(invalid)?;
-        hm.check()
-            .map_err(|e| invalid(format!("the input mesh is invalid: {e}")))?;
+            .map_err(|e| invalid_mesh(&inputs[0], e))?;
+        hm.check().map_err(|e| invalid_mesh(&inputs[0], e))?;
     }
     let frames_dir = out.join("frames");
     std::fs::create_dir_all(&frames_dir)
@@ -742,6 +741,14 @@ fn run_demo(out: &Path, common: &Common) -> Result<u8, Failure> {
     .map(|r| r.unwrap_or(3))
 }
 
+/// An input mesh the half-edge structure refuses, named by its file.
+fn invalid_mesh(path: &Path, e: impl std::fmt::Display) -> Failure {
+    invalid(format!(
+        "{}: the input mesh is invalid: {e} (faces and vertices numbered from 0 in file order)",
+        path.display()
+    ))
+}
+
 #[allow(clippy::too_many_arguments)]
 fn execute(
     mesh: &MeshData,
@@ -759,9 +766,9 @@ fn execute(
     // The input must be a valid, positively oriented planar mesh.
     // (Dropped at once: at 1M triangles the half-edge mesh holds 135 MB.)
     halfmesh::Mesh2::from_indexed(positions, &mesh.triangles)
-        .map_err(invalid)?
+        .map_err(|e| invalid_mesh(&inputs[0], e))?
         .check()
-        .map_err(|e| invalid(format!("the input mesh is invalid: {e}")))?;
+        .map_err(|e| invalid_mesh(&inputs[0], e))?;
 
     let bar = progress_bar();
     let mut on_step = |s: &StepReport| {
