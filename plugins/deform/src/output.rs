@@ -102,7 +102,7 @@ pub fn zoom_window(
 
 /// The case a run is about, for titles: the last two parts of the first input's
 /// path (`particles/mesh.msh`), which name the folder and the file.
-fn case_name(inputs: &[PathBuf]) -> String {
+pub fn case_name(inputs: &[PathBuf]) -> String {
     let Some(first) = inputs.first() else {
         return "mesh".into();
     };

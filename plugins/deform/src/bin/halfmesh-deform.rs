@@ -525,6 +525,7 @@ fn run_path(
     let stride = n_frames.div_ceil(ANIMATION_FRAMES).max(1);
     let shown = |k: usize| k % stride == 0 || k == n_frames;
     let n_shown = (0..=n_frames).filter(|&k| shown(k)).count();
+    let case = halfmesh_deform::output::case_name(inputs);
     let mut anim = if common.no_pictures {
         None
     } else {
@@ -540,8 +541,11 @@ fn run_path(
             &refs,
         )
         .map_err(invalid)?;
-        a.push(&to_mesh_data(&start.state, run.mesh), "frame 0")
-            .map_err(invalid)?;
+        a.push(
+            &to_mesh_data(&start.state, run.mesh),
+            &format!("{case} · frame 0 of {n_frames}"),
+        )
+        .map_err(invalid)?;
         Some(a)
     };
     let bar = frame_bar(n_frames as u64);
@@ -557,7 +561,7 @@ fn run_path(
         write_frame(f.report.frame, f.mesh, velocity(f))?;
         if let Some(a) = anim.as_mut().filter(|_| shown(f.report.frame)) {
             let title = format!(
-                "frame {} of {n_frames}, time {:.4}",
+                "{case} · frame {} of {n_frames}, time {:.4}",
                 f.report.frame, f.report.time
             );
             a.push(&to_mesh_data(f.mesh, run.mesh), &title)
