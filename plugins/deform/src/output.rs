@@ -229,18 +229,31 @@ fn write_histogram(
         .map(|(k, s)| Distribution::of(step_title(k, s.label), s.positions, s.triangles))
         .collect();
     let title = format!("{case} · IMR distribution per step");
-    let png = dir.join("quality_histogram.png");
-    let bytes = histogram_png(&title, &series).map_err(|msg| IoError::Invalid {
+    write_chart(dir, "quality_histogram", &title, &series, opt.svg, inputs)
+}
+
+/// `NAME.png` (and `NAME.svg` when `svg`) in `dir`: the IMR distributions
+/// `series` on one chart titled `title`; the paths written.
+pub fn write_chart(
+    dir: &Path,
+    name: &str,
+    title: &str,
+    series: &[Distribution],
+    svg: bool,
+    inputs: &[&Path],
+) -> Result<Vec<PathBuf>, IoError> {
+    let png = dir.join(format!("{name}.png"));
+    let bytes = histogram_png(title, series).map_err(|msg| IoError::Invalid {
         path: png.clone(),
         msg,
     })?;
     write_atomic(&png, inputs, |w| w.write_all(&bytes))?;
     let mut written = vec![png];
-    if opt.svg {
-        let svg = dir.join("quality_histogram.svg");
-        let text = histogram_svg(&title, &series);
-        write_atomic(&svg, inputs, |w| w.write_all(text.as_bytes()))?;
-        written.push(svg);
+    if svg {
+        let path = dir.join(format!("{name}.svg"));
+        let text = histogram_svg(title, series);
+        write_atomic(&path, inputs, |w| w.write_all(text.as_bytes()))?;
+        written.push(path);
     }
     Ok(written)
 }

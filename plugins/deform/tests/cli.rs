@@ -185,11 +185,16 @@ fn a_path_run_writes_its_frames_and_a_misspelt_key_is_refused() {
     for f in [
         "frames.pvd",
         "animation.png",
+        "frames_histogram.png",
         "deformed.msh",
         "frames/frame_0003.vtk",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
+    // Every frame reports how many of its edges are on size.
+    assert!(frames.iter().all(|f| f["on_size"]
+        .as_f64()
+        .is_some_and(|s| (0.9..=1.0).contains(&s))));
     let pvd = std::fs::read_to_string(out.join("frames.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 4);
     let vtk = std::fs::read_to_string(out.join("frames/frame_0002.vtk")).unwrap();

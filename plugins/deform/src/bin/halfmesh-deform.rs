@@ -8,6 +8,7 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use halfmesh::geom::QualityStats;
 use halfmesh::io::animation::AnimationWriter;
+use halfmesh::io::histogram::Distribution;
 use halfmesh::io::vtk::VtkExtras;
 use halfmesh::io::{self, MeshData};
 use halfmesh_deform::adapt::AdaptMesh;
@@ -557,8 +558,20 @@ fn run_path(
         prior.as_ref(),
         head.flatten(),
     );
+    // The worst frame's IMR distribution (most inverted, then the largest
+    // maximum, the first of equals), for the chart beside the animation.
+    let mut worst: Option<((usize, f64), Distribution)> = None;
     let mut on_frame = |f: &FrameView| -> Result<(), Failure> {
         write_frame(f.report.frame, f.mesh, velocity(f))?;
+        let rank = (f.report.quality.inverted, f.report.quality.max);
+        if !common.no_pictures && worst.as_ref().is_none_or(|(w, _)| rank > *w) {
+            let d = Distribution::of(
+                format!("worst frame {}", f.report.frame),
+                &f.mesh.positions,
+                &f.mesh.triangles,
+            );
+            worst = Some((rank, d));
+        }
         if let Some(a) = anim.as_mut().filter(|_| shown(f.report.frame)) {
             let title = format!(
                 "{case} · frame {} of {n_frames}, time {:.4}",
@@ -598,6 +611,35 @@ fn run_path(
         }
         a.finish().map_err(invalid)?;
         written += 1;
+    }
+    if !common.no_pictures {
+        let last = outcome.frames.last().map_or(0, |f| f.frame);
+        let mut series = vec![Distribution::of(
+            "initial",
+            &start.state.positions,
+            &start.state.triangles,
+        )];
+        let worst_frame = worst.take().map(|(_, d)| d);
+        let final_label = format!("final frame {last}");
+        if let Some(d) = worst_frame.filter(|d| d.label != format!("worst frame {last}")) {
+            series.push(d);
+        }
+        series.push(Distribution::of(
+            final_label,
+            &outcome.mesh.positions,
+            &outcome.mesh.triangles,
+        ));
+        let title = format!("{case} · IMR distribution: initial, worst and final frame");
+        written += halfmesh_deform::output::write_chart(
+            out,
+            "frames_histogram",
+            &title,
+            &series,
+            common.svg,
+            &refs,
+        )
+        .map_err(invalid)?
+        .len();
     }
     let pvd = out.join("frames.pvd");
     let mut text = String::from(
