@@ -235,6 +235,18 @@ fn convert_round_trips_through_every_mesh_format() {
         if ext == "msh" {
             assert_eq!(back, input);
             assert!(warnings.is_empty(), "{j}");
+        } else if ext == "obj" {
+            // OBJ keeps the lines and every group by name (its tags are
+            // numbered per dimension in order of first use).
+            let name = |m: &io::MeshData, dim: u8, t: u32| m.group_name(dim, t).map(str::to_owned);
+            assert_eq!(back.lines, input.lines);
+            for (a, b) in back.line_tags.iter().zip(&input.line_tags) {
+                assert_eq!(name(&back, 1, *a), name(&input, 1, *b));
+            }
+            for (a, b) in back.triangle_tags.iter().zip(&input.triangle_tags) {
+                assert_eq!(name(&back, 2, *a), name(&input, 2, *b));
+            }
+            assert!(warnings.is_empty(), "{j}");
         } else {
             let groups_kept = input
                 .groups

@@ -5,9 +5,10 @@
 //! apart at group borders), stores f32 unless its `use_f64` feature is on (so the
 //! 17-digit bench coordinates would not round-trip), and reports no line numbers. Read: `v x y z [w]` (w and vertex
 //! colours ignored), `f` with `i`, `i/t`, `i//n`, `i/t/n` corners and 1-based or negative
-//! (relative) indices, `l` polylines (as [`MeshData::lines`], tag 0), and `g`/`o` names as
-//! triangle tags (1, 2, ... in order of first appearance, each named in
-//! [`MeshData::groups`]; faces before any name, or after a bare `g`, get tag 0).
+//! (relative) indices, `l` polylines (as [`MeshData::lines`]), and `g`/`o` names as the
+//! tags of the faces and of the lines that follow (per dimension 1, 2, ... in order of
+//! first use, each named in [`MeshData::groups`]; faces and lines before any name, or
+//! after a bare `g`, get tag 0), so boundary groups travel through OBJ as through MSH.
 //! Polygons are fanned when strictly convex in their best-fit plane and ear-clipped
 //! otherwise (see `triangulate`); the other statements of the specification (`vt`, `vn`,
 //! `usemtl`, `s`, free-form geometry, ...) are ignored. Index 0, an out-of-range index, a
@@ -116,8 +117,11 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
     let mut pool: Vec<i64> = Vec::new();
     let mut faces: Vec<Pending> = Vec::new();
     let mut polylines: Vec<Pending> = Vec::new();
-    let mut names: HashMap<String, u32> = HashMap::new();
-    let mut tag = 0u32;
+    // The current `g`/`o` name, and its tag per dimension (faces 2, lines
+    // 1), given at the name's first face or line.
+    let mut names: [HashMap<String, u32>; 2] = [HashMap::new(), HashMap::new()];
+    let mut current: Option<String> = None;
+    let mut tags: [Option<u32>; 2] = [Some(0), Some(0)];
     for (k, raw) in bytes.split(|&b| b == b'\n').enumerate() {
         let line = k + 1;
         let text = std::str::from_utf8(raw)
@@ -172,6 +176,19 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
                     pool.push(abs);
                 }
                 let len = pool.len() - start;
+                let d = usize::from(kw == "f");
+                let tag = *tags[d].get_or_insert_with(|| {
+                    let name = current.clone().unwrap_or_default();
+                    let next = names[d].len() as u32 + 1;
+                    *names[d].entry(name.clone()).or_insert_with(|| {
+                        mesh.groups.push(Group {
+                            dim: d as u8 + 1,
+                            tag: next,
+                            name,
+                        });
+                        next
+                    })
+                });
                 let item = Pending {
                     line,
                     start,
@@ -195,19 +212,13 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
             }
             "g" | "o" => {
                 let name = it.collect::<Vec<_>>().join(" ");
-                tag = if name.is_empty() {
-                    0
+                if name.is_empty() {
+                    current = None;
+                    tags = [Some(0), Some(0)];
                 } else {
-                    let next = names.len() as u32 + 1;
-                    *names.entry(name.clone()).or_insert_with(|| {
-                        mesh.groups.push(Group {
-                            dim: 2,
-                            tag: next,
-                            name,
-                        });
-                        next
-                    })
-                };
+                    current = Some(name);
+                    tags = [None, None];
+                }
             }
             w if UNUSED_STATEMENTS.contains(&w) => {}
             w => {
@@ -270,14 +281,20 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
             .collect::<Result<Vec<u32>, _>>()?;
         for w in v.windows(2) {
             mesh.lines.push([w[0], w[1]]);
-            mesh.line_tags.push(0);
+            mesh.line_tags.push(l.tag);
         }
     }
     require_triangles(mesh, path)
 }
 
-/// The OBJ text of `mesh`: vertices, then faces with a `g NAME` line whenever the tag
-/// changes (a bare `g` for tag 0, `g tagN` for an unnamed tag), then lines as `l a b`.
+/// `t`, then zeros for ever (tags missing at the end are 0).
+fn padded(t: &[u32]) -> impl Iterator<Item = u32> + '_ {
+    t.iter().copied().chain(std::iter::repeat(0))
+}
+
+/// The OBJ text of `mesh`: vertices, then faces, then lines as `l a b`, with a
+/// `g NAME` line whenever the group changes (the face or line tag's name; a bare `g`
+/// for tag 0, `g tagN` for an unnamed tag), so both dimensions' groups read back.
 pub fn obj_to_string(mesh: &MeshData) -> String {
     let mut s = String::with_capacity(32 + mesh.positions.len() * 48 + mesh.triangles.len() * 24);
     s.push_str("# halfmesh\n");
@@ -285,27 +302,30 @@ pub fn obj_to_string(mesh: &MeshData) -> String {
         s.push_str("v ");
         fmt_point(&mut s, p);
     }
-    let mut current = 0u32;
-    for (t, &tag) in mesh
-        .triangles
-        .iter()
-        .zip(mesh.triangle_tags.iter().chain(std::iter::repeat(&0)))
-    {
-        if tag != current {
-            match (tag, mesh.group_name(2, tag)) {
-                (0, _) => s.push_str("g\n"),
-                (_, Some(name)) => {
+    // The group in force (`None` before any name and after a bare `g`).
+    let mut active: Option<String> = None;
+    let mut switch = |s: &mut String, dim: u8, tag: u32| {
+        let want = match (tag, mesh.group_name(dim, tag)) {
+            (0, _) => None,
+            (_, Some(name)) => Some(name.to_owned()),
+            (t, None) => Some(format!("tag{t}")),
+        };
+        if want != active {
+            match &want {
+                None => s.push_str("g\n"),
+                Some(name) => {
                     let _ = writeln!(s, "g {name}");
                 }
-                (t, None) => {
-                    let _ = writeln!(s, "g tag{t}");
-                }
             }
-            current = tag;
+            active = want;
         }
+    };
+    for (t, tag) in mesh.triangles.iter().zip(padded(&mesh.triangle_tags)) {
+        switch(&mut s, 2, tag);
         let _ = writeln!(s, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
     }
-    for l in &mesh.lines {
+    for (l, tag) in mesh.lines.iter().zip(padded(&mesh.line_tags)) {
+        switch(&mut s, 1, tag);
         let _ = writeln!(s, "l {} {}", l[0] + 1, l[1] + 1);
     }
     s
@@ -314,6 +334,30 @@ pub fn obj_to_string(mesh: &MeshData) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn line_groups_are_read_and_written_apart_from_face_groups() {
+        // A name applies to what follows it, faces and lines each getting
+        // their own tags; lines before any name or after a bare `g` get 0.
+        let text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nl 1 2\ng domain\nf 1 2 3\nf 1 3 4\n\
+                    g wall\nl 2 3 4\ng\nl 4 1\ng domain\nl 1 3\n";
+        let m = read_obj_bytes(text.as_bytes(), "t.obj").unwrap();
+        assert_eq!(m.triangle_tags, [1, 1]);
+        assert_eq!(m.lines, [[0, 1], [1, 2], [2, 3], [3, 0], [0, 2]]);
+        assert_eq!(m.line_tags, [0, 1, 1, 0, 2]);
+        assert_eq!(m.group_name(2, 1), Some("domain"));
+        assert_eq!(m.group_name(1, 1), Some("wall"));
+        assert_eq!(m.group_name(1, 2), Some("domain"));
+        assert_eq!(m.groups.len(), 3, "{:?}", m.groups);
+        // Written and read again: the same tags and names.
+        let back = read_obj_bytes(obj_to_string(&m).as_bytes(), "u.obj").unwrap();
+        assert_eq!(back.triangle_tags, m.triangle_tags);
+        assert_eq!(back.lines, m.lines);
+        assert_eq!(back.line_tags, m.line_tags);
+        for (dim, tag) in [(2, 1), (1, 1), (1, 2)] {
+            assert_eq!(back.group_name(dim, tag), m.group_name(dim, tag));
+        }
+    }
 
     #[test]
     fn groups_negative_indices_and_polygons() {
