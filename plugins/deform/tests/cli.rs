@@ -510,3 +510,28 @@ fn an_input_mesh_the_half_edge_structure_refuses_is_named_with_its_face() {
         );
     }
 }
+
+#[test]
+fn an_obj_mesh_keeps_its_boundary_groups_for_a_named_motion() {
+    // The cylinder's mesh written as OBJ: its boundary lines keep their
+    // group names, so the bench's motion (which names "cylinder") runs.
+    let dir = tmp("objgroups");
+    let mesh = halfmesh::io::read(&bench("cylinder").join("mesh.msh"), None).unwrap();
+    let obj = dir.join("cylinder.obj");
+    halfmesh::io::write(&obj, &mesh, None).unwrap();
+    let o = succeed(
+        exe()
+            .arg(&obj)
+            .arg(bench("cylinder").join("motion.json"))
+            .arg("-o")
+            .arg(dir.join("out"))
+            .args(["--no-pictures", "--json"]),
+    );
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(report["success"], true);
+    let out = halfmesh::io::read(&dir.join("out").join("deformed.obj"), None).unwrap();
+    let tag = out
+        .group_tag(1, "cylinder")
+        .expect("the cylinder group is kept");
+    assert!(out.line_tags.iter().filter(|&&t| t == tag).count() > 0);
+}

@@ -880,10 +880,23 @@ fn execute(
         }
         let mut v = Vec::new();
         std::fs::create_dir_all(out).map_err(|e| invalid(format!("{}: {e}", out.display())))?;
+        let refs: Vec<&Path> = oo.inputs.iter().map(PathBuf::as_path).collect();
         for s in &snapshots {
             let m = halfmesh_deform::output::with_snapshot(mesh, s);
             let p = out.join(format!("{}.vtk", s.label));
-            io::vtk::write_vtk(&p, &m, &Default::default(), &[]).map_err(invalid)?;
+            io::vtk::write_vtk(&p, &m, &Default::default(), &refs).map_err(invalid)?;
+            v.push(p);
+        }
+        // The final mesh in the input's format, as with pictures.
+        if let Some(name) = &oo.final_name {
+            let last = Snapshot {
+                label: "final",
+                positions: &x,
+                triangles: &tris,
+            };
+            let p = out.join(name);
+            let m = halfmesh_deform::output::with_snapshot(mesh, &last);
+            halfmesh_deform::path::write_final(&p, &m, &oo.final_fields, &refs).map_err(invalid)?;
             v.push(p);
         }
         (report, v, head_start)
