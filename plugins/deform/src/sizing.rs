@@ -24,6 +24,8 @@
 //! group costs only its graded zone.
 
 use std::cmp::Ordering;
+
+use rayon::prelude::*;
 use std::collections::BinaryHeap;
 
 use crate::topology::{vertex_neighbors, vertex_triangles, Csr};
@@ -344,13 +346,31 @@ impl SizeField {
         let far = (0..self.profiles.len())
             .map(|g| self.profile(g, f64::INFINITY))
             .fold(f64::INFINITY, f64::min);
-        let mut h = vec![far; n];
-        let mut fronts = Fronts::new(n);
-        for (g, (tag, _, level)) in self.profiles.iter().enumerate() {
-            fronts.run(positions, &nb, boundary, *tag, *level, |v, d| {
-                h[v] = h[v].min(self.profile(g, d));
-            });
-        }
+        // The groups' fronts are independent: one chunk of groups per
+        // thread, each with its own scratch, and the chunks' minima taken
+        // at the end (exact, so the result does not depend on the split).
+        let groups: Vec<usize> = (0..self.profiles.len()).collect();
+        let chunk = groups.len().div_ceil(rayon::current_num_threads().max(1));
+        let mut h = groups
+            .par_chunks(chunk.max(1))
+            .map(|gs| {
+                let mut h = vec![far; n];
+                let mut fronts = Fronts::new(n);
+                for &g in gs {
+                    let (tag, _, level) = &self.profiles[g];
+                    fronts.run(positions, &nb, boundary, *tag, *level, |v, d| {
+                        h[v] = h[v].min(self.profile(g, d));
+                    });
+                }
+                h
+            })
+            .reduce_with(|mut a, b| {
+                for (x, y) in a.iter_mut().zip(b) {
+                    *x = x.min(y);
+                }
+                a
+            })
+            .unwrap_or_else(|| vec![far; n]);
         for hv in &mut h {
             *hv = if hv.is_finite() {
                 *hv * self.scale
