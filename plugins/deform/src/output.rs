@@ -142,17 +142,28 @@ pub fn write_snapshots(
         written.extend(r?);
     }
     written.extend(write_histogram(dir, snapshots, opt, &inputs, &case)?);
-    if let (Some(name), Some(last)) = (&opt.final_name, snapshots.last()) {
-        let path = dir.join(name);
-        crate::path::write_final(
-            &path,
-            &with_snapshot(base, last),
-            &opt.final_fields,
-            &inputs,
-        )?;
-        written.push(path);
+    if let Some(last) = snapshots.last() {
+        written.extend(write_final_snapshot(dir, base, last, opt, &inputs)?);
     }
     Ok(written)
+}
+
+/// The mesh of `last` in `dir` under [`OutputOptions::final_name`] (the
+/// input's format, with [`OutputOptions::final_fields`]); its path, or
+/// `None` when no name is set.
+pub fn write_final_snapshot(
+    dir: &Path,
+    base: &MeshData,
+    last: &Snapshot,
+    opt: &OutputOptions,
+    inputs: &[&Path],
+) -> Result<Option<PathBuf>, IoError> {
+    let Some(name) = &opt.final_name else {
+        return Ok(None);
+    };
+    let path = dir.join(name);
+    crate::path::write_final(&path, &with_snapshot(base, last), &opt.final_fields, inputs)?;
+    Ok(Some(path))
 }
 
 /// The VTK file and pictures of snapshot `k`.
@@ -392,12 +403,7 @@ pub fn deform_and_write(
         }
         let tail = (|| {
             let mut w = write_histogram(dir, &all, out, inputs, case)?;
-            if let Some(name) = &out.final_name {
-                let path = dir.join(name);
-                let mesh = with_snapshot(base, &last);
-                crate::path::write_final(&path, &mesh, &out.final_fields, inputs)?;
-                w.push(path);
-            }
+            w.extend(write_final_snapshot(dir, base, &last, out, inputs)?);
             Ok(w)
         })();
         let steps = writer

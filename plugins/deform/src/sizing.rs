@@ -24,9 +24,9 @@
 //! group costs only its graded zone.
 
 use std::cmp::Ordering;
+use std::collections::BinaryHeap;
 
 use rayon::prelude::*;
-use std::collections::BinaryHeap;
 
 use crate::topology::{vertex_neighbors, vertex_triangles, Csr};
 

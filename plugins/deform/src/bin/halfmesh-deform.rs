@@ -15,7 +15,9 @@ use halfmesh_deform::adapt::AdaptMesh;
 use halfmesh_deform::femwarp::Coefficients;
 use halfmesh_deform::frames::{follow_path, FrameView, PathOptions, TargetsAt};
 use halfmesh_deform::motion::{targets_from_csv, Motion, MovePath, Transform, MAX_FRAMES};
-use halfmesh_deform::output::{deform_and_write, zoom_window, OutputOptions, Snapshot};
+use halfmesh_deform::output::{
+    deform_and_write, write_final_snapshot, zoom_window, OutputOptions, Snapshot,
+};
 use halfmesh_deform::path::{
     displacement, fields_of, motion_targets, to_mesh_data, velocity, Field, Source,
 };
@@ -560,17 +562,17 @@ fn run_path(
     );
     // The worst frame's IMR distribution (most inverted, then the largest
     // maximum, the first of equals), for the chart beside the animation.
-    let mut worst: Option<((usize, f64), Distribution)> = None;
+    let mut worst: Option<((usize, f64), usize, Distribution)> = None;
     let mut on_frame = |f: &FrameView| -> Result<(), Failure> {
         write_frame(f.report.frame, f.mesh, velocity(f))?;
         let rank = (f.report.quality.inverted, f.report.quality.max);
-        if !common.no_pictures && worst.as_ref().is_none_or(|(w, _)| rank > *w) {
+        if !common.no_pictures && worst.as_ref().is_none_or(|(w, _, _)| rank > *w) {
             let d = Distribution::of(
                 format!("worst frame {}", f.report.frame),
                 &f.mesh.positions,
                 &f.mesh.triangles,
             );
-            worst = Some((rank, d));
+            worst = Some((rank, f.report.frame, d));
         }
         if let Some(a) = anim.as_mut().filter(|_| shown(f.report.frame)) {
             let title = format!(
@@ -619,13 +621,12 @@ fn run_path(
             &start.state.positions,
             &start.state.triangles,
         )];
-        let worst_frame = worst.take().map(|(_, d)| d);
-        let final_label = format!("final frame {last}");
-        if let Some(d) = worst_frame.filter(|d| d.label != format!("worst frame {last}")) {
+        // The last frame is charted as the final one, not twice.
+        if let Some((_, _, d)) = worst.take().filter(|&(_, k, _)| k != last) {
             series.push(d);
         }
         series.push(Distribution::of(
-            final_label,
+            format!("final frame {last}"),
             &outcome.mesh.positions,
             &outcome.mesh.triangles,
         ));
@@ -888,17 +889,12 @@ fn execute(
             v.push(p);
         }
         // The final mesh in the input's format, as with pictures.
-        if let Some(name) = &oo.final_name {
-            let last = Snapshot {
-                label: "final",
-                positions: &x,
-                triangles: &tris,
-            };
-            let p = out.join(name);
-            let m = halfmesh_deform::output::with_snapshot(mesh, &last);
-            halfmesh_deform::path::write_final(&p, &m, &oo.final_fields, &refs).map_err(invalid)?;
-            v.push(p);
-        }
+        let last = Snapshot {
+            label: "final",
+            positions: &x,
+            triangles: &tris,
+        };
+        v.extend(write_final_snapshot(out, mesh, &last, &oo, &refs).map_err(invalid)?);
         (report, v, head_start)
     } else {
         // Each step's files are written while the next steps run.
