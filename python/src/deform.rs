@@ -251,10 +251,11 @@ pub(crate) fn deform(
                 ));
             }
             let motion = motion_of(py, m)?;
+            let slides = motion.slides(&positions, &boundary_edges(&input.triangles), &named);
             let t = motion
-                .resolve(&positions, &named)
+                .resolve_sliding(&positions, &named, motion.time_span().1, &slides)
                 .map_err(|e| raise(py, "DeformError", &e, None))?;
-            (Source::Motion(Box::new(motion)), t)
+            (Source::Motion(Box::new(motion), slides), t)
         }
         _ => {
             return Err(PyValueError::new_err(
@@ -285,7 +286,7 @@ pub(crate) fn deform(
                 }
             });
         };
-        if let Source::Motion(m) = &source {
+        if let Source::Motion(m, _) = &source {
             // The whole path is checked before any work, as the CLI does.
             m.check_path(
                 &positions,

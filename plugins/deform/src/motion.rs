@@ -11,6 +11,11 @@
 //! first keyframe and after the last. Targets are always computed from the
 //! initial positions.
 //!
+//! An unmoved straight wall whose end a move drags along the wall's own
+//! line (a piston between side walls, a lid lifted between them) slides:
+//! its vertices spread evenly along it between its ends ([`Slides`]), so
+//! the boundary keeps its shape without folding at the corner.
+//!
 //! Rejected, each with an error naming the place: unknown keys anywhere,
 //! keyframe times that do not increase, `frames` that is not a whole number
 //! from 1 to [`MAX_FRAMES`], unknown groups, vertices moved inconsistently
@@ -23,6 +28,7 @@ mod error;
 mod grid;
 mod parse;
 mod path;
+mod slide;
 
 use std::collections::HashMap;
 
@@ -31,6 +37,7 @@ pub use error::MotionError;
 pub use grid::check_boundary;
 pub use parse::{MAX_FRAMES, MAX_TIME};
 pub use path::{Keyframe, MovePath, Pose, Transform};
+pub use slide::Slides;
 
 /// A group move.
 #[derive(Clone, Debug, PartialEq)]
@@ -188,6 +195,32 @@ impl Motion {
                 }
             }
         }
+        Ok(out)
+    }
+
+    /// [`Motion::resolve_at`] and the vertices of the walls it drags along
+    /// their lines ([`Motion::slides`]), sorted by vertex. `reference` are
+    /// the positions the motion's transforms apply to (the initial ones, or
+    /// the adaptation's reference positions).
+    pub fn resolve_sliding(
+        &self,
+        reference: &[[f64; 2]],
+        groups: &[(String, Vec<u32>)],
+        t: f64,
+        slides: &Slides,
+    ) -> Result<Vec<(u32, [f64; 2])>, MotionError> {
+        let mut out = self.resolve_at(reference, groups, t)?;
+        if slides.is_empty() {
+            return Ok(out);
+        }
+        let moved = out.len();
+        for (v, q) in slides.targets(self, reference, groups, t) {
+            if out[..moved].binary_search_by_key(&v, |e| e.0).is_err() {
+                out.push((v, q));
+            }
+        }
+        out.sort_by_key(|e| e.0);
+        out.dedup_by_key(|e| e.0);
         Ok(out)
     }
 

@@ -9,7 +9,7 @@ use halfmesh::io::MeshData;
 
 use crate::adapt::{AdaptMesh, VertexData};
 use crate::frames::{FrameView, TargetsAt, PREVIOUS_COLUMNS};
-use crate::motion::{Motion, MotionError};
+use crate::motion::{Motion, MotionError, Slides};
 use crate::topology::boundary_edges;
 
 /// A per-vertex field carried along the path (`components` values per
@@ -126,8 +126,9 @@ pub fn to_mesh_data(state: &AdaptMesh, input: &MeshData) -> MeshData {
 /// explicit targets (CSV, a target mesh) reached in a straight line.
 #[derive(Clone, Debug)]
 pub enum Source {
-    /// A motion file.
-    Motion(Box<Motion>),
+    /// A motion file, with the walls it drags along their lines
+    /// ([`Motion::slides`] on the initial mesh).
+    Motion(Box<Motion>, Slides),
     /// Explicit targets `(vertex, position)`.
     Targets(Vec<(u32, [f64; 2])>),
 }
@@ -136,7 +137,7 @@ impl Source {
     /// Frames to follow when none are asked for: the motion's own, else 1.
     pub fn frame_count(&self) -> usize {
         match self {
-            Source::Motion(m) => m.frame_count(),
+            Source::Motion(m, _) => m.frame_count(),
             Source::Targets(_) => 1,
         }
     }
@@ -146,9 +147,9 @@ impl Source {
     /// vertices by them).
     pub fn schedule(&self, positions: &[[f64; 2]], n: usize) -> (Vec<f64>, Box<TargetsAt<'_>>) {
         match self {
-            Source::Motion(m) => (
+            Source::Motion(m, slides) => (
                 (0..=n).map(|k| m.frame_time(k, n)).collect(),
-                motion_targets(m),
+                motion_targets(m, slides.clone()),
             ),
             Source::Targets(t) => (
                 (0..=n).map(|k| k as f64 / n as f64).collect(),
@@ -160,13 +161,14 @@ impl Source {
     /// Whether the adaptation may refine the boundary: explicit targets
     /// find their vertices by position, which new ones would not have.
     pub fn refines_boundary(&self) -> bool {
-        matches!(self, Source::Motion(_))
+        matches!(self, Source::Motion(..))
     }
 }
 
-/// Targets along `motion`'s path (see [`TargetsAt`]).
-pub fn motion_targets(motion: &Motion) -> Box<TargetsAt<'_>> {
-    Box::new(move |reference, groups, t| motion.resolve_at(reference, groups, t))
+/// Targets along `motion`'s path (see [`TargetsAt`]), with the walls it
+/// drags along their lines.
+pub fn motion_targets(motion: &Motion, slides: Slides) -> Box<TargetsAt<'_>> {
+    Box::new(move |reference, groups, t| motion.resolve_sliding(reference, groups, t, &slides))
 }
 
 /// Targets that move straight from each vertex's position to an explicit

@@ -36,7 +36,12 @@ fn run_counted(
     let n0 = mesh.triangles.len() as f64;
     let s = start(mesh, &[]).unwrap();
     let times: Vec<f64> = (0..=frames).map(|k| motion.frame_time(k, frames)).collect();
-    let targets = motion_targets(motion);
+    let slides = motion.slides(
+        &mesh.positions_2d(),
+        &halfmesh_deform::topology::boundary_edges(&mesh.triangles),
+        &halfmesh_deform::motion::boundary_groups(mesh),
+    );
+    let targets = motion_targets(motion, slides.clone());
     let mut on_frame = |f: &FrameView| -> Result<(), DeformError> {
         let m = halfmesh::Mesh2::from_indexed(&f.mesh.positions, &f.mesh.triangles)
             .expect("a frame builds as a half-edge mesh");
@@ -50,10 +55,11 @@ fn run_counted(
         );
         let share = f.report.on_size.expect("the loop adapts");
         lowest = lowest.min(share);
-        // The moving boundary sits at the motion's targets at this time.
+        // The moving boundary (walls it slides included) sits at the
+        // motion's targets at this time.
         let groups = halfmesh_deform::frames::groups_of(f.mesh, &s.names);
         let want = motion
-            .resolve_at(&f.mesh.reference, &groups, f.report.time)
+            .resolve_sliding(&f.mesh.reference, &groups, f.report.time, &slides)
             .unwrap();
         for (v, p) in want {
             assert_eq!(f.mesh.positions[v as usize], p, "vertex {v} off its target");
@@ -105,7 +111,7 @@ fn a_first_increment_share_splits_the_first_frame_only() {
     // share asked for (rounded to a power of ½), none fails.
     let (mesh, motion) = bench("cylinder");
     let s = start(&mesh, &[]).unwrap();
-    let targets = motion_targets(&motion);
+    let targets = motion_targets(&motion, Default::default());
     let run = |share: f64, times: &[f64]| {
         let opt = PathOptions {
             first_increment: share,
@@ -146,7 +152,7 @@ fn a_head_start_on_the_path_skips_the_increments_it_covers() {
     // ignored and the four quarters run.
     let (mesh, motion) = bench("cylinder");
     let s = start(&mesh, &[]).unwrap();
-    let targets = motion_targets(&motion);
+    let targets = motion_targets(&motion, Default::default());
     let groups = halfmesh_deform::frames::groups_of(&s.state, &s.names);
     let half = motion.resolve_at(&s.state.reference, &groups, 0.5).unwrap();
     let warp_only = halfmesh_deform::Options {
@@ -323,6 +329,78 @@ fn a_graded_mesh_carried_into_a_corner_in_one_frame_keeps_its_count() {
     assert!(ok, "carried into the corner without an inverted triangle");
     let n0 = mesh.triangles.len();
     eprintln!("corner: {n0} -> {n} triangles");
+}
+
+#[test]
+fn a_piston_pushed_most_of_the_way_and_pulled_past_its_start() {
+    // A 4 × 2 chamber with a hole; its right wall is its own group, so its
+    // corners are shared with the unmoved top and bottom walls.
+    let mut mesh = mesh_outlines(
+        &[
+            Outline {
+                name: "walls".into(),
+                corners: vec![[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [0.0, 2.0]],
+                spacing: 0.1,
+            },
+            Outline {
+                name: "hole".into(),
+                corners: (0..12)
+                    .map(|k| {
+                        let a = k as f64 * std::f64::consts::TAU / 12.0;
+                        [0.8 + 0.3 * a.cos(), 1.0 + 0.3 * a.sin()]
+                    })
+                    .collect(),
+                spacing: 0.06,
+            },
+        ],
+        0.004,
+    )
+    .to_mesh_data();
+    let piston = mesh.groups.iter().map(|g| g.tag).max().unwrap() + 1;
+    mesh.groups.push(halfmesh::io::Group {
+        dim: 1,
+        tag: piston,
+        name: "piston".into(),
+    });
+    for (l, t) in mesh.lines.iter().zip(mesh.line_tags.iter_mut()) {
+        if l.iter().all(|&v| mesh.positions[v as usize][0] == 4.0) {
+            *t = piston;
+        }
+    }
+    let motion = Motion::from_json(
+        r#"{"frames": 24, "moves": [{"boundary": "piston", "keyframes": [
+            {"time": 0, "translate": [0, 0]}, {"time": 1, "translate": [-2.6, 0]},
+            {"time": 2, "translate": [0.8, 0]}]}]}"#,
+    )
+    .unwrap();
+    let edges = halfmesh_deform::topology::boundary_edges(&mesh.triangles);
+    let groups = halfmesh_deform::motion::boundary_groups(&mesh);
+    assert_eq!(
+        motion.slides(&mesh.positions_2d(), &edges, &groups).len(),
+        2
+    );
+    motion
+        .check_path(&mesh.positions_2d(), &edges, &groups, 24)
+        .expect("the side walls slide, so the boundary never folds");
+    let (ok, n, out, on_size) = run_counted(&mesh, &motion, 24, 0.1);
+    assert!(ok, "the piston's path stays untangled");
+    assert!(on_size >= 0.99, "{on_size}");
+    // The chamber ends 4.8 wide, its walls straight: every boundary vertex
+    // on the rectangle's sides or on the hole.
+    let p = out.positions_2d();
+    for e in halfmesh_deform::topology::boundary_edges(&out.triangles) {
+        for v in e {
+            let [x, y] = p[v as usize];
+            let on_hole = ((x - 0.8).powi(2) + (y - 1.0).powi(2)).sqrt() < 0.31;
+            assert!(
+                on_hole || x == 0.0 || y == 0.0 || y == 2.0 || (x - 4.8).abs() < 1e-12,
+                "boundary vertex {v} at {:?} is off the chamber's walls",
+                [x, y]
+            );
+        }
+    }
+    let n0 = mesh.triangles.len();
+    eprintln!("piston: {n0} -> {n} triangles");
 }
 
 /// A gear-shaped hole (12 teeth) in a box, for turns no single step survives.

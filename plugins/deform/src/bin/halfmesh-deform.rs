@@ -268,10 +268,13 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         |p: &Path| std::fs::read_to_string(p).map_err(|e| invalid(format!("{}: {e}", p.display())));
     let with_path =
         |e: halfmesh_deform::motion::MotionError| invalid(format!("{}: {e}", run.motion.display()));
+    let edges = halfmesh_deform::topology::boundary_edges(&mesh.triangles);
     let source = match ext.as_str() {
-        "json" => Source::Motion(Box::new(
-            Motion::from_json(&read_text(&run.motion)?).map_err(with_path)?,
-        )),
+        "json" => {
+            let m = Motion::from_json(&read_text(&run.motion)?).map_err(with_path)?;
+            let slides = m.slides(&positions, &edges, &groups);
+            Source::Motion(Box::new(m), slides)
+        }
         "csv" => Source::Targets(
             targets_from_csv(&read_text(&run.motion)?, positions.len()).map_err(with_path)?,
         ),
@@ -299,7 +302,7 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         .common
         .frames
         .map_or_else(|| source.frame_count(), |n| n as usize);
-    if let (Source::Motion(m), 1) = (&source, frames) {
+    if let (Source::Motion(m, _), 1) = (&source, frames) {
         for mv in &m.moves {
             if let MovePath::Steady(Transform::Rigid(p)) = &mv.path {
                 // One frame sees only the end, which a whole number of
@@ -316,12 +319,13 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         }
     }
     let (targets, moving) = match &source {
-        Source::Motion(m) => {
+        Source::Motion(m, slides) => {
             // The whole path is checked before any work.
-            let edges = halfmesh_deform::topology::boundary_edges(&mesh.triangles);
             m.check_path(&positions, &edges, &groups, frames)
                 .map_err(with_path)?;
-            let t = m.resolve(&positions, &groups).map_err(with_path)?;
+            let t = m
+                .resolve_sliding(&positions, &groups, m.time_span().1, slides)
+                .map_err(with_path)?;
             (t, m.moves.iter().map(|m| m.boundary.clone()).collect())
         }
         Source::Targets(t) => {
@@ -329,11 +333,7 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
             for &(v, p) in t {
                 moved[v as usize] = p;
             }
-            halfmesh_deform::motion::check_boundary(
-                &moved,
-                &halfmesh_deform::topology::boundary_edges(&mesh.triangles),
-            )
-            .map_err(with_path)?;
+            halfmesh_deform::motion::check_boundary(&moved, &edges).map_err(with_path)?;
             (t.clone(), Vec::<String>::new())
         }
     };
@@ -734,7 +734,7 @@ fn run_stirrer(out: &Path, common: &Common) -> Result<u8, Failure> {
         mesh: &mesh,
         fields: &[],
         times: (0..=frames).map(|k| motion.frame_time(k, frames)).collect(),
-        targets: motion_targets(&motion),
+        targets: motion_targets(&motion, Default::default()),
         boundary_adapt: true,
     };
     run_path(

@@ -192,6 +192,10 @@ impl Motion {
                 }
             }
         }
+        let slides = self.slides(positions, edges, groups);
+        for v in slides.members(positions, groups) {
+            moved_vertex[v as usize] = true;
+        }
         let is_moving = |e: &[u32; 2]| moved_vertex[e[0] as usize] || moved_vertex[e[1] as usize];
         let (moving_edges, fixed_edges): (Vec<u32>, Vec<u32>) =
             (0..edges.len() as u32).partition(|&i| is_moving(&edges[i as usize]));
@@ -211,13 +215,13 @@ impl Motion {
         let mut x = positions.to_vec();
         for frame in 0..=n {
             let time = self.frame_time(frame, n);
-            let targets = self.resolve_at(positions, groups, time).map_err(|source| {
-                MotionError::AtFrame {
+            let targets = self
+                .resolve_sliding(positions, groups, time, &slides)
+                .map_err(|source| MotionError::AtFrame {
                     frame,
                     time,
                     source: Box::new(source),
-                }
-            })?;
+                })?;
             for &(v, p) in &targets {
                 x[v as usize] = p;
             }
@@ -237,7 +241,17 @@ impl Motion {
                 check.moving_crossing(&x)
             };
             if let Some((i, j)) = crossing {
-                let body = |e: usize| check.loops.names[check.loops.of_edge[e] as usize].clone();
+                // A loop of several groups (walls) also names the edge's own.
+                let body = |e: usize| {
+                    let whole = &check.loops.names[check.loops.of_edge[e] as usize];
+                    let own = groups.iter().find(|(_, v)| {
+                        edges[e].iter().all(|u| v.binary_search(u).is_ok())
+                    });
+                    match own {
+                        Some((name, _)) if name != whole => format!("{name} (on the loop {whole})"),
+                        _ => whole.clone(),
+                    }
+                };
                 return Err(MotionError::Crossing {
                     frame,
                     time,
