@@ -1,4 +1,4 @@
-//! Gmsh MSH 4.1, ASCII and binary.
+//! Gmsh MSH 4.1, ASCII and binary, and MSH 2.2 ASCII (read only).
 //!
 //! ASCII files are parsed here (so errors carry line numbers and every declared count is
 //! checked against the bytes left before anything is allocated); binary files go through
@@ -81,11 +81,12 @@ fn parse_msh(
         ));
     }
     let (version, vline) = t.word("MSH version")?;
-    if version != b"4.1" {
+    let legacy = matches!(version, b"2" | b"2.0" | b"2.1" | b"2.2");
+    if version != b"4.1" && !legacy {
         return Err(IoError::Unsupported {
             path: path.to_path_buf(),
             what: format!(
-                "MSH version {} on line {vline} (only 4.1 is read; re-export with Gmsh's -format msh41)",
+                "MSH version {} on line {vline} (4.1 and ASCII 2.2 are read; re-export with Gmsh's -format msh41)",
                 String::from_utf8_lossy(version)
             ),
         });
@@ -94,6 +95,15 @@ fn parse_msh(
     let data_size = t.u64("data size")?;
     match file_type {
         0 => {}
+        1 if legacy => {
+            return Err(IoError::Unsupported {
+                path: path.to_path_buf(),
+                what: format!(
+                    "binary MSH {} (line {vline}; 4.1 binary and 2.2 ASCII are read: re-export with Gmsh's -format msh41 or -format msh22 without -bin)",
+                    String::from_utf8_lossy(version)
+                ),
+            });
+        }
         1 => {
             let (mesh, map) = binary::parse(bytes, path, data_size)?;
             let data = if with_data {
@@ -110,13 +120,20 @@ fn parse_msh(
         }
     }
     t.expect(b"$EndMeshFormat")?;
-    ascii(t, with_data)
+    ascii(t, with_data, legacy)
 }
 
 /// Physical tags of entities: (dim, entity tag) → first physical tag.
 type EntityTags = HashMap<(u8, i64), u32>;
 
-fn ascii(mut t: Tokens<'_>, with_data: bool) -> Result<(MeshData, Vec<NodeData>), IoError> {
+/// The ASCII sections after `$MeshFormat`; `legacy`: MSH 2.x, whose
+/// `$Nodes` and `$Elements` are flat lists (elements carrying their
+/// physical tag) and which has no `$Entities`.
+fn ascii(
+    mut t: Tokens<'_>,
+    with_data: bool,
+    legacy: bool,
+) -> Result<(MeshData, Vec<NodeData>), IoError> {
     let mut mesh = MeshData::default();
     let mut data = Vec::new();
     let mut entities = EntityTags::new();
@@ -130,7 +147,11 @@ fn ascii(mut t: Tokens<'_>, with_data: bool) -> Result<(MeshData, Vec<NodeData>)
                 if nodes.is_some() {
                     return Err(t.err_at(line, "a second $Nodes section".into()));
                 }
-                nodes = Some(nodes_section(&mut t, &mut mesh.positions)?);
+                nodes = Some(if legacy {
+                    legacy::nodes(&mut t, &mut mesh.positions)?
+                } else {
+                    nodes_section(&mut t, &mut mesh.positions)?
+                });
             }
             b"$Elements" => {
                 let map = nodes.as_ref().ok_or_else(|| IoError::Missing {
@@ -140,7 +161,11 @@ fn ascii(mut t: Tokens<'_>, with_data: bool) -> Result<(MeshData, Vec<NodeData>)
                 if have_elements {
                     return Err(t.err_at(line, "a second $Elements section".into()));
                 }
-                elements_section(&mut t, map, &entities, &mut mesh)?;
+                if legacy {
+                    legacy::elements(&mut t, map, &mut mesh)?;
+                } else {
+                    elements_section(&mut t, map, &entities, &mut mesh)?;
+                }
                 have_elements = true;
             }
             b"$NodeData" if with_data => {
@@ -590,6 +615,110 @@ fn elements_section(
     }
     t.expect(b"$EndElements")?;
     Ok(())
+}
+
+mod legacy {
+    //! MSH 2.x ASCII: `$Nodes` is `n` then `tag x y z` per node;
+    //! `$Elements` is `n` then `tag type ntags tags… nodes…` per element,
+    //! the first tag being the physical group (0 or absent: none).
+
+    use super::{IoError, MeshData, NodeMap, Tokens};
+
+    pub(super) fn nodes(
+        t: &mut Tokens<'_>,
+        positions: &mut Vec<[f64; 3]>,
+    ) -> Result<NodeMap, IoError> {
+        // A node takes at least "t x y z\n": 8 bytes.
+        let n = t.count("number of nodes", 8)?;
+        if n > u64::from(u32::MAX) {
+            return Err(t.err(format!("{n} nodes exceed the 32-bit vertex index")));
+        }
+        positions.reserve(n as usize);
+        let mut map = NodeMap::default();
+        for _ in 0..n {
+            let (tag, tag_line) = t.parse::<u64>("node tag")?;
+            let mut p = [0.0; 3];
+            for c in &mut p {
+                *c = t.f64("node coordinate")?.0;
+            }
+            let index = positions.len();
+            if !p.iter().all(|c| c.is_finite()) {
+                return Err(IoError::NonFinite {
+                    path: t.path.to_path_buf(),
+                    vertex: index,
+                    line: Some(tag_line),
+                });
+            }
+            if !map.insert(tag, index as u32) {
+                return Err(t.err_at(tag_line, format!("node tag {tag} appears twice")));
+            }
+            positions.push(p);
+        }
+        t.expect(b"$EndNodes")?;
+        Ok(map)
+    }
+
+    pub(super) fn elements(
+        t: &mut Tokens<'_>,
+        nodes: &NodeMap,
+        mesh: &mut MeshData,
+    ) -> Result<(), IoError> {
+        // An element takes at least "t y n v\n": 8 bytes.
+        let n = t.count("number of elements", 8)?;
+        for _ in 0..n {
+            let (etag, line) = t.parse::<u64>("element tag")?;
+            let (ty, ty_line) = t.parse::<i64>("element type")?;
+            let n_nodes = match ty {
+                1 => 2,
+                2 => 3,
+                15 => 1,
+                _ => {
+                    return Err(IoError::UnsupportedElement {
+                        path: t.path.to_path_buf(),
+                        element_tag: etag,
+                        element_type: ty,
+                        line: Some(ty_line),
+                    })
+                }
+            };
+            let n_tags = t.count("number of element tags", 2)?;
+            let mut phys = 0u32;
+            for k in 0..n_tags {
+                let tag = t.i64("element tag value")?;
+                if k == 0 {
+                    phys = u32::try_from(tag).map_err(|_| {
+                        t.err_at(
+                            line,
+                            format!("element {etag}: physical tag {tag} is not a group"),
+                        )
+                    })?;
+                }
+            }
+            let mut v = [0u32; 3];
+            for slot in v.iter_mut().take(n_nodes) {
+                let nt = t.u64("element node tag")?;
+                *slot = nodes.get(nt).ok_or_else(|| IoError::IndexOutOfRange {
+                    path: t.path.to_path_buf(),
+                    element: format!("element {etag} (line {line})"),
+                    index: i64::try_from(nt).unwrap_or(i64::MAX),
+                    count: nodes.len,
+                })?;
+            }
+            match ty {
+                1 => {
+                    mesh.lines.push([v[0], v[1]]);
+                    mesh.line_tags.push(phys);
+                }
+                2 => {
+                    mesh.triangles.push(v);
+                    mesh.triangle_tags.push(phys);
+                }
+                _ => {}
+            }
+        }
+        t.expect(b"$EndElements")?;
+        Ok(())
+    }
 }
 
 /// Parses `$PhysicalNames` out of a binary file (that section is always text).
@@ -1174,6 +1303,63 @@ mod tests {
         assert!(f.values[0].is_nan());
         // The plain reader gives the same mesh.
         assert_eq!(read_msh(&data_dir().join("fields.msh")).unwrap(), m);
+    }
+
+    #[test]
+    fn msh22_reads_as_its_msh41_twin() {
+        // Both written by Gmsh from one model; the 2.2 file also carries a
+        // $NodeData field (x + y).
+        let (old, data) = read_msh_with_data(&data_dir().join("msh22.msh")).unwrap();
+        let new = read_msh(&data_dir().join("msh22_as41.msh")).unwrap();
+        assert_eq!(old.positions, new.positions);
+        assert_eq!(old.triangles, new.triangles);
+        assert_eq!(old.lines, new.lines);
+        assert_eq!(old.line_tags, new.line_tags);
+        assert_eq!(old.triangle_tags, new.triangle_tags);
+        assert_eq!(old.groups, new.groups);
+        assert_eq!(data.len(), 1);
+        for (p, v) in old.positions.iter().zip(&data[0].values) {
+            assert_eq!(*v, p[0] + p[1]);
+        }
+    }
+
+    #[test]
+    fn msh22_errors_name_their_place() {
+        let head = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n";
+        let ok = format!("{head}$Elements\n1\n1 2 2 7 1 1 2 3\n$EndElements\n");
+        let m = read_msh_bytes(ok.as_bytes(), "ok.msh").unwrap();
+        assert_eq!(
+            (m.triangles.clone(), m.triangle_tags.clone()),
+            (vec![[0, 1, 2]], vec![7])
+        );
+        let quad = format!("{head}$Elements\n1\n4 3 2 7 1 1 2 3 3\n$EndElements\n");
+        let e = read_msh_bytes(quad.as_bytes(), "q.msh").unwrap_err();
+        assert!(
+            matches!(
+                e,
+                IoError::UnsupportedElement {
+                    element_tag: 4,
+                    element_type: 3,
+                    line: Some(12),
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let missing = format!("{head}$Elements\n1\n1 2 2 7 1 1 2 9\n$EndElements\n");
+        let e = read_msh_bytes(missing.as_bytes(), "m.msh").unwrap_err();
+        assert!(
+            matches!(e, IoError::IndexOutOfRange { index: 9, .. }),
+            "{e}"
+        );
+        let short = format!("{head}$Elements\n2\n1 2 2 7 1 1 2 3\n$EndElements\n");
+        assert!(read_msh_bytes(short.as_bytes(), "s.msh").is_err());
+        let binary = "$MeshFormat\n2.2 1 8\n$EndMeshFormat\n";
+        let e = read_msh_bytes(binary.as_bytes(), "b.msh").unwrap_err();
+        assert!(e.to_string().contains("binary MSH 2.2"), "{e}");
+        let v3 = "$MeshFormat\n3.0 0 8\n$EndMeshFormat\n";
+        let e = read_msh_bytes(v3.as_bytes(), "v.msh").unwrap_err();
+        assert!(e.to_string().contains("MSH version 3.0"), "{e}");
     }
 
     #[test]
