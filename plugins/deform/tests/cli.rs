@@ -223,6 +223,40 @@ fn a_path_run_writes_its_frames_and_a_misspelt_key_is_refused() {
 }
 
 /// Every file of `dir` (recursively), by path relative to it.
+#[test]
+fn the_count_of_files_written_is_the_count_in_the_folder() {
+    let dir = tmp("count");
+    let motion = dir.join("motion.json");
+    // The cylinder 95 % of the way up: the one step falls back to
+    // increments, so both runs' files are in the folder.
+    std::fs::write(
+        &motion,
+        r#"{"moves": [{"boundary": "cylinder", "translate": [0.0, 1.42]}]}"#,
+    )
+    .unwrap();
+    for (name, extra) in [("plain", None), ("bare", Some("--no-pictures"))] {
+        let out = dir.join(name);
+        let o = succeed(
+            exe()
+                .arg(bench("cylinder").join("mesh.msh"))
+                .arg(&motion)
+                .arg("-o")
+                .arg(&out)
+                .args(extra),
+        );
+        let text = String::from_utf8_lossy(&o.stdout);
+        let said: usize = text
+            .lines()
+            .find_map(|l| l.strip_prefix("wrote ")?.split(' ').next()?.parse().ok())
+            .unwrap_or_else(|| panic!("no count of files in {text}"));
+        assert!(
+            text.contains("following the motion in increments"),
+            "{text}"
+        );
+        assert_eq!(said, files_of(&out).len(), "{name}");
+    }
+}
+
 fn files_of(dir: &Path) -> std::collections::BTreeMap<PathBuf, Vec<u8>> {
     let mut out = std::collections::BTreeMap::new();
     let mut todo = vec![dir.to_path_buf()];

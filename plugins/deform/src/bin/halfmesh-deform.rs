@@ -393,7 +393,7 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         Ok(code) => return Ok(code),
         Err(failed) => failed,
     };
-    let shortfall = failed.0.quality_shortfall();
+    let shortfall = failed.report.quality_shortfall();
     if !run.common.json {
         let why = shortfall
             .as_deref()
@@ -552,7 +552,15 @@ fn run_path(
         Some(a)
     };
     let bar = frame_bar(n_frames as u64);
-    let (prior, head) = prior.unzip();
+    // The one step's final mesh is written again below.
+    let again = final_name.as_ref().map(|n| out.join(n));
+    let prior_files = prior.as_ref().map_or(0, |f| {
+        f.files
+            .iter()
+            .filter(|p| Some(*p) != again.as_ref())
+            .count()
+    });
+    let (prior, head) = prior.map(|f| (f.report, f.head)).unzip();
     let popt = PathOptions::following(
         opt,
         !common.no_adapt,
@@ -603,7 +611,8 @@ fn run_path(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let mut written = outcome.frames.len() + 3;
+    // Frames 0..=n and the .pvd.
+    let mut written = prior_files + outcome.frames.len() + 2;
     if let Some(mut a) = anim {
         // A run that stopped early holds its last picture to the end.
         let last = to_mesh_data(&outcome.mesh, run.mesh);
@@ -907,15 +916,26 @@ fn execute(
     }
     if allow_fallback && (!report.success || report.quality_shortfall().is_some()) {
         // The caller follows the motion in increments instead.
-        return Ok(Err((report, head)));
+        return Ok(Err(Failed {
+            report,
+            head,
+            files: written,
+        }));
     }
     let refs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     finish(&report, out, &refs, common, written.len()).map(Ok)
 }
 
-/// A one-step attempt that failed: its report, and where its untangled
-/// sub-steps got to.
-type Failed = (Report, Option<HeadStart>);
+/// A one-step attempt that failed.
+struct Failed {
+    /// Its report.
+    report: Report,
+    /// Where its untangled sub-steps got to.
+    head: Option<HeadStart>,
+    /// The files it wrote (its steps' snapshots stay beside the path run's
+    /// outputs).
+    files: Vec<PathBuf>,
+}
 
 /// Frames per second of the animation.
 const ANIMATION_FPS: u32 = 12;

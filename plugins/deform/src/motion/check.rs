@@ -244,9 +244,9 @@ impl Motion {
                 // A loop of several groups (walls) also names the edge's own.
                 let body = |e: usize| {
                     let whole = &check.loops.names[check.loops.of_edge[e] as usize];
-                    let own = groups.iter().find(|(_, v)| {
-                        edges[e].iter().all(|u| v.binary_search(u).is_ok())
-                    });
+                    let own = groups
+                        .iter()
+                        .find(|(_, v)| edges[e].iter().all(|u| v.binary_search(u).is_ok()));
                     match own {
                         Some((name, _)) if name != whole => format!("{name} (on the loop {whole})"),
                         _ => whole.clone(),
