@@ -1,11 +1,12 @@
-//! Legacy VTK (ASCII) unstructured grids of triangles, for ParaView.
+//! Legacy VTK unstructured grids of triangles, for ParaView: written as
+//! text, read as text or binary.
 //!
 //! The writer emits `DATASET UNSTRUCTURED_GRID` with the triangles as cells (type 5),
 //! coordinates in shortest round-trip form (at most 17 significant digits), and
 //! `CELL_DATA`: the triangle `tag`, and for planar meshes the `imr` quality (capped at
 //! [`crate::geom::IMR_CAP`]) and `inverted` (1 when the exact orientation is
-//! ≤ 0); plus any extra arrays of a [`VtkExtras`]. The reader accepts legacy ASCII
-//! unstructured grids (classic `CELLS` or the 5.1 `OFFSETS`/`CONNECTIVITY` layout) made of
+//! ≤ 0); plus any extra arrays of a [`VtkExtras`]. The reader accepts legacy ASCII or BINARY
+//! (big-endian) unstructured grids (classic `CELLS` or the 5.1 `OFFSETS`/`CONNECTIVITY` layout) made of
 //! triangles, lines (kept as [`MeshData::lines`]) and vertices (ignored), and returns the
 //! `SCALARS`/`VECTORS`/`NORMALS`/`FIELD` arrays it finds; a cell array named `tag` becomes
 //! the triangle tags.
@@ -284,14 +285,12 @@ fn parse(bytes: &[u8], path: &Path) -> Result<(MeshData, VtkExtras), IoError> {
     }
     let _title = t.rest_of_line();
     let (kind, line) = t.word("ASCII or BINARY")?;
-    if kind.eq_ignore_ascii_case(b"BINARY") {
-        return Err(IoError::Unsupported {
-            path: path.to_path_buf(),
-            what: "binary legacy VTK (only ASCII is read)".into(),
-        });
-    }
-    if !kind.eq_ignore_ascii_case(b"ASCII") {
-        return Err(t.err_at(line, format!("expected ASCII, found `{}`", lossy(kind))));
+    let binary = kind.eq_ignore_ascii_case(b"BINARY");
+    if !binary && !kind.eq_ignore_ascii_case(b"ASCII") {
+        return Err(t.err_at(
+            line,
+            format!("expected ASCII or BINARY, found `{}`", lossy(kind)),
+        ));
     }
     t.expect(b"DATASET")?;
     let (ds, line) = t.word("dataset type")?;
@@ -315,8 +314,23 @@ fn parse(bytes: &[u8], path: &Path) -> Result<(MeshData, VtkExtras), IoError> {
     while let Some((kw, line)) = t.next() {
         match kw {
             b"POINTS" => {
-                let n = t.count("number of points", 6)?;
-                t.word("point data type")?;
+                let n = t.count("number of points", if binary { 12 } else { 6 })?;
+                let (ty, _) = t.word("point data type")?;
+                if binary {
+                    let v = binary_values(&mut t, n.saturating_mul(3), ty, "POINTS", line)?;
+                    for (i, c) in v.chunks_exact(3).enumerate() {
+                        if !c.iter().all(|x| x.is_finite()) {
+                            return Err(IoError::NonFinite {
+                                path: path.to_path_buf(),
+                                vertex: i,
+                                line: None,
+                            });
+                        }
+                        mesh.positions.push([c[0], c[1], c[2]]);
+                    }
+                    have_points = true;
+                    continue;
+                }
                 mesh.positions.reserve(n as usize);
                 for i in 0..n as usize {
                     let mut p = [0.0; 3];
@@ -337,10 +351,36 @@ fn parse(bytes: &[u8], path: &Path) -> Result<(MeshData, VtkExtras), IoError> {
             }
             b"CELLS" => {
                 let n = t.count("number of cells", 2)?;
-                let _size = t.u64("cell list size")?;
+                let size = t.u64("cell list size")?;
                 let save = (t.pos, t.line);
                 if t.next().map(|(w, _)| w) == Some(b"OFFSETS") {
-                    read_cells_51(&mut t, n, mesh.positions.len(), &mut cells, &mut cell_lines)?;
+                    if binary {
+                        read_cells_51_binary(&mut t, n, size, mesh.positions.len(), &mut cells)?;
+                        cell_lines.resize(cells.len(), line);
+                    } else {
+                        read_cells_51(
+                            &mut t,
+                            n,
+                            mesh.positions.len(),
+                            &mut cells,
+                            &mut cell_lines,
+                        )?;
+                    }
+                } else if binary {
+                    (t.pos, t.line) = save;
+                    let v = binary_values(&mut t, size, b"int", "CELLS", line)?;
+                    let mut rest = v.as_slice();
+                    for _ in 0..n {
+                        let bad = || t.err_at(line, "CELLS list shorter than its cells".into());
+                        let (&k, tail) = rest.split_first().ok_or_else(bad)?;
+                        if !(0.0..=64.0).contains(&k) || tail.len() < k as usize {
+                            return Err(t.err_at(line, format!("cell of {k} points")));
+                        }
+                        let (c, tail) = tail.split_at(k as usize);
+                        cells.push(point_indices(&t, c, mesh.positions.len(), line)?);
+                        cell_lines.push(line);
+                        rest = tail;
+                    }
                 } else {
                     (t.pos, t.line) = save;
                     for _ in 0..n {
@@ -358,7 +398,12 @@ fn parse(bytes: &[u8], path: &Path) -> Result<(MeshData, VtkExtras), IoError> {
                 }
             }
             b"CELL_TYPES" => {
-                let n = t.count("number of cell types", 2)?;
+                let n = t.count("number of cell types", if binary { 4 } else { 2 })?;
+                if binary {
+                    let v = binary_values(&mut t, n, b"int", "CELL_TYPES", line)?;
+                    types = Some(v.iter().map(|&x| (x.max(0.0) as u64, line)).collect());
+                    continue;
+                }
                 let mut v = Vec::with_capacity(n as usize);
                 for _ in 0..n {
                     v.push(t.parse::<u64>("cell type")?);
@@ -373,14 +418,11 @@ fn parse(bytes: &[u8], path: &Path) -> Result<(MeshData, VtkExtras), IoError> {
                         t.err_at(line, format!("{} outside CELL_DATA/POINT_DATA", lossy(kw)))
                     );
                 };
-                read_attribute(&mut t, kw, points, n, &mut extras)?;
+                read_attribute(&mut t, kw, points, n, binary, &mut extras)?;
             }
-            b"METADATA" => {
-                return Err(IoError::Unsupported {
-                    path: path.to_path_buf(),
-                    what: format!("METADATA block on line {line}"),
-                })
-            }
+            // Array metadata (component names, ranges), as VTK 9 writes
+            // after an array: up to the next blank line.
+            b"METADATA" => skip_metadata(&mut t),
             w => return Err(t.err_at(line, format!("unexpected keyword `{}`", lossy(w)))),
         }
     }
@@ -498,46 +540,42 @@ fn read_attribute(
     kw: &[u8],
     points: bool,
     n: u64,
+    binary: bool,
     extras: &mut VtkExtras,
 ) -> Result<(), IoError> {
-    let mut read_values = |t: &mut Tokens<'_>, name: String, comps: u64| -> Result<(), IoError> {
-        let total = n.saturating_mul(comps);
-        if total > t.remaining() / 2 {
-            return Err(IoError::CountTooLarge {
-                path: t.path.to_path_buf(),
-                what: format!("array {name} (line {})", t.line),
-                declared: total,
-                possible: t.remaining() / 2,
-            });
+    let mut keep = |name: String, comps: u64, vals: Vec<f64>| match (points, comps) {
+        (true, 3) => extras.point_vectors.push((
+            name,
+            vals.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+        )),
+        (true, 1) => extras.point_scalars.push((name, vals)),
+        (false, 1) => extras.cell_scalars.push((name, vals)),
+        // Other shapes are read (to stay in sync) but not kept.
+        _ => {}
+    };
+    let values = |t: &mut Tokens<'_>, total: u64, ty: &[u8], name: &str| {
+        if binary {
+            let line = t.line;
+            binary_values(t, total, ty, name, line)
+        } else {
+            ascii_values(t, total, name)
         }
-        let mut vals = Vec::with_capacity(total as usize);
-        for _ in 0..total {
-            vals.push(t.f64("array value")?.0);
-        }
-        match (points, comps) {
-            (true, 3) => extras.point_vectors.push((
-                name,
-                vals.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
-            )),
-            (true, 1) => extras.point_scalars.push((name, vals)),
-            (false, 1) => extras.cell_scalars.push((name, vals)),
-            // Other shapes are read (to stay in sync) but not kept.
-            _ => {}
-        }
-        Ok(())
     };
     match kw {
         b"SCALARS" => {
             let name = lossy(t.word("array name")?.0);
-            t.word("array type")?;
-            // Optional component count, then an optional LOOKUP_TABLE line.
-            let save = (t.pos, t.line);
+            let (ty, _) = t.word("array type")?;
+            // Optional component count, then an optional LOOKUP_TABLE line
+            // (always there before binary data, which a token peek would
+            // misread).
             let mut comps = 1;
+            let header_line = t.line;
+            let save = (t.pos, t.line);
             match t.next() {
                 Some((w, _)) if w == b"LOOKUP_TABLE" => {
                     t.word("lookup table name")?;
                 }
-                Some((w, l)) => {
+                Some((w, l)) if l == header_line || !binary => {
                     comps = std::str::from_utf8(w)
                         .ok()
                         .and_then(|s| s.parse::<u64>().ok())
@@ -552,14 +590,18 @@ fn read_attribute(
                         (t.pos, t.line) = save2;
                     }
                 }
-                None => (t.pos, t.line) = save,
+                _ => (t.pos, t.line) = save,
             }
-            read_values(t, name, comps)
+            let vals = values(t, n.saturating_mul(comps), ty, &name)?;
+            keep(name, comps, vals);
+            Ok(())
         }
         b"VECTORS" | b"NORMALS" => {
             let name = lossy(t.word("array name")?.0);
-            t.word("array type")?;
-            read_values(t, name, 3)
+            let (ty, _) = t.word("array type")?;
+            let vals = values(t, n.saturating_mul(3), ty, &name)?;
+            keep(name, 3, vals);
+            Ok(())
         }
         _ => {
             t.word("field name")?;
@@ -568,21 +610,156 @@ fn read_attribute(
                 let name = lossy(t.word("array name")?.0);
                 let comps = t.u64("number of components")?;
                 let tuples = t.u64("number of tuples")?;
-                t.word("array type")?;
-                if tuples != n || comps == 0 || comps > 9 {
-                    // Not attached to every point/cell: read past it.
-                    let total = tuples.saturating_mul(comps);
-                    if total > t.remaining() / 2 {
-                        return Err(t.err(format!("field array {name} of {total} values")));
-                    }
-                    for _ in 0..total {
-                        t.f64("array value")?;
-                    }
+                let (ty, _) = t.word("array type")?;
+                let vals = values(t, tuples.saturating_mul(comps), ty, &name)?;
+                // An array not attached to every point or cell is read past.
+                if tuples == n && (1..=9).contains(&comps) {
+                    keep(name, comps, vals);
+                }
+                // VTK 9 may follow an array with its metadata.
+                let save = (t.pos, t.line);
+                if t.next().map(|(w, _)| w) == Some(b"METADATA") {
+                    skip_metadata(t);
                 } else {
-                    read_values(t, name, comps)?;
+                    (t.pos, t.line) = save;
                 }
             }
             Ok(())
+        }
+    }
+}
+
+/// `total` numbers in text.
+fn ascii_values(t: &mut Tokens<'_>, total: u64, name: &str) -> Result<Vec<f64>, IoError> {
+    if total > t.remaining() / 2 {
+        return Err(IoError::CountTooLarge {
+            path: t.path.to_path_buf(),
+            what: format!("array {name} (line {})", t.line),
+            declared: total,
+            possible: t.remaining() / 2,
+        });
+    }
+    let mut vals = Vec::with_capacity(total as usize);
+    for _ in 0..total {
+        vals.push(t.f64("array value")?.0);
+    }
+    Ok(vals)
+}
+
+/// `total` big-endian numbers of the VTK type `ty`, starting after the
+/// header line that declared them (`line`, named with `what` in errors).
+fn binary_values(
+    t: &mut Tokens<'_>,
+    total: u64,
+    ty: &[u8],
+    what: &str,
+    line: usize,
+) -> Result<Vec<f64>, IoError> {
+    let (size, float) = match ty.to_ascii_lowercase().as_slice() {
+        b"bit" => {
+            return Err(IoError::Unsupported {
+                path: t.path.to_path_buf(),
+                what: format!("bit arrays ({what}, line {line})"),
+            })
+        }
+        b"char" | b"unsigned_char" | b"vtktypeint8" | b"vtktypeuint8" => (1, false),
+        b"short" | b"unsigned_short" | b"vtktypeint16" | b"vtktypeuint16" => (2, false),
+        b"int" | b"unsigned_int" | b"vtktypeint32" | b"vtktypeuint32" => (4, false),
+        b"long" | b"unsigned_long" | b"vtktypeint64" | b"vtktypeuint64" | b"vtkidtype" => {
+            (8, false)
+        }
+        b"float" | b"vtktypefloat32" => (4, true),
+        b"double" | b"vtktypefloat64" => (8, true),
+        other => {
+            return Err(t.err_at(
+                line,
+                format!("unknown data type `{}` for {what}", lossy(other)),
+            ))
+        }
+    };
+    let lower = ty.to_ascii_lowercase();
+    let signed = !lower.starts_with(b"unsigned") && !lower.starts_with(b"vtktypeuint");
+    // The data starts after the header line's end.
+    t.rest_of_line();
+    let possible = t.remaining() / size as u64;
+    if total > possible {
+        return Err(IoError::CountTooLarge {
+            path: t.path.to_path_buf(),
+            what: format!("binary {what} (line {line})"),
+            declared: total,
+            possible,
+        });
+    }
+    let bytes = &t.s[t.pos..t.pos + total as usize * size];
+    t.pos += bytes.len();
+    Ok(bytes
+        .chunks_exact(size)
+        .map(|b| match (size, float, signed) {
+            (4, true, _) => f32::from_be_bytes([b[0], b[1], b[2], b[3]]) as f64,
+            (8, true, _) => f64::from_be_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]),
+            (1, _, true) => b[0] as i8 as f64,
+            (1, _, false) => b[0] as f64,
+            (2, _, true) => i16::from_be_bytes([b[0], b[1]]) as f64,
+            (2, _, false) => u16::from_be_bytes([b[0], b[1]]) as f64,
+            (4, _, true) => i32::from_be_bytes([b[0], b[1], b[2], b[3]]) as f64,
+            (4, _, false) => u32::from_be_bytes([b[0], b[1], b[2], b[3]]) as f64,
+            (_, _, true) => {
+                i64::from_be_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]) as f64
+            }
+            _ => u64::from_be_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]) as f64,
+        })
+        .collect())
+}
+
+/// Point indices given as numbers, each checked against `n` points.
+fn point_indices(t: &Tokens<'_>, c: &[f64], n: usize, line: usize) -> Result<Vec<u32>, IoError> {
+    c.iter()
+        .map(|&x| {
+            Some(x)
+                .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x < n as f64)
+                .map(|x| x as u32)
+                .ok_or_else(|| IoError::IndexOutOfRange {
+                    path: t.path.to_path_buf(),
+                    element: format!("binary cell list (line {line})"),
+                    index: if x.is_finite() { x as i64 } else { i64::MAX },
+                    count: n,
+                })
+        })
+        .collect()
+}
+
+/// The 5.1 layout in binary: `OFFSETS type` (n values), `CONNECTIVITY
+/// type` (`size` values).
+fn read_cells_51_binary(
+    t: &mut Tokens<'_>,
+    n_offsets: u64,
+    size: u64,
+    n_points: usize,
+    cells: &mut Vec<Vec<u32>>,
+) -> Result<(), IoError> {
+    let (ty, line) = t.word("offsets type")?;
+    let offsets = binary_values(t, n_offsets, ty, "OFFSETS", line)?;
+    t.expect(b"CONNECTIVITY")?;
+    let (ty, line) = t.word("connectivity type")?;
+    let conn = binary_values(t, size, ty, "CONNECTIVITY", line)?;
+    let mut prev = 0usize;
+    for &o in offsets.iter().skip(1) {
+        if !(o >= prev as f64 && o - prev as f64 <= 64.0 && o <= conn.len() as f64) {
+            return Err(t.err_at(line, format!("invalid offset {o}")));
+        }
+        let o = o as usize;
+        cells.push(point_indices(t, &conn[prev..o], n_points, line)?);
+        prev = o;
+    }
+    Ok(())
+}
+
+/// Skips a `METADATA` block: lines up to the next blank one (or the end).
+fn skip_metadata(t: &mut Tokens<'_>) {
+    t.rest_of_line();
+    while t.remaining() > 0 {
+        if t.rest_of_line().iter().all(u8::is_ascii_whitespace) {
+            break;
         }
     }
 }
@@ -603,6 +780,83 @@ mod tests {
             triangle_tags: vec![4, 7],
             ..MeshData::default()
         }
+    }
+
+    fn data(name: &str) -> (MeshData, VtkExtras) {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+        read_vtk(&dir.join(name)).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn binary_files_of_another_writer_read_as_its_text() {
+        // Written by meshio from one mesh: binary in the 5.1 layout
+        // (OFFSETS/CONNECTIVITY, 64-bit) and the classic one, and text.
+        let (text, tx) = data("meshio_ascii51.vtk");
+        assert_eq!((text.triangles.len(), text.lines.len()), (116, 36));
+        for name in ["meshio_binary51.vtk", "meshio_binary42.vtk"] {
+            let (m, x) = data(name);
+            assert_eq!(m.positions, text.positions, "{name}");
+            assert_eq!(m.triangles, text.triangles, "{name}");
+            assert_eq!(m.lines, text.lines, "{name}");
+            assert_eq!(m.triangle_tags, text.triangle_tags, "{name}");
+            assert!(m.triangle_tags.contains(&6));
+            assert_eq!(x.point_vectors, tx.point_vectors, "{name}");
+            // "temp" is single precision: its text is the shortest decimal.
+            let (a, b) = (&x.point_scalars[0], &tx.point_scalars[0]);
+            assert_eq!((a.0.as_str(), a.1.len()), (b.0.as_str(), 76));
+            for (u, v) in a.1.iter().zip(&b.1) {
+                assert_eq!(*u as f32, *v as f32, "{name}");
+            }
+        }
+    }
+
+    #[test]
+    fn metadata_blocks_are_skipped_and_bad_binary_is_named() {
+        let text = "# vtk DataFile Version 5.1\nt\nASCII\nDATASET UNSTRUCTURED_GRID\n\
+            POINTS 3 double\n0 0 0 1 0 0 0 1 0\nMETADATA\nINFORMATION 1\n\
+            NAME L2_NORM_RANGE LOCATION vtkDataArray\nDATA 2 0 1\n\n\
+            CELLS 2 3\nOFFSETS vtktypeint64\n0 3\nCONNECTIVITY vtktypeint64\n0 1 2\n\
+            CELL_TYPES 1\n5\nPOINT_DATA 3\nSCALARS u double\nLOOKUP_TABLE default\n1 2 3\n\
+            METADATA\nCOMPONENT_NAMES\nu\n\n";
+        let (m, x) = read_vtk_bytes(text.as_bytes(), "meta.vtk").unwrap();
+        assert_eq!(m.triangles, vec![[0, 1, 2]]);
+        assert_eq!(x.point_scalars[0].1, vec![1.0, 2.0, 3.0]);
+        // A binary block shorter than declared, and a cell list naming a
+        // point that is not there.
+        let mut bin =
+            b"# vtk DataFile Version 4.2\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 float\n"
+                .to_vec();
+        for c in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+            bin.extend_from_slice(&c.to_be_bytes());
+        }
+        bin.extend_from_slice(b"\nCELLS 1 4\n");
+        let short = bin.clone();
+        let e = read_vtk_bytes(&short, "short.vtk").unwrap_err();
+        assert!(matches!(e, IoError::CountTooLarge { .. }), "{e}");
+        for v in [3i32, 0, 1, 7] {
+            bin.extend_from_slice(&v.to_be_bytes());
+        }
+        bin.extend_from_slice(b"\nCELL_TYPES 1\n");
+        bin.extend_from_slice(&5i32.to_be_bytes());
+        let e = read_vtk_bytes(&bin, "far.vtk").unwrap_err();
+        assert!(
+            matches!(
+                e,
+                IoError::IndexOutOfRange {
+                    index: 7,
+                    count: 3,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let n = bin.len();
+        bin[n - 22..n - 18].copy_from_slice(&2i32.to_be_bytes());
+        let (m, _) = read_vtk_bytes(&bin, "ok.vtk").unwrap();
+        assert_eq!(
+            (m.triangles, m.positions[1]),
+            (vec![[0, 1, 2]], [1.0, 0.0, 0.0])
+        );
     }
 
     #[test]
