@@ -408,8 +408,8 @@ fn along_path(
     let mesh = tagged(input, named);
     let start = halfmesh_deform::path::start(&mesh, &[]).map_err(DeformError::Input)?;
     let positions = mesh.positions_2d();
-    let (times, along) = source.schedule(&positions, n);
-    let popt = PathOptions::following(opt, adapt, source.refines_boundary(), prior.as_ref(), head);
+    let (times, along) = source.schedule(&positions, &boundary_edges(&input.triangles), n);
+    let popt = PathOptions::following(opt, adapt, source.boundary_edits(), prior.as_ref(), head);
     let initial = QualityStats::of(&start.state.positions, &start.state.triangles);
     let outcome = follow_path(
         start.state,

@@ -59,9 +59,32 @@ pub struct SizeRules {
     /// `split_limit` is still split when its triangle is worse than this IMR
     /// and the split lowers it.
     pub flat_imr: f64,
-    /// Split and collapse boundary edges too (off when the motion names
-    /// boundary vertices one by one, which new ones would not be).
+    /// Split boundary edges too (along their own segment).
     pub boundary: bool,
+    /// Collapse boundary edges too (with `boundary`; off for explicit
+    /// targets, whose moved boundary need not stay straight where a vertex
+    /// would be removed).
+    pub boundary_collapse: bool,
+}
+
+/// Which boundary edges the adaptation edits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BoundaryEdits {
+    /// None.
+    Fixed,
+    /// Splits only.
+    Splits,
+    /// Splits and collapses.
+    All,
+}
+
+impl SizeRules {
+    /// These rules with boundary edits `edits`.
+    pub fn with_boundary(mut self, edits: BoundaryEdits) -> Self {
+        self.boundary = edits != BoundaryEdits::Fixed;
+        self.boundary_collapse = edits == BoundaryEdits::All;
+        self
+    }
 }
 
 impl Default for SizeRules {
@@ -74,6 +97,7 @@ impl Default for SizeRules {
             worst_imr: 20.0,
             flat_imr: 1.5,
             boundary: true,
+            boundary_collapse: true,
         }
     }
 }
@@ -207,7 +231,7 @@ impl Work<'_> {
         // (half-edge from the removed vertex, at the midpoint?)
         let mut options: Vec<(HalfedgeId, bool)> = Vec::with_capacity(2);
         if self.mesh.is_boundary_edge(e) {
-            if !self.rules.boundary {
+            if !(self.rules.boundary && self.rules.boundary_collapse) {
                 return false;
             }
             for (u, g) in [(a, h), (b, h.twin())] {

@@ -65,7 +65,9 @@ use std::time::Instant;
 
 use halfmesh::geom::{orient2d, QualityStats};
 
-use crate::adapt::{adapt_keeping_mesh, AdaptError, AdaptMesh, AdaptReport, CountBand, SizeRules};
+use crate::adapt::{
+    adapt_keeping_mesh, AdaptError, AdaptMesh, AdaptReport, BoundaryEdits, CountBand, SizeRules,
+};
 use crate::femwarp::{Coefficients, Femwarp, SymbolicFactor};
 use crate::kernels::area2;
 use crate::motion::{bbox_diagonal, MotionError};
@@ -134,14 +136,13 @@ impl Default for PathOptions {
 impl PathOptions {
     /// The settings a path run of the command line and the Python binding
     /// uses: `method`'s steps without snapshots, splits and collapses when
-    /// `adapt`, boundary edges refined when `boundary` (the motion moves
-    /// whole groups rigidly), and, after a failed one-step attempt `prior`,
+    /// `adapt`, the boundary edits `boundary`, and, after a failed one-step attempt `prior`,
     /// the first increment at the share its first untangled sub-step
     /// covered, and the first frame from `head`, where its sub-steps got to.
     pub fn following(
         method: &Options,
         adapt: bool,
-        boundary: bool,
+        boundary: BoundaryEdits,
         prior: Option<&Report>,
         head: Option<HeadStart>,
     ) -> Self {
@@ -153,7 +154,7 @@ impl PathOptions {
             ..PathOptions::default()
         };
         opt.method.keep_snapshots = false;
-        opt.rules.boundary = boundary;
+        opt.rules = opt.rules.with_boundary(boundary);
         opt
     }
 }

@@ -22,6 +22,7 @@
 //! by two groups, and ([`Motion::check_path`]) a boundary that at some frame
 //! self-intersects, a body that leaves the domain or enters another body.
 
+mod along;
 mod check;
 mod csv;
 mod error;
@@ -32,6 +33,7 @@ mod slide;
 
 use std::collections::HashMap;
 
+pub use along::AlongBoundary;
 pub use csv::targets_from_csv;
 pub use error::MotionError;
 pub use grid::check_boundary;

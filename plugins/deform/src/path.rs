@@ -7,9 +7,9 @@ use std::collections::HashMap;
 
 use halfmesh::io::MeshData;
 
-use crate::adapt::{AdaptMesh, VertexData};
+use crate::adapt::{AdaptMesh, BoundaryEdits, VertexData};
 use crate::frames::{FrameView, TargetsAt, PREVIOUS_COLUMNS};
-use crate::motion::{Motion, MotionError, Slides};
+use crate::motion::{AlongBoundary, Motion, MotionError, Slides};
 use crate::topology::boundary_edges;
 
 /// A per-vertex field carried along the path (`components` values per
@@ -143,9 +143,15 @@ impl Source {
     }
 
     /// The times of `n` frames (frame 0 first) and the targets along them;
-    /// `positions` are the initial ones (explicit targets find their
-    /// vertices by them).
-    pub fn schedule(&self, positions: &[[f64; 2]], n: usize) -> (Vec<f64>, Box<TargetsAt<'_>>) {
+    /// `positions` and `boundary_edges` are the initial mesh's (explicit
+    /// targets find their vertices by position, and carry their
+    /// displacements along the boundary edges to the vertices splits add).
+    pub fn schedule(
+        &self,
+        positions: &[[f64; 2]],
+        boundary_edges: &[[u32; 2]],
+        n: usize,
+    ) -> (Vec<f64>, Box<TargetsAt<'_>>) {
         match self {
             Source::Motion(m, slides) => (
                 (0..=n).map(|k| m.frame_time(k, n)).collect(),
@@ -153,15 +159,20 @@ impl Source {
             ),
             Source::Targets(t) => (
                 (0..=n).map(|k| k as f64 / n as f64).collect(),
-                explicit_targets(positions, t),
+                explicit_targets(positions, boundary_edges, t),
             ),
         }
     }
 
-    /// Whether the adaptation may refine the boundary: explicit targets
-    /// find their vertices by position, which new ones would not have.
-    pub fn refines_boundary(&self) -> bool {
-        matches!(self, Source::Motion(..))
+    /// Which boundary edges the adaptation may edit: all for a motion
+    /// file; for explicit targets, splits only (a collapse would take out a
+    /// named vertex whose target need not lie in line with its
+    /// neighbours').
+    pub fn boundary_edits(&self) -> BoundaryEdits {
+        match self {
+            Source::Motion(..) => BoundaryEdits::All,
+            Source::Targets(_) => BoundaryEdits::Splits,
+        }
     }
 }
 
@@ -173,11 +184,13 @@ pub fn motion_targets(motion: &Motion, slides: Slides) -> Box<TargetsAt<'_>> {
 
 /// Targets that move straight from each vertex's position to an explicit
 /// target (CSV or target-mesh motions), over times `0..1`. Vertices are
-/// recognised by their exact reference position, which a vertex keeps
-/// through the adaptation as long as the boundary is not refined (see
-/// [`crate::adapt::SizeRules::boundary`]).
+/// recognised by their exact reference position, which an input vertex
+/// keeps through the adaptation; a vertex a split adds on a moved boundary
+/// edge moves by the linear interpolation of the edge's end displacements
+/// ([`AlongBoundary`]).
 pub fn explicit_targets(
     positions: &[[f64; 2]],
+    boundary_edges: &[[u32; 2]],
     targets: &[(u32, [f64; 2])],
 ) -> Box<TargetsAt<'static>> {
     let mut by_place: HashMap<[u64; 2], [f64; 2]> = HashMap::with_capacity(targets.len());
@@ -186,6 +199,7 @@ pub fn explicit_targets(
             by_place.insert([x[0].to_bits(), x[1].to_bits()], p);
         }
     }
+    let along = AlongBoundary::new(positions, boundary_edges, targets);
     Box::new(move |reference, _groups, t| {
         let mut out = Vec::new();
         for (v, x) in reference.iter().enumerate() {
@@ -194,6 +208,8 @@ pub fn explicit_targets(
                     v as u32,
                     [x[0] + t * (p[0] - x[0]), x[1] + t * (p[1] - x[1])],
                 ));
+            } else if let Some(d) = along.displacement(*x) {
+                out.push((v as u32, [x[0] + t * d[0], x[1] + t * d[1]]));
             }
         }
         Ok::<_, MotionError>(out)

@@ -106,6 +106,100 @@ fn stirrer_full_turn_every_frame_valid_and_count_held() {
 }
 
 #[test]
+fn explicit_targets_refine_the_boundary_as_a_motion_does() {
+    // The bar 95 % of its gap up, then stretched 1.8× about its centre,
+    // given vertex by vertex (as a CSV gives it): the stretched boundary
+    // edges are split (the top wall over the raised bar, the bar's own
+    // sides), the new vertices follow the targets' polyline, and the
+    // quality targets hold.
+    let (mesh, _) = bench("bar");
+    let p = mesh.positions_2d();
+    let groups = halfmesh_deform::motion::boundary_groups(&mesh);
+    let edges = halfmesh_deform::topology::boundary_edges(&mesh.triangles);
+    let bar = mesh.group_tag(1, "bar").unwrap();
+    let cases = [
+        // (move, the bar's sides and faces at the end, the bar stretched)
+        (
+            r#"{"translate": [0, 2.85]}"#,
+            [3.0, 7.0],
+            [4.35, 4.85],
+            false,
+        ),
+        (
+            r#"{"scale": {"center": [5, 1.75], "factor": 1.8}}"#,
+            [1.4, 8.6],
+            [1.3, 2.2],
+            true,
+        ),
+    ];
+    for (mv, sides, faces, stretched) in cases {
+        let json = format!(
+            r#"{{"moves": [{{"boundary": "bar", {}}}]}}"#,
+            &mv[1..mv.len() - 1]
+        );
+        let motion = Motion::from_json(&json).unwrap();
+        let list = motion.resolve(&p, &groups).unwrap();
+        let source = halfmesh_deform::path::Source::Targets(list);
+        let (times, along) = source.schedule(&p, &edges, 1);
+        let opt = PathOptions::following(
+            &Default::default(),
+            true,
+            source.boundary_edits(),
+            None,
+            None,
+        );
+        let s = start(&mesh, &[]).unwrap();
+        let mut check = |f: &FrameView| -> Result<(), DeformError> {
+            for (v, q) in along(&f.mesh.reference, &[], f.report.time).unwrap() {
+                assert_eq!(f.mesh.positions[v as usize], q, "vertex {v} off its target");
+            }
+            Ok(())
+        };
+        let out = follow_path(s.state, &s.names, &times, along.as_ref(), &opt, &mut check).unwrap();
+        assert!(out.success, "{mv}");
+        let done = to_mesh_data(&out.mesh, &mesh);
+        let count = |m: &MeshData, bar_only: bool| {
+            m.line_tags
+                .iter()
+                .filter(|&&t| !bar_only || t == bar)
+                .count()
+        };
+        assert!(
+            count(&done, false) > count(&mesh, false),
+            "{mv}: no boundary split"
+        );
+        if stretched {
+            assert!(
+                count(&done, true) > count(&mesh, true),
+                "{mv}: the bar kept its edges"
+            );
+        }
+        // Every boundary vertex is on the moved bar's outline or the box's.
+        let q = done.positions_2d();
+        for (l, &t) in done.lines.iter().zip(&done.line_tags) {
+            for v in l {
+                let [x, y] = q[*v as usize];
+                let (sides, faces) = if t == bar {
+                    (sides, faces)
+                } else {
+                    ([0.0, 10.0], [0.0, 5.0])
+                };
+                let near = |a: f64, b: f64| (a - b).abs() < 1e-12;
+                let on_side =
+                    sides.iter().any(|&s| near(x, s)) && (faces[0]..=faces[1]).contains(&y);
+                let on_face =
+                    faces.iter().any(|&f| near(y, f)) && (sides[0]..=sides[1]).contains(&x);
+                assert!(on_side || on_face, "{mv}, group {t}: {:?}", [x, y]);
+            }
+        }
+        let q0 = halfmesh::geom::QualityStats::of(&p, &mesh.triangles);
+        let q1 = &out.frames[0].quality;
+        assert!(q1.max <= 1.5 * q0.max, "{mv}: {} vs {}", q1.max, q0.max);
+        assert!(q1.avg <= 1.05 * q0.avg, "{mv}: {} vs {}", q1.avg, q0.avg);
+    }
+}
+
+#[test]
 fn a_first_increment_share_splits_the_first_frame_only() {
     // The cylinder's motion untangles in one piece: every increment is the
     // share asked for (rounded to a power of ½), none fails.

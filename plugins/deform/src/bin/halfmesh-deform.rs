@@ -11,7 +11,7 @@ use halfmesh::io::animation::AnimationWriter;
 use halfmesh::io::histogram::Distribution;
 use halfmesh::io::vtk::VtkExtras;
 use halfmesh::io::{self, MeshData};
-use halfmesh_deform::adapt::AdaptMesh;
+use halfmesh_deform::adapt::{AdaptMesh, BoundaryEdits};
 use halfmesh_deform::femwarp::Coefficients;
 use halfmesh_deform::frames::{follow_path, FrameView, PathOptions, TargetsAt};
 use halfmesh_deform::motion::{targets_from_csv, Motion, MovePath, Transform, MAX_FRAMES};
@@ -353,13 +353,13 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         .map(|e| format!("deformed.{e}"));
     let inputs = vec![run.mesh.clone(), run.motion.clone()];
     let path = |prior: Option<Failed>, common: &Common| {
-        let (times, along) = source.schedule(&positions, frames);
+        let (times, along) = source.schedule(&positions, &edges, frames);
         let p = PathRun {
             mesh: &mesh,
             fields: &fields,
             times,
             targets: along,
-            boundary_adapt: source.refines_boundary(),
+            boundary_edits: source.boundary_edits(),
         };
         run_path(
             &p,
@@ -465,7 +465,7 @@ struct PathRun<'a> {
     fields: &'a [Field],
     times: Vec<f64>,
     targets: Box<TargetsAt<'a>>,
-    boundary_adapt: bool,
+    boundary_edits: BoundaryEdits,
 }
 
 /// Runs the frame loop, writing every frame as it comes (VTK), then the
@@ -564,7 +564,7 @@ fn run_path(
     let popt = PathOptions::following(
         opt,
         !common.no_adapt,
-        run.boundary_adapt,
+        run.boundary_edits,
         prior.as_ref(),
         head.flatten(),
     );
@@ -744,7 +744,7 @@ fn run_stirrer(out: &Path, common: &Common) -> Result<u8, Failure> {
         fields: &[],
         times: (0..=frames).map(|k| motion.frame_time(k, frames)).collect(),
         targets: motion_targets(&motion, Default::default()),
-        boundary_adapt: true,
+        boundary_edits: BoundaryEdits::All,
     };
     run_path(
         &run,

@@ -129,7 +129,7 @@ pub enum MotionError {
     },
     /// Along the path: two boundary edges intersect at a frame.
     #[error(
-        "frame {frame} (time {time}): boundary edge {a:?} of {a_body} crosses edge {b:?} of {b_body}"
+        "frame {frame} (time {time}): boundary edge {a:?} of {a_body} crosses or touches edge {b:?} of {b_body}"
     )]
     Crossing {
         /// The frame.
