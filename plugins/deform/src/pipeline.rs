@@ -776,11 +776,6 @@ fn warp_and_untangle_adaptive<'a>(
         let can_halve = h * 0.5 >= min_h * (1.0 - 1e-12);
         let r = log.untangle(|| untangler.attempt(&mut x, fixed, &opt.untangle, can_halve));
         let whole = f >= 1.0;
-        eprintln!(
-            "SUB from {done} to {f} inverted {} (warp {})",
-            r.inverted,
-            count_inverted(&x, tris)
-        );
         if whole && best_full.as_ref().is_none_or(|b| r.inverted < b.0) {
             best_full = Some((r.inverted, x.clone()));
         }
