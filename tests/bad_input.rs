@@ -343,3 +343,30 @@ fn prefixes_and_corruptions_do_not_panic() {
         let _ = gltf::read_gltf_bytes(&b, "flip.glb");
     }
 }
+
+#[test]
+fn a_byte_order_mark_before_text_is_skipped() {
+    // Editors on Windows start text files with one.
+    let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let shared = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/realworld");
+    type Reader = fn(&[u8], &str) -> Result<MeshData, IoError>;
+    let vtk_mesh: Reader = |b, n| vtk::read_vtk_bytes(b, n).map(|(m, _)| m);
+    let cases: [(PathBuf, Reader); 7] = [
+        (data.join("square.obj"), obj::read_obj_bytes),
+        (data.join("square.msh"), msh::read_msh_bytes),
+        (data.join("msh22.msh"), msh::read_msh_bytes),
+        (data.join("meshio_ascii51.vtk"), vtk_mesh),
+        (data.join("tetra_ascii.ply"), ply::read_ply_bytes),
+        (data.join("tetra_ascii.stl"), stl::read_stl_bytes),
+        (shared.join("Box.gltf"), gltf::read_gltf_bytes),
+    ];
+    for (path, read) in cases {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let plain = std::fs::read(&path).unwrap();
+        let mut marked = b"\xEF\xBB\xBF".to_vec();
+        marked.extend_from_slice(&plain);
+        let want = read(&plain, &name).unwrap_or_else(|e| panic!("{e}"));
+        let got = read(&marked, &name).unwrap_or_else(|e| panic!("with a mark: {e}"));
+        assert_eq!(got, want, "{name}");
+    }
+}

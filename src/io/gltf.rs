@@ -323,6 +323,7 @@ fn validate(root: gltf::json::Root, path: &Path) -> Result<gltf::Document, IoErr
 }
 
 fn parse(bytes: &[u8], path: &Path, dir: Option<&Path>) -> Result<MeshData, IoError> {
+    let bytes = super::text::without_bom(bytes);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(IoError::Empty {
             path: path.to_path_buf(),

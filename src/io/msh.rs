@@ -67,6 +67,7 @@ fn parse_msh(
     path: &Path,
     with_data: bool,
 ) -> Result<(MeshData, Vec<NodeData>), IoError> {
+    let bytes = super::text::without_bom(bytes);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(IoError::Empty {
             path: path.to_path_buf(),

@@ -91,6 +91,7 @@ struct Pending {
 }
 
 fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
+    let bytes = super::text::without_bom(bytes);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(IoError::Empty {
             path: path.to_path_buf(),

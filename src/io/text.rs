@@ -3,6 +3,12 @@
 use super::IoError;
 use std::path::Path;
 
+/// `b` without a leading UTF-8 byte-order mark (which editors on Windows
+/// write at the start of text files).
+pub(crate) fn without_bom(b: &[u8]) -> &[u8] {
+    b.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(b)
+}
+
 /// At most 40 characters of `w`, for error messages.
 pub(crate) fn lossy(w: &[u8]) -> String {
     String::from_utf8_lossy(w).chars().take(40).collect()

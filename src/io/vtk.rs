@@ -270,6 +270,7 @@ pub fn write_vtk_to(
 }
 
 fn parse(bytes: &[u8], path: &Path) -> Result<(MeshData, VtkExtras), IoError> {
+    let bytes = super::text::without_bom(bytes);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(IoError::Empty {
             path: path.to_path_buf(),

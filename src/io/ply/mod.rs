@@ -60,6 +60,7 @@ pub fn read_ply_bytes(bytes: &[u8], name: &str) -> Result<MeshData, IoError> {
 }
 
 fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
+    let bytes = crate::io::text::without_bom(bytes);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(IoError::Empty {
             path: path.to_path_buf(),

@@ -63,7 +63,7 @@ pub fn detect_encoding(bytes: &[u8]) -> StlEncoding {
     if binary::size_matches_count(bytes) {
         return StlEncoding::Binary;
     }
-    let text = bytes.trim_ascii_start();
+    let text = crate::io::text::without_bom(bytes).trim_ascii_start();
     let head = &bytes[..bytes.len().min(1024)];
     let solid = text
         .strip_prefix(b"solid")
@@ -83,7 +83,7 @@ fn parse(bytes: &[u8], path: &Path) -> Result<MeshData, IoError> {
     }
     let mut weld = Weld::default();
     match detect_encoding(bytes) {
-        StlEncoding::Ascii => ascii::read(bytes, path, &mut weld)?,
+        StlEncoding::Ascii => ascii::read(crate::io::text::without_bom(bytes), path, &mut weld)?,
         StlEncoding::Binary => binary::read(bytes, path, &mut weld)?,
     }
     let mesh = MeshData {

@@ -8,6 +8,8 @@ pub fn targets_from_csv(
     n_vertices: usize,
 ) -> Result<Vec<(u32, [f64; 2])>, MotionError> {
     let mut out = Vec::new();
+    // A byte-order mark would hide a first line of data as a header.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     for (i, line) in text.lines().enumerate() {
         let l = line.trim();
         if l.is_empty() || l.starts_with('#') {
@@ -53,6 +55,9 @@ mod tests {
     #[test]
     fn csv_targets() {
         let t = targets_from_csv("vertex,x,y\n0, 1.5, 2\n# c\n2,3,4\n", 3).unwrap();
+        assert_eq!(t, vec![(0, [1.5, 2.0]), (2, [3.0, 4.0])]);
+        // Without a header, behind a byte-order mark and with CRLF.
+        let t = targets_from_csv("\u{feff}0,1.5,2\r\n2,3,4\r\n", 3).unwrap();
         assert_eq!(t, vec![(0, [1.5, 2.0]), (2, [3.0, 4.0])]);
         assert!(matches!(
             targets_from_csv("0,1,2\n7,1,2\n", 3),

@@ -27,6 +27,8 @@ const COEFFICIENT_KEYS: &str = "alpha, beta";
 
 /// Parses the text of a motion file.
 pub fn motion_from_json(text: &str) -> Result<Motion, MotionError> {
+    // A byte-order mark (Windows editors write one) is not JSON.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let value: Value = serde_json::from_str(text).map_err(|e| MotionError::Json {
         line: e.line(),
         message: e.to_string(),
@@ -326,6 +328,14 @@ mod tests {
             MotionError::UnknownKey { at, key, .. } => (at, key),
             e => panic!("{text}: {e}"),
         }
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_skipped() {
+        let text = r#"{"moves": [{"boundary": "a", "translate": [1, 0]}]}"#;
+        let marked = format!("\u{feff}{text}");
+        assert_eq!(motion_from_json(&marked), motion_from_json(text));
+        assert!(motion_from_json(text).is_ok());
     }
 
     #[test]
