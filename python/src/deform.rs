@@ -302,8 +302,13 @@ pub(crate) fn deform(
         let mut one_step = None;
         if n_frames == 1 {
             let mut on_step = |s: &StepReport| report_to_python(serde_json::to_string(s));
+            // The increments below follow a failed attempt.
+            let one = Options {
+                increments_follow: true,
+                ..opt.clone()
+            };
             let done =
-                deform_with_progress(&positions, &input.triangles, &targets, &opt, &mut on_step)
+                deform_with_progress(&positions, &input.triangles, &targets, &one, &mut on_step)
                     .map_err(Invalid::Deform)?;
             if done.report.success {
                 if done.report.quality_shortfall().is_none() {

@@ -72,6 +72,13 @@ pub struct Options {
     pub smooth: SmoothOptions,
     /// Largest number of sub-steps the fallback tries (1 = no fallback).
     pub max_substeps: usize,
+    /// The caller follows a failed attempt with increments (the frame
+    /// loop's, settled by adaptation and smoothing between them): the
+    /// default optimizer then halves no sub-step below half the first
+    /// accepted one, where those increments do better than more halving
+    /// (`particles_200k`: three attempts, 0.6 s, saved; the frame loop
+    /// starts from the same state).
+    pub increments_follow: bool,
     /// Most swap + smoothing rounds.
     pub max_rounds: usize,
     /// Default optimizer: after the rounds, one more smoothing pass on
@@ -94,6 +101,7 @@ impl Default for Options {
             untangle: UntangleOptions::default(),
             smooth: SmoothOptions::default(),
             max_substeps: 16,
+            increments_follow: false,
             max_rounds: 6,
             max_power: 8,
             quality_swaps: false,
@@ -773,7 +781,11 @@ fn warp_and_untangle_adaptive<'a>(
             break;
         }
         // A finer sub-step remains possible: give a hopeless attempt up early.
-        let can_halve = h * 0.5 >= min_h * (1.0 - 1e-12);
+        let floor = match first_h {
+            Some(first) if opt.increments_follow => min_h.max(0.5 * first),
+            _ => min_h,
+        };
+        let can_halve = h * 0.5 >= floor * (1.0 - 1e-12);
         let r = log.untangle(|| untangler.attempt(&mut x, fixed, &opt.untangle, can_halve));
         let whole = f >= 1.0;
         if whole && best_full.as_ref().is_none_or(|b| r.inverted < b.0) {

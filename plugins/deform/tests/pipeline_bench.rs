@@ -180,3 +180,51 @@ fn a_failed_one_step_hands_on_its_furthest_untangled_sub_step() {
     let p = deform(init, &case.mesh.triangles, &targets, &paper).unwrap();
     assert!(p.head_start.is_none());
 }
+
+#[test]
+fn with_increments_to_follow_sub_steps_stop_at_half_the_first() {
+    // The bar 2.85 up (95 % of its gap): its first sub-step is half the
+    // motion; alone, the attempt halves on to 1/16 and still fails.
+    let case = common::load("bar");
+    let init = &case.mesh.positions;
+    let targets: Vec<(u32, [f64; 2])> = case
+        .targets()
+        .iter()
+        .map(|&(v, p)| {
+            let o = init[v as usize];
+            (
+                v,
+                [
+                    o[0] + 2.85 / 2.4 * (p[0] - o[0]),
+                    o[1] + 2.85 / 2.4 * (p[1] - o[1]),
+                ],
+            )
+        })
+        .collect();
+    let run = |follow: bool| {
+        let opt = Options {
+            increments_follow: follow,
+            ..Options::default()
+        };
+        let d = deform(init, &case.mesh.triangles, &targets, &opt).unwrap();
+        let details = &d.report.steps[1].details;
+        let count = |k: &str| details[k].as_u64().unwrap();
+        (
+            d.report.success,
+            count("substeps"),
+            count("failed_substeps"),
+            d.head_start,
+        )
+    };
+    let (ok, accepted, failed, _) = run(false);
+    assert!(
+        !ok && failed > 3,
+        "alone: {accepted} accepted, {failed} failed"
+    );
+    let (ok, accepted, failed, head) = run(true);
+    assert!(!ok);
+    // The whole (fails), half (accepted), the rest (fails), a quarter
+    // (accepted), the rest (fails): no eighth is tried.
+    assert_eq!((accepted, failed), (2, 3));
+    assert_eq!(head.expect("a partial state").share, 0.75);
+}

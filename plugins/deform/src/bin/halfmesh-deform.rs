@@ -837,6 +837,7 @@ fn execute(
     };
     let mut opt = opt.clone();
     opt.keep_snapshots = true;
+    opt.increments_follow = allow_fallback;
     let mut moved = positions.to_vec();
     for &(v, p) in targets {
         moved[v as usize] = p;
