@@ -209,7 +209,7 @@ pub(crate) fn deform(
         return Err(PyValueError::new_err("frames must be at least 1"));
     }
     let data = points.cast::<PyMeshData>().ok();
-    let input = match (data, triangles) {
+    let mut input = match (data, triangles) {
         (Some(d), None) => {
             let d = d.get().to_data(py)?;
             if !d.is_planar() {
@@ -234,6 +234,7 @@ pub(crate) fn deform(
         }
         (None, None) => return Err(PyValueError::new_err("deform needs triangles with points")),
     };
+    counter_clockwise(py, &mut input)?;
     let positions = input.positions_2d();
     let named = match groups {
         Some(g) => groups_of(py, g)?,
@@ -440,6 +441,31 @@ fn along_path(
 }
 
 /// Why a run did not start or stopped.
+/// Reverses a mesh whose triangles all turn clockwise (a surface facing
+/// down, as Gmsh meshes a curve loop drawn clockwise), with a warning, as
+/// the command line does. A mesh whose triangles disagree, or that has a
+/// flat one, and out-of-range indices are left to the checks after.
+fn counter_clockwise(py: Python<'_>, input: &mut MeshData) -> PyResult<()> {
+    use halfmesh_deform::topology::{orientation, Orientation};
+    let n = input.positions.len();
+    if input.triangles.iter().flatten().any(|&v| v as usize >= n) {
+        return Ok(());
+    }
+    match orientation(&input.positions_2d(), &input.triangles) {
+        Orientation::CounterClockwise => Ok(()),
+        Orientation::Clockwise => {
+            input.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+            py.import("warnings")?.call_method1(
+                "warn",
+                ("every triangle turns clockwise (the surface faces -z); they are reversed, and the result turns counter-clockwise",),
+            )?;
+            Ok(())
+        }
+        // The invariant check names the triangle (an InvariantError).
+        Orientation::Mixed { .. } => Ok(()),
+    }
+}
+
 enum Invalid {
     Build(halfmesh::BuildError),
     Invariant(halfmesh::InvariantError),

@@ -133,9 +133,21 @@ def test_deform_errors():
         halfmesh.deform(data, moves=motion, steps=[5])
     with pytest.raises(ValueError, match="exactly one"):
         halfmesh.deform(data)
+    # Every triangle clockwise (a surface facing down): reversed, with a
+    # warning. One triangle reversed among the others does not build; an
+    # interior vertex moved far away inverts some of its triangles.
     flipped = np.ascontiguousarray(data.triangles[:, ::-1])
+    with pytest.warns(UserWarning, match="clockwise"):
+        out = halfmesh.deform(data.points, flipped, ([0], [[0.0, 0.0]]))
+    assert out.success
+    one = data.triangles.copy()
+    one[5] = one[5, ::-1]
+    with pytest.raises(halfmesh.BuildError, match="faces 5 and"):
+        halfmesh.deform(data.points, one, ([0], [[0.0, 0.0]]))
+    far = data.points.copy()
+    far[1000, :2] = [100.0, 100.0]
     with pytest.raises(halfmesh.InvariantError) as err:
-        halfmesh.deform(data.points, flipped, ([0], [[0.0, 0.0]]))
+        halfmesh.deform(far, data.triangles, ([0], [[0.0, 0.0]]))
     assert err.value.reason == "inverted_face"
 
     def boom(step):

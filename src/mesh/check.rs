@@ -15,7 +15,7 @@ use thiserror::Error;
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
 pub enum InvariantError {
     /// A half-edge's `next` or `prev` names a deleted edge.
-    #[error("half-edge {halfedge:?}: its {field} is a stale handle")]
+    #[error("half-edge {halfedge}: its {field} is a stale handle")]
     DanglingHalfedge {
         /// The half-edge holding the stale link.
         halfedge: HalfedgeId,
@@ -23,43 +23,43 @@ pub enum InvariantError {
         field: &'static str,
     },
     /// A half-edge's origin is a deleted vertex.
-    #[error("half-edge {halfedge:?}: its origin is a stale vertex handle")]
+    #[error("half-edge {halfedge}: its origin is a stale vertex handle")]
     DanglingVertex {
         /// The half-edge.
         halfedge: HalfedgeId,
     },
     /// A half-edge's face is a deleted face.
-    #[error("half-edge {halfedge:?}: its face is a stale face handle")]
+    #[error("half-edge {halfedge}: its face is a stale face handle")]
     DanglingFace {
         /// The half-edge.
         halfedge: HalfedgeId,
     },
     /// `next(prev(h)) != h` or `prev(next(h)) != h`.
-    #[error("half-edge {halfedge:?}: next and prev are not inverse")]
+    #[error("half-edge {halfedge}: next and prev are not inverse")]
     NextPrevMismatch {
         /// The half-edge.
         halfedge: HalfedgeId,
     },
     /// The origin of `next(h)` is not the tip of `h`.
-    #[error("half-edge {halfedge:?}: next does not start where it ends")]
+    #[error("half-edge {halfedge}: next does not start where it ends")]
     TipMismatch {
         /// The half-edge.
         halfedge: HalfedgeId,
     },
     /// `h` and `next(h)` name different faces (or one is boundary).
-    #[error("half-edge {halfedge:?}: next lies in a different face")]
+    #[error("half-edge {halfedge}: next lies in a different face")]
     FaceMismatch {
         /// The half-edge.
         halfedge: HalfedgeId,
     },
     /// A face's stored half-edge is stale or names another face.
-    #[error("face {face:?}: its half-edge is stale or belongs elsewhere")]
+    #[error("face {face}: its half-edge is stale or belongs elsewhere")]
     FaceHalfedge {
         /// The face.
         face: FaceId,
     },
     /// A face's cycle is not of length three.
-    #[error("face {face:?}: its cycle has length {len}, not 3")]
+    #[error("face {face}: its cycle has length {len}, not 3")]
     FaceNotTriangle {
         /// The face.
         face: FaceId,
@@ -67,13 +67,13 @@ pub enum InvariantError {
         len: usize,
     },
     /// A face uses a vertex twice.
-    #[error("face {face:?} uses a vertex twice")]
+    #[error("face {face} uses a vertex twice")]
     DegenerateFace {
         /// The face.
         face: FaceId,
     },
     /// A boundary loop is shorter than three half-edges.
-    #[error("boundary loop through {halfedge:?} has length {len} (< 3)")]
+    #[error("boundary loop through {halfedge} has length {len} (< 3)")]
     BoundaryLoopTooShort {
         /// A half-edge of the loop.
         halfedge: HalfedgeId,
@@ -81,25 +81,25 @@ pub enum InvariantError {
         len: usize,
     },
     /// A vertex's stored half-edge is stale, does not leave it, or is missing.
-    #[error("vertex {vertex:?}: its outgoing half-edge is stale, missing or does not leave it")]
+    #[error("vertex {vertex}: its outgoing half-edge is stale, missing or does not leave it")]
     VertexHalfedge {
         /// The vertex.
         vertex: VertexId,
     },
     /// The faces around a vertex do not form one fan.
-    #[error("vertex {vertex:?} is non-manifold")]
+    #[error("vertex {vertex} is non-manifold")]
     NonManifoldVertex {
         /// The vertex.
         vertex: VertexId,
     },
     /// A boundary vertex's stored half-edge is not its boundary half-edge.
-    #[error("boundary vertex {vertex:?} does not store its boundary half-edge")]
+    #[error("boundary vertex {vertex} does not store its boundary half-edge")]
     BoundaryVertexHalfedge {
         /// The vertex.
         vertex: VertexId,
     },
     /// Two edges join the same two vertices.
-    #[error("vertices {a:?} and {b:?} are joined by more than one edge")]
+    #[error("vertices {a} and {b} are joined by more than one edge")]
     DuplicateEdge {
         /// One endpoint.
         a: VertexId,
@@ -107,7 +107,7 @@ pub enum InvariantError {
         b: VertexId,
     },
     /// A vertex position is NaN or infinite.
-    #[error("vertex {vertex:?} has a non-finite position")]
+    #[error("vertex {vertex} has a non-finite position")]
     NonFinitePosition {
         /// The vertex.
         vertex: VertexId,
@@ -128,7 +128,7 @@ pub enum InvariantError {
         kind: &'static str,
     },
     /// A face of a planar mesh is not strictly counter-clockwise (exact).
-    #[error("face {face:?} is inverted or flat")]
+    #[error("face {face} is inverted or flat")]
     InvertedFace {
         /// The face.
         face: FaceId,
@@ -741,6 +741,15 @@ pub(crate) mod tests {
             Err(InvariantError::InvertedFace { .. })
         ));
         assert!(m.check_topology().is_ok());
+    }
+
+    #[test]
+    fn errors_name_elements_by_their_index_in_the_input() {
+        // Triangle 1 of the input is flat: the message names face 1.
+        let p = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [0.0, 1.0]];
+        let m = crate::Mesh2::from_indexed(&p, &[[0, 1, 3], [0, 2, 1]]).unwrap();
+        let e = m.check().unwrap_err();
+        assert_eq!(e.to_string(), "face 1 is inverted or flat");
     }
 
     #[test]

@@ -22,6 +22,28 @@ new_key_type! {
     pub struct FaceId;
 }
 
+/// Handles display as their slot counted from 0 (`face 12`): for a mesh
+/// built from indexed arrays and not edited since, the element's index in
+/// those arrays (its place in the file), which is what an error message
+/// about an input should name.
+macro_rules! display_slot {
+    ($($t:ty),*) => {$(
+        impl std::fmt::Display for $t {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                let slot = self.data().as_ffi() as u32;
+                write!(f, "{}", slot.wrapping_sub(1))
+            }
+        }
+    )*};
+}
+display_slot!(VertexId, EdgeId, FaceId);
+
+impl std::fmt::Display for HalfedgeId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "side {} of edge {}", self.side(), self.edge())
+    }
+}
+
 /// Handle of a half-edge: one side of an edge.
 ///
 /// Side 0 and side 1 of an edge are twins. A half-edge handle is valid exactly

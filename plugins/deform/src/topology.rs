@@ -109,9 +109,68 @@ pub fn count_inverted(positions: &[[f64; 2]], triangles: &[[u32; 3]]) -> usize {
         .count()
 }
 
+/// How a planar triangle list turns (exact `orient2d`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Orientation {
+    /// Every triangle strictly counter-clockwise (or no triangle).
+    CounterClockwise,
+    /// Every triangle strictly clockwise: the mesh of a surface whose
+    /// normal points down (Gmsh's, from a curve loop drawn clockwise).
+    Clockwise,
+    /// Some triangle is flat, or turns against the first one.
+    Mixed {
+        /// The first triangle (index) that is flat or turns against
+        /// triangle 0.
+        first_bad: usize,
+    },
+}
+
+/// The orientation of `triangles` at `positions` (indices must be in
+/// range).
+pub fn orientation(positions: &[[f64; 2]], triangles: &[[u32; 3]]) -> Orientation {
+    let sign = |t: &[u32; 3]| {
+        let [a, b, c] = t.map(|v| positions[v as usize]);
+        orient2d(a, b, c).partial_cmp(&0.0)
+    };
+    use std::cmp::Ordering::{Equal, Greater};
+    let want = match triangles.first().map(sign) {
+        None => return Orientation::CounterClockwise,
+        Some(Some(o)) if o != Equal => o,
+        Some(_) => return Orientation::Mixed { first_bad: 0 },
+    };
+    match triangles.iter().position(|t| sign(t) != Some(want)) {
+        Some(first_bad) => Orientation::Mixed { first_bad },
+        None if want == Greater => Orientation::CounterClockwise,
+        None => Orientation::Clockwise,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn orientation_of_turned_and_mixed_lists() {
+        let p = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [2.0, 0.0]];
+        let ccw = [[0, 1, 2], [0, 2, 3]];
+        assert_eq!(orientation(&p, &ccw), Orientation::CounterClockwise);
+        let cw = [[0, 2, 1], [0, 3, 2]];
+        assert_eq!(orientation(&p, &cw), Orientation::Clockwise);
+        assert_eq!(
+            orientation(&p, &[[0, 1, 2], [0, 3, 2]]),
+            Orientation::Mixed { first_bad: 1 }
+        );
+        // A flat triangle first, or later.
+        assert_eq!(
+            orientation(&p, &[[0, 1, 4], [0, 1, 2]]),
+            Orientation::Mixed { first_bad: 0 }
+        );
+        assert_eq!(
+            orientation(&p, &[[0, 2, 1], [0, 1, 4]]),
+            Orientation::Mixed { first_bad: 1 }
+        );
+        assert_eq!(orientation(&p, &[]), Orientation::CounterClockwise);
+    }
 
     #[test]
     fn square_of_two_triangles() {

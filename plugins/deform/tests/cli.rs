@@ -546,6 +546,46 @@ fn an_input_mesh_the_half_edge_structure_refuses_is_named_with_its_face() {
 }
 
 #[test]
+fn a_clockwise_mesh_is_reversed_and_a_mixed_one_names_its_triangle() {
+    // The cylinder's mesh with every triangle turned clockwise (as Gmsh
+    // meshes a surface facing down), and with one only.
+    let dir = tmp("clockwise");
+    let mut mesh = halfmesh::io::read(&bench("cylinder").join("mesh.msh"), None).unwrap();
+    mesh.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    let cw = dir.join("cw.msh");
+    halfmesh::io::write(&cw, &mesh, None).unwrap();
+    mesh.triangles.iter_mut().skip(1).for_each(|t| t.swap(1, 2));
+    let mixed = dir.join("mixed.msh");
+    halfmesh::io::write(&mixed, &mesh, None).unwrap();
+    let motion = bench("cylinder").join("motion.json");
+    let o = succeed(
+        exe()
+            .arg(&cw)
+            .arg(&motion)
+            .arg("-o")
+            .arg(dir.join("out"))
+            .arg("--no-pictures"),
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("every triangle turns clockwise"));
+    let out = halfmesh::io::read(&dir.join("out/deformed.msh"), None).unwrap();
+    let q = halfmesh::geom::QualityStats::of(&out.positions_2d(), &out.triangles);
+    assert_eq!((q.inverted, out.triangles.len()), (0, mesh.triangles.len()));
+    let o = exe()
+        .arg(&mixed)
+        .arg(&motion)
+        .arg("-o")
+        .arg(dir.join("out2"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("mixed.msh") && err.contains("triangle 1 (vertices"),
+        "{err}"
+    );
+}
+
+#[test]
 fn an_obj_mesh_keeps_its_boundary_groups_for_a_named_motion() {
     // The cylinder's mesh written as OBJ: its boundary lines keep their
     // group names, so the bench's motion (which names "cylinder") runs.

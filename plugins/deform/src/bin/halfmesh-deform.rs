@@ -249,13 +249,14 @@ fn groups_of(mesh: &MeshData) -> Vec<(String, Vec<u32>)> {
 
 fn run_files(run: &RunArgs) -> Result<u8, Failure> {
     let opt = options(&run.common)?;
-    let (mesh, fields) = read_mesh(&run.mesh)?;
+    let (mut mesh, fields) = read_mesh(&run.mesh)?;
     if !mesh.is_planar() {
         return Err(invalid(format!(
             "{}: the mesh is not planar (some z is not 0)",
             run.mesh.display()
         )));
     }
+    let reversed = counter_clockwise(&mut mesh, &run.mesh)?;
     let positions = mesh.positions_2d();
     let groups = groups_of(&mesh);
     let ext = run
@@ -279,7 +280,10 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
             targets_from_csv(&read_text(&run.motion)?, positions.len()).map_err(with_path)?,
         ),
         _ => {
-            let other = io::read(&run.motion, None).map_err(invalid)?;
+            let mut other = io::read(&run.motion, None).map_err(invalid)?;
+            if reversed {
+                other.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+            }
             if other.positions.len() != positions.len() || other.triangles != mesh.triangles {
                 return Err(invalid(format!(
                     "{}: a target mesh must have the same vertices and triangles as {}",
@@ -795,6 +799,41 @@ fn run_demo(out: &Path, common: &Common) -> Result<u8, Failure> {
         false,
     )
     .map(|r| r.unwrap_or(3))
+}
+
+/// Makes `mesh` counter-clockwise: a mesh whose triangles all turn
+/// clockwise (a surface facing down, as Gmsh meshes a curve loop drawn
+/// clockwise) is reversed, with a note; one whose triangles disagree, or
+/// that has a flat one, is refused naming the triangle. True when reversed.
+fn counter_clockwise(mesh: &mut MeshData, path: &Path) -> Result<bool, Failure> {
+    use halfmesh_deform::topology::{orientation, Orientation};
+    let positions = mesh.positions_2d();
+    match orientation(&positions, &mesh.triangles) {
+        Orientation::CounterClockwise => Ok(false),
+        Orientation::Clockwise => {
+            mesh.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+            eprintln!(
+                "halfmesh-deform: note: {}: every triangle turns clockwise (the surface faces -z); they are reversed, and the outputs turn counter-clockwise",
+                path.display()
+            );
+            Ok(true)
+        }
+        Orientation::Mixed { first_bad } => {
+            let t = mesh.triangles[first_bad];
+            let what = if first_bad == 0 {
+                "is flat".to_string()
+            } else {
+                "is flat or turns against triangle 0".to_string()
+            };
+            Err(invalid(format!(
+                "{}: the input mesh is invalid: triangle {first_bad} (vertices {}, {}, {}; numbered from 0 in file order) {what}",
+                path.display(),
+                t[0],
+                t[1],
+                t[2]
+            )))
+        }
+    }
 }
 
 /// An input mesh the half-edge structure refuses, named by its file.
