@@ -206,6 +206,26 @@ fn check_ok_and_inverted() {
     let j: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(j["ok"], false);
     assert!(j["error"].as_str().unwrap().contains("invariant"));
+    assert!(!e.contains("every face turns clockwise"), "{e}");
+    // Every triangle turned: named, with the way out; repair reverses it.
+    let dir = scratch("clockwise");
+    let mut m = io::read(&cylinder(), None).unwrap();
+    m.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    let cw = dir.join("cw.msh");
+    io::write(&cw, &m, None).unwrap();
+    let o = run(["check".as_ref(), cw.as_os_str()]);
+    assert_eq!(code(&o), 1);
+    let e = stderr(&o);
+    assert!(
+        e.contains("face 0 is inverted or flat") && e.contains("`halfmesh repair` reverses it"),
+        "{e}"
+    );
+    let fixed = dir.join("ccw.msh");
+    assert_eq!(
+        code(&run(["repair".as_ref(), cw.as_os_str(), fixed.as_os_str()])),
+        0
+    );
+    assert_eq!(code(&run(["check".as_ref(), fixed.as_os_str()])), 0);
 }
 
 #[test]

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 /// Half-edge triangle meshes: inspect, check, repair, convert, improve and draw mesh files.
 ///
-/// Formats are chosen from the file extension (.obj .gltf .glb .msh .vtk .svg .png)
+/// Formats are chosen from the file extension (.obj .gltf .glb .msh .vtk .ply .stl .svg .png)
 /// unless `--format` / `--input-format` say otherwise. Exit status: 0 on success, 1 when
 /// an input is invalid (the message names the file, line or element), 2 on a usage error.
 #[derive(Debug, Parser)]

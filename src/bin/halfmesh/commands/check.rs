@@ -48,7 +48,21 @@ pub fn run(args: &CheckArgs, json: bool) -> CliResult {
             AnyMesh::Planar(m) => (m.n_vertices(), m.n_edges(), m.n_faces()),
             AnyMesh::Surface(m) => (m.n_vertices(), m.n_edges(), m.n_faces()),
         };
-        checked.map_err(|e| CliError::input(&a.input, format!("invariant violated: {e}")))?;
+        checked.map_err(|e| {
+            // A planar mesh drawn the other way round (a surface facing -z).
+            let turns = |m: &halfmesh::Mesh2, f| {
+                let [a, b, c] = m.face_vertices(f)?.map(|v| m.position(v));
+                Some(halfmesh::geom::orient2d(a?, b?, c?))
+            };
+            let clockwise = matches!(&built.mesh, AnyMesh::Planar(m) if m.n_faces() > 0
+                && m.faces().all(|f| turns(m, f).is_some_and(|o| o < 0.0)));
+            let hint = if clockwise {
+                " (every face turns clockwise: the surface faces -z; `halfmesh repair` reverses it)"
+            } else {
+                ""
+            };
+            CliError::input(&a.input, format!("invariant violated: {e}{hint}"))
+        })?;
         if args.self_intersections {
             let pairs = self_intersections(&data.positions, &data.triangles);
             let r = IntersectionReport {
