@@ -217,10 +217,14 @@ impl Motion {
             let time = self.frame_time(frame, n);
             let targets = self
                 .resolve_sliding(positions, groups, time, &slides)
-                .map_err(|source| MotionError::AtFrame {
-                    frame,
-                    time,
-                    source: Box::new(source),
+                .map_err(|source| match source {
+                    // The same at every frame: no frame to name.
+                    MotionError::UnknownGroup { .. } => source,
+                    _ => MotionError::AtFrame {
+                        frame,
+                        time,
+                        source: Box::new(source),
+                    },
                 })?;
             for &(v, p) in &targets {
                 x[v as usize] = p;
@@ -434,14 +438,14 @@ mod tests {
         let (p, mut e, g) = domain();
         let m =
             Motion::from_json(r#"{"moves": [{"boundary": "nope", "translate": [0, 1]}]}"#).unwrap();
-        match m.check_path(&p, &e, &g, 3) {
-            Err(MotionError::AtFrame {
-                frame: 0, source, ..
-            }) => {
-                assert!(matches!(*source, MotionError::UnknownGroup { .. }))
-            }
-            r => panic!("{r:?}"),
-        }
+        let e0 = m.check_path(&p, &e, &g, 3).unwrap_err();
+        assert!(matches!(e0, MotionError::UnknownGroup { .. }), "{e0:?}");
+        assert!(e0.to_string().contains("known: body, outer, small"), "{e0}");
+        let e1 = m.check_path(&p, &e, &[], 3).unwrap_err();
+        assert!(
+            e1.to_string().contains("the mesh names no boundary group"),
+            "{e1}"
+        );
         e.push([0, 99]);
         assert!(matches!(
             m.check_path(&p, &e, &g, 3),

@@ -77,7 +77,16 @@ pub enum MotionError {
         boundary: String,
     },
     /// The group named by a move does not exist.
-    #[error("unknown boundary group {name:?} (known: {known})")]
+    #[error(
+        "unknown boundary group {name:?} ({})",
+        if known.is_empty() {
+            "the mesh names no boundary group: give its curves Gmsh physical names \
+             (Physical Curve), or move vertices one by one with a CSV of vertex,x,y"
+                .to_string()
+        } else {
+            format!("known: {known}")
+        }
+    )]
     UnknownGroup {
         /// The name.
         name: String,
