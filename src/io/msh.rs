@@ -564,48 +564,23 @@ fn elements_section(
         let entity = t.i64("element block entity tag")?;
         let (ty, ty_line) = t.parse::<i64>("element type")?;
         let n = t.count("number of elements in block", 4)?;
-        let n_nodes = match ty {
-            1 => 2,
-            2 => 3,
-            15 => 1,
-            _ => {
-                let element_tag = if n > 0 { t.u64("element tag")? } else { 0 };
-                return Err(IoError::UnsupportedElement {
-                    path: t.path.to_path_buf(),
-                    element_tag,
-                    element_type: ty,
-                    line: Some(ty_line),
-                });
-            }
+        let Some(n_nodes) = element_nodes(ty) else {
+            let element_tag = if n > 0 { t.u64("element tag")? } else { 0 };
+            return Err(IoError::UnsupportedElement {
+                path: t.path.to_path_buf(),
+                element_tag,
+                element_type: ty,
+                line: Some(ty_line),
+            });
         };
         let phys = u8::try_from(dim)
             .ok()
             .and_then(|d| entities.get(&(d, entity)))
             .copied()
             .unwrap_or(0);
-        let mut v = [0u32; 3];
         for _ in 0..n {
             let (etag, line) = t.parse::<u64>("element tag")?;
-            for slot in v.iter_mut().take(n_nodes) {
-                let nt = t.u64("element node tag")?;
-                *slot = nodes.get(nt).ok_or_else(|| IoError::IndexOutOfRange {
-                    path: t.path.to_path_buf(),
-                    element: format!("element {etag} (line {line})"),
-                    index: i64::try_from(nt).unwrap_or(i64::MAX),
-                    count: nodes.len,
-                })?;
-            }
-            match ty {
-                1 => {
-                    mesh.lines.push([v[0], v[1]]);
-                    mesh.line_tags.push(phys);
-                }
-                2 => {
-                    mesh.triangles.push(v);
-                    mesh.triangle_tags.push(phys);
-                }
-                _ => {}
-            }
+            read_element(t, nodes, mesh, (etag, line), (ty, n_nodes), phys)?;
         }
         seen += n;
     }
@@ -618,12 +593,57 @@ fn elements_section(
     Ok(())
 }
 
+/// Nodes of a supported element type: 1 = line, 2 = triangle, 15 = point.
+fn element_nodes(ty: i64) -> Option<usize> {
+    match ty {
+        1 => Some(2),
+        2 => Some(3),
+        15 => Some(1),
+        _ => None,
+    }
+}
+
+/// Reads the node tags of element `etag` (opened on `line`) of type `ty`
+/// with `n_nodes` nodes and adds a line or triangle tagged `phys` (a point
+/// is read and dropped).
+fn read_element(
+    t: &mut Tokens<'_>,
+    nodes: &NodeMap,
+    mesh: &mut MeshData,
+    (etag, line): (u64, usize),
+    (ty, n_nodes): (i64, usize),
+    phys: u32,
+) -> Result<(), IoError> {
+    let mut v = [0u32; 3];
+    for slot in v.iter_mut().take(n_nodes) {
+        let nt = t.u64("element node tag")?;
+        *slot = nodes.get(nt).ok_or_else(|| IoError::IndexOutOfRange {
+            path: t.path.to_path_buf(),
+            element: format!("element {etag} (line {line})"),
+            index: i64::try_from(nt).unwrap_or(i64::MAX),
+            count: nodes.len,
+        })?;
+    }
+    match ty {
+        1 => {
+            mesh.lines.push([v[0], v[1]]);
+            mesh.line_tags.push(phys);
+        }
+        2 => {
+            mesh.triangles.push(v);
+            mesh.triangle_tags.push(phys);
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
 mod legacy {
     //! MSH 2.x ASCII: `$Nodes` is `n` then `tag x y z` per node;
     //! `$Elements` is `n` then `tag type ntags tags… nodes…` per element,
     //! the first tag being the physical group (0 or absent: none).
 
-    use super::{IoError, MeshData, NodeMap, Tokens};
+    use super::{element_nodes, read_element, IoError, MeshData, NodeMap, Tokens};
 
     pub(super) fn nodes(
         t: &mut Tokens<'_>,
@@ -669,18 +689,13 @@ mod legacy {
         for _ in 0..n {
             let (etag, line) = t.parse::<u64>("element tag")?;
             let (ty, ty_line) = t.parse::<i64>("element type")?;
-            let n_nodes = match ty {
-                1 => 2,
-                2 => 3,
-                15 => 1,
-                _ => {
-                    return Err(IoError::UnsupportedElement {
-                        path: t.path.to_path_buf(),
-                        element_tag: etag,
-                        element_type: ty,
-                        line: Some(ty_line),
-                    })
-                }
+            let Some(n_nodes) = element_nodes(ty) else {
+                return Err(IoError::UnsupportedElement {
+                    path: t.path.to_path_buf(),
+                    element_tag: etag,
+                    element_type: ty,
+                    line: Some(ty_line),
+                });
             };
             let n_tags = t.count("number of element tags", 2)?;
             let mut phys = 0u32;
@@ -695,27 +710,7 @@ mod legacy {
                     })?;
                 }
             }
-            let mut v = [0u32; 3];
-            for slot in v.iter_mut().take(n_nodes) {
-                let nt = t.u64("element node tag")?;
-                *slot = nodes.get(nt).ok_or_else(|| IoError::IndexOutOfRange {
-                    path: t.path.to_path_buf(),
-                    element: format!("element {etag} (line {line})"),
-                    index: i64::try_from(nt).unwrap_or(i64::MAX),
-                    count: nodes.len,
-                })?;
-            }
-            match ty {
-                1 => {
-                    mesh.lines.push([v[0], v[1]]);
-                    mesh.line_tags.push(phys);
-                }
-                2 => {
-                    mesh.triangles.push(v);
-                    mesh.triangle_tags.push(phys);
-                }
-                _ => {}
-            }
+            read_element(t, nodes, mesh, (etag, line), (ty, n_nodes), phys)?;
         }
         t.expect(b"$EndElements")?;
         Ok(())
