@@ -20,6 +20,24 @@ fn run_case(name: &str) -> (BenchCase, halfmesh_deform::Deformed) {
     (case, d)
 }
 
+/// The bar case with its motion scaled by `factor` (its 2.4 up becomes
+/// `2.4 factor`): the case and the scaled targets.
+fn bar_moved(factor: f64) -> (BenchCase, Vec<(u32, [f64; 2])>) {
+    let case = common::load("bar");
+    let targets = case
+        .targets()
+        .iter()
+        .map(|&(v, p)| {
+            let o = case.mesh.positions[v as usize];
+            (
+                v,
+                [o[0] + factor * (p[0] - o[0]), o[1] + factor * (p[1] - o[1])],
+            )
+        })
+        .collect();
+    (case, targets)
+}
+
 fn check_case(name: &str) {
     let (case, d) = run_case(name);
     let r = &d.report;
@@ -93,15 +111,7 @@ fn particles_meets_the_acceptance_figures() {
 #[test]
 fn a_motion_too_large_to_untangle_fails_honestly_at_the_targets() {
     // The bar moved 2.88 of its 3.0 gap: neither optimizer untangles it.
-    let case = common::load("bar");
-    let targets: Vec<(u32, [f64; 2])> = case
-        .targets()
-        .iter()
-        .map(|&(v, p)| {
-            let o = case.mesh.positions[v as usize];
-            (v, [o[0] + 1.2 * (p[0] - o[0]), o[1] + 1.2 * (p[1] - o[1])])
-        })
-        .collect();
+    let (case, targets) = bar_moved(1.2);
     let mut paper = Options::paper();
     paper.max_substeps = 8;
     paper.untangle.max_iterations = 200;
@@ -128,16 +138,8 @@ fn a_motion_too_large_to_untangle_fails_honestly_at_the_targets() {
 #[test]
 fn a_failed_one_step_hands_on_its_furthest_untangled_sub_step() {
     // The bar moved 2.88 of its 3.0 gap: sub-steps untangle part of it.
-    let case = common::load("bar");
+    let (case, targets) = bar_moved(1.2);
     let init = &case.mesh.positions;
-    let targets: Vec<(u32, [f64; 2])> = case
-        .targets()
-        .iter()
-        .map(|&(v, p)| {
-            let o = init[v as usize];
-            (v, [o[0] + 1.2 * (p[0] - o[0]), o[1] + 1.2 * (p[1] - o[1])])
-        })
-        .collect();
     let opt = Options {
         max_substeps: 8,
         ..Options::default()
@@ -185,22 +187,8 @@ fn a_failed_one_step_hands_on_its_furthest_untangled_sub_step() {
 fn with_increments_to_follow_sub_steps_stop_at_half_the_first() {
     // The bar 2.85 up (95 % of its gap): its first sub-step is half the
     // motion; alone, the attempt halves on to 1/16 and still fails.
-    let case = common::load("bar");
+    let (case, targets) = bar_moved(2.85 / 2.4);
     let init = &case.mesh.positions;
-    let targets: Vec<(u32, [f64; 2])> = case
-        .targets()
-        .iter()
-        .map(|&(v, p)| {
-            let o = init[v as usize];
-            (
-                v,
-                [
-                    o[0] + 2.85 / 2.4 * (p[0] - o[0]),
-                    o[1] + 2.85 / 2.4 * (p[1] - o[1]),
-                ],
-            )
-        })
-        .collect();
     let run = |follow: bool| {
         let opt = Options {
             increments_follow: follow,
