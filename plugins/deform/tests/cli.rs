@@ -19,6 +19,18 @@ fn succeed(cmd: &mut Command) -> std::process::Output {
     o
 }
 
+/// Runs `cmd`, asserting exit 1 (invalid input); returns its stderr.
+fn refused(cmd: &mut Command) -> String {
+    let o = cmd.output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
 fn bench(case: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../../shared/bench")
@@ -103,28 +115,25 @@ fn bad_motion_is_a_clear_error_with_exit_1() {
         r#"{"moves": [{"boundary": "nosuchbody", "translate": [1, 0]}]}"#,
     )
     .unwrap();
-    let o = exe()
-        .arg(bench("cylinder").join("mesh.msh"))
-        .arg(&motion)
-        .arg("-o")
-        .arg(out.join("res"))
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = refused(
+        exe()
+            .arg(bench("cylinder").join("mesh.msh"))
+            .arg(&motion)
+            .arg("-o")
+            .arg(out.join("res")),
+    );
     assert!(err.contains("nosuchbody"), "{err}");
     assert!(err.contains("motion.json"), "{err}");
     assert!(!out.join("res").join("report.json").exists());
 
-    let o = exe()
-        .arg(out.join("missing.msh"))
-        .arg(&motion)
-        .arg("-o")
-        .arg(out.join("res"))
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("missing.msh"));
+    let err = refused(
+        exe()
+            .arg(out.join("missing.msh"))
+            .arg(&motion)
+            .arg("-o")
+            .arg(out.join("res")),
+    );
+    assert!(err.contains("missing.msh"), "{err}");
 }
 
 #[test]
@@ -207,15 +216,14 @@ fn a_path_run_writes_its_frames_and_a_misspelt_key_is_refused() {
         r#"{"frame": 72, "moves": [{"boundary": "cylinder", "translate": [1, 0]}]}"#,
     )
     .unwrap();
-    let o = exe()
-        .arg(bench("cylinder").join("mesh.msh"))
-        .arg(&motion)
-        .arg("-o")
-        .arg(bad.join("out"))
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("\"frame\""));
+    let err = refused(
+        exe()
+            .arg(bench("cylinder").join("mesh.msh"))
+            .arg(&motion)
+            .arg("-o")
+            .arg(bad.join("out")),
+    );
+    assert!(err.contains("\"frame\""), "{err}");
     assert!(
         !bad.join("out").exists(),
         "nothing is written for a refused motion"
@@ -528,16 +536,14 @@ fn an_input_mesh_the_half_edge_structure_refuses_is_named_with_its_face() {
     let motion = dir.join("motion.json");
     std::fs::write(&motion, r#"{"moves": []}"#).unwrap();
     for extra in [&[][..], &["--frames", "2"][..]] {
-        let o = exe()
-            .arg(&obj)
-            .arg(&motion)
-            .arg("-o")
-            .arg(dir.join("out"))
-            .args(extra)
-            .output()
-            .unwrap();
-        assert_eq!(o.status.code(), Some(1));
-        let err = String::from_utf8_lossy(&o.stderr);
+        let err = refused(
+            exe()
+                .arg(&obj)
+                .arg(&motion)
+                .arg("-o")
+                .arg(dir.join("out"))
+                .args(extra),
+        );
         assert!(
             err.contains("twice.obj") && err.contains("face 1 duplicates face 0"),
             "{err}"
@@ -570,15 +576,13 @@ fn a_clockwise_mesh_is_reversed_and_a_mixed_one_names_its_triangle() {
     let out = halfmesh::io::read(&dir.join("out/deformed.msh"), None).unwrap();
     let q = halfmesh::geom::QualityStats::of(&out.positions_2d(), &out.triangles);
     assert_eq!((q.inverted, out.triangles.len()), (0, mesh.triangles.len()));
-    let o = exe()
-        .arg(&mixed)
-        .arg(&motion)
-        .arg("-o")
-        .arg(dir.join("out2"))
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = refused(
+        exe()
+            .arg(&mixed)
+            .arg(&motion)
+            .arg("-o")
+            .arg(dir.join("out2")),
+    );
     assert!(
         err.contains("mixed.msh") && err.contains("triangle 1 (vertices"),
         "{err}"
