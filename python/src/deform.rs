@@ -446,15 +446,14 @@ fn along_path(
 /// the command line does. A mesh whose triangles disagree, or that has a
 /// flat one, and out-of-range indices are left to the checks after.
 fn counter_clockwise(py: Python<'_>, input: &mut MeshData) -> PyResult<()> {
-    use halfmesh_deform::topology::{orientation, Orientation};
+    use halfmesh_deform::topology::{make_counter_clockwise, Orientation};
     let n = input.positions.len();
     if input.triangles.iter().flatten().any(|&v| v as usize >= n) {
         return Ok(());
     }
-    match orientation(&input.positions_2d(), &input.triangles) {
+    match make_counter_clockwise(&input.positions_2d(), &mut input.triangles) {
         Orientation::CounterClockwise => Ok(()),
         Orientation::Clockwise => {
-            input.triangles.iter_mut().for_each(|t| t.swap(1, 2));
             py.import("warnings")?.call_method1(
                 "warn",
                 ("every triangle turns clockwise (the surface faces -z); they are reversed, and the result turns counter-clockwise",),

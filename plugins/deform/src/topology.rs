@@ -145,6 +145,21 @@ pub fn orientation(positions: &[[f64; 2]], triangles: &[[u32; 3]]) -> Orientatio
     }
 }
 
+/// Reverses every triangle (the same corners, turning the other way).
+pub fn reverse(triangles: &mut [[u32; 3]]) {
+    triangles.iter_mut().for_each(|t| t.swap(1, 2));
+}
+
+/// The orientation of `triangles` ([`orientation`]), reversing them when
+/// it is [`Orientation::Clockwise`] (so they are counter-clockwise after).
+pub fn make_counter_clockwise(positions: &[[f64; 2]], triangles: &mut [[u32; 3]]) -> Orientation {
+    let o = orientation(positions, triangles);
+    if o == Orientation::Clockwise {
+        reverse(triangles);
+    }
+    o
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -170,6 +185,12 @@ mod tests {
             Orientation::Mixed { first_bad: 1 }
         );
         assert_eq!(orientation(&p, &[]), Orientation::CounterClockwise);
+        let mut turned = cw;
+        assert_eq!(
+            make_counter_clockwise(&p, &mut turned),
+            Orientation::Clockwise
+        );
+        assert_eq!(turned, [[0, 1, 2], [0, 2, 3]]);
     }
 
     #[test]

@@ -282,7 +282,7 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         _ => {
             let mut other = io::read(&run.motion, None).map_err(invalid)?;
             if reversed {
-                other.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+                halfmesh_deform::topology::reverse(&mut other.triangles);
             }
             if other.positions.len() != positions.len() || other.triangles != mesh.triangles {
                 return Err(invalid(format!(
@@ -806,12 +806,10 @@ fn run_demo(out: &Path, common: &Common) -> Result<u8, Failure> {
 /// clockwise) is reversed, with a note; one whose triangles disagree, or
 /// that has a flat one, is refused naming the triangle. True when reversed.
 fn counter_clockwise(mesh: &mut MeshData, path: &Path) -> Result<bool, Failure> {
-    use halfmesh_deform::topology::{orientation, Orientation};
-    let positions = mesh.positions_2d();
-    match orientation(&positions, &mesh.triangles) {
+    use halfmesh_deform::topology::{make_counter_clockwise, Orientation};
+    match make_counter_clockwise(&mesh.positions_2d(), &mut mesh.triangles) {
         Orientation::CounterClockwise => Ok(false),
         Orientation::Clockwise => {
-            mesh.triangles.iter_mut().for_each(|t| t.swap(1, 2));
             eprintln!(
                 "halfmesh-deform: note: {}: every triangle turns clockwise (the surface faces -z); they are reversed, and the outputs turn counter-clockwise",
                 path.display()
@@ -821,9 +819,9 @@ fn counter_clockwise(mesh: &mut MeshData, path: &Path) -> Result<bool, Failure> 
         Orientation::Mixed { first_bad } => {
             let t = mesh.triangles[first_bad];
             let what = if first_bad == 0 {
-                "is flat".to_string()
+                "is flat"
             } else {
-                "is flat or turns against triangle 0".to_string()
+                "is flat or turns against triangle 0"
             };
             Err(invalid(format!(
                 "{}: the input mesh is invalid: triangle {first_bad} (vertices {}, {}, {}; numbered from 0 in file order) {what}",
