@@ -656,7 +656,8 @@ fn binary_values(
     what: &str,
     line: usize,
 ) -> Result<Vec<f64>, IoError> {
-    let (size, float) = match ty.to_ascii_lowercase().as_slice() {
+    let lower = ty.to_ascii_lowercase();
+    let (size, float) = match lower.as_slice() {
         b"bit" => {
             return Err(IoError::Unsupported {
                 path: t.path.to_path_buf(),
@@ -678,7 +679,6 @@ fn binary_values(
             ))
         }
     };
-    let lower = ty.to_ascii_lowercase();
     let signed = !lower.starts_with(b"unsigned") && !lower.starts_with(b"vtktypeuint");
     // The data starts after the header line's end.
     t.rest_of_line();
