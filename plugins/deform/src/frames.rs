@@ -22,6 +22,11 @@
 //! up to a faster convergence of the long-wavelength error. Measured on the
 //! stirrer's 72 frames: 4.75 s to 1.65 s for the method, final IMR average
 //! 1.043 to 1.041 times the initial, worst frame's maximum 1.03 to 1.05.
+//! The high-power pass stops at the same change of the IMRs as the
+//! `p = 2` one ([`Options::high_tolerance_scale`] = `max_power / power`):
+//! the stirrer 1.41 s to 1.30 s, `particles_200k` 6.6 s to 5.7 s whole,
+//! final averages within ±0.4 % and worst frames within ±4 % of the
+//! initial maximum on eleven paths.
 //!
 //! **Targets.** An increment's target edge lengths are the size field's
 //! profiles at the vertices' current distances to the bodies
@@ -651,6 +656,8 @@ impl Runner<'_> {
         // 2D groups, whose shared edges are not worth a constraint here.
         let mut method = method.clone();
         method.smooth.relaxation = self.opt.relaxation;
+        method.high_tolerance_scale =
+            f64::from(method.max_power) / f64::from(method.smooth.power.max(1));
         if t1 != self.end {
             method.smooth.tolerance = method.smooth.tolerance.max(self.opt.frame_tolerance);
         }

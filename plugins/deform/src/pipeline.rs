@@ -84,6 +84,14 @@ pub struct Options {
     /// Default optimizer: after the rounds, one more smoothing pass on
     /// `Σ q^max_power` (no pass when not above `smooth.power`).
     pub max_power: i32,
+    /// The high-power pass's wake tolerance over `smooth.tolerance`. A
+    /// relative drop `d` of `Σ q^p` is a relative drop of about `d / p` in
+    /// the star's worst `q`, so `max_power / smooth.power` stops both
+    /// passes at the same change of the `q`s; the frame loop uses that. One-shot
+    /// runs keep 1 (their figures on the bench; the ratio costs them at
+    /// most 0.13 % of the final average IMR and saves a third of step 4
+    /// on particles).
+    pub high_tolerance_scale: f64,
     /// Swap by quality (max IMR of the pair) instead of Delaunay after the
     /// first round. Measured worse on the bench (bar maximum 2.34 vs 2.02),
     /// so off by default.
@@ -104,6 +112,7 @@ impl Default for Options {
             increments_follow: false,
             max_rounds: 6,
             max_power: 8,
+            high_tolerance_scale: 1.0,
             quality_swaps: false,
             keep_snapshots: false,
         }
@@ -525,6 +534,7 @@ pub(crate) fn swap_and_smooth(
         let t = Instant::now();
         let hi = SmoothOptions {
             power: opt.max_power,
+            tolerance: opt.smooth.tolerance * opt.high_tolerance_scale,
             ..opt.smooth
         };
         out.smooth_iterations += smooth_local(x, tris, fixed, &hi).iterations;
