@@ -108,6 +108,50 @@ pub fn start(mesh: &MeshData, fields: &[Field]) -> Result<Start, String> {
     })
 }
 
+/// Removes the line elements of `mesh` that are not boundary edges (an
+/// embedded curve of Gmsh: an interface, a crack, a probe line), and the
+/// names of groups left with no line. The method keeps and moves boundary
+/// groups only: such a line would neither follow the swaps, splits and
+/// collapses nor constrain them. Returns, per group with lines inside, its
+/// name (its tag when unnamed, `untagged` for tag 0) and how many of its
+/// lines were removed, in tag order, so that the caller can say so.
+pub fn drop_interior_lines(mesh: &mut MeshData) -> Vec<(String, usize)> {
+    let key = |e: [u32; 2]| (e[0].min(e[1]), e[0].max(e[1]));
+    let on_boundary: std::collections::HashSet<(u32, u32)> = boundary_edges(&mesh.triangles)
+        .into_iter()
+        .map(key)
+        .collect();
+    let mut removed: std::collections::BTreeMap<u32, usize> = Default::default();
+    let (mut lines, mut tags) = (Vec::new(), Vec::new());
+    for (&l, &t) in mesh.lines.iter().zip(&mesh.line_tags) {
+        if on_boundary.contains(&key(l)) {
+            lines.push(l);
+            tags.push(t);
+        } else {
+            *removed.entry(t).or_default() += 1;
+        }
+    }
+    if removed.is_empty() {
+        return Vec::new();
+    }
+    let named = removed
+        .iter()
+        .map(|(&t, &n)| {
+            let name = match (t, mesh.group_name(1, t)) {
+                (_, Some(name)) => name.to_owned(),
+                (0, None) => "untagged".to_owned(),
+                (t, None) => t.to_string(),
+            };
+            (name, n)
+        })
+        .collect();
+    mesh.groups
+        .retain(|g| g.dim != 1 || !removed.contains_key(&g.tag) || tags.contains(&g.tag));
+    mesh.lines = lines;
+    mesh.line_tags = tags;
+    named
+}
+
 /// The state as a mesh with the groups of `input`: the triangles with their
 /// tags, the tagged boundary edges as line elements.
 pub fn to_mesh_data(state: &AdaptMesh, input: &MeshData) -> MeshData {

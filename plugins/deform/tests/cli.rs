@@ -613,3 +613,72 @@ fn an_obj_mesh_keeps_its_boundary_groups_for_a_named_motion() {
         .expect("the cylinder group is kept");
     assert!(out.line_tags.iter().filter(|&&t| t == tag).count() > 0);
 }
+
+#[test]
+fn an_interior_line_group_is_named_left_out_and_cannot_move() {
+    // The cylinder's mesh with three interior edges as a line group
+    // "probe" (an embedded curve of Gmsh): the run says it is left out and
+    // writes the boundary groups alone; a motion of it is refused.
+    let dir = tmp("interior_lines");
+    let mut mesh = halfmesh::io::read(&bench("cylinder").join("mesh.msh"), None).unwrap();
+    let boundary: std::collections::HashSet<(u32, u32)> =
+        halfmesh_deform::topology::boundary_edges(&mesh.triangles)
+            .into_iter()
+            .map(|e| (e[0].min(e[1]), e[0].max(e[1])))
+            .collect();
+    let probe = 1 + mesh.groups.iter().map(|g| g.tag).max().unwrap();
+    let inner: Vec<[u32; 2]> = mesh
+        .triangles
+        .iter()
+        .flat_map(|t| [[t[0], t[1]], [t[1], t[2]]])
+        .filter(|e| !boundary.contains(&(e[0].min(e[1]), e[0].max(e[1]))))
+        .take(3)
+        .collect();
+    assert_eq!(inner.len(), 3);
+    let boundary_lines = mesh.lines.len();
+    for e in inner {
+        mesh.lines.push(e);
+        mesh.line_tags.push(probe);
+    }
+    mesh.groups.push(halfmesh::io::Group {
+        dim: 1,
+        tag: probe,
+        name: "probe".into(),
+    });
+    let input = dir.join("probe.msh");
+    halfmesh::io::write(&input, &mesh, None).unwrap();
+    let o = succeed(
+        exe()
+            .arg(&input)
+            .arg(bench("cylinder").join("motion.json"))
+            .arg("-o")
+            .arg(dir.join("out"))
+            .arg("--no-pictures"),
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("3 line elements of group \"probe\" lie inside the domain"),
+        "{err}"
+    );
+    let out = halfmesh::io::read(&dir.join("out/deformed.msh"), None).unwrap();
+    assert_eq!(out.group_tag(1, "probe"), None);
+    assert_eq!(out.lines.len(), boundary_lines);
+    assert!(out.group_tag(1, "cylinder").is_some());
+    let motion = dir.join("probe.json");
+    std::fs::write(
+        &motion,
+        r#"{"moves": [{"boundary": "probe", "translate": [0.1, 0]}]}"#,
+    )
+    .unwrap();
+    let err = refused(
+        exe()
+            .arg(&input)
+            .arg(&motion)
+            .arg("-o")
+            .arg(dir.join("out2")),
+    );
+    assert!(
+        err.contains("probe.json") && err.contains("\"probe\": its lines lie inside the domain"),
+        "{err}"
+    );
+}

@@ -257,6 +257,15 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         )));
     }
     let reversed = counter_clockwise(&mut mesh, &run.mesh)?;
+    let inside = halfmesh_deform::path::drop_interior_lines(&mut mesh);
+    for (name, n) in &inside {
+        eprintln!(
+            "halfmesh-deform: note: {}: {n} line element{} of group {name:?} lie inside the domain, not on its boundary; only boundary groups are kept and moved, so {} left out",
+            run.mesh.display(),
+            if *n == 1 { "" } else { "s" },
+            if *n == 1 { "it is" } else { "they are" },
+        );
+    }
     let positions = mesh.positions_2d();
     let groups = groups_of(&mesh);
     let ext = run
@@ -273,6 +282,16 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
     let source = match ext.as_str() {
         "json" => {
             let m = Motion::from_json(&read_text(&run.motion)?).map_err(with_path)?;
+            if let Some(mv) = m.moves.iter().find(|mv| {
+                inside.iter().any(|(n, _)| *n == mv.boundary)
+                    && groups.iter().all(|(n, _)| *n != mv.boundary)
+            }) {
+                return Err(invalid(format!(
+                    "{}: the move of group {:?}: its lines lie inside the domain, not on its boundary; only boundary groups can move",
+                    run.motion.display(),
+                    mv.boundary
+                )));
+            }
             let slides = m.slides(&positions, &edges, &groups);
             Source::Motion(Box::new(m), slides)
         }
