@@ -17,11 +17,17 @@
 //! of a particular mesh, the frame loop keeps as a bounded factor carried by
 //! each vertex ([`crate::frames`]), so the grading itself never smears.
 //!
+//! Where two groups that share no vertex come closer than a target length
+//! (a body passing a wall or another body), the target across the gap is
+//! lowered to the gap's width (the sum of the distances to both), down to
+//! half the profiles' value.
+//!
 //! Distances are found by a multi-source Dijkstra over the mesh's edges that
 //! carries the nearest boundary segment from vertex to neighbour (the exact
 //! distance to that segment at every vertex, an approximation of the
-//! nearest one), stopped where the group's profile has levelled off, so a
-//! group costs only its graded zone.
+//! nearest one), stopped where the group's profile has levelled off (but
+//! not before the largest target, for the gaps), so a group costs only its
+//! graded zone.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -346,39 +352,152 @@ impl SizeField {
         let far = (0..self.profiles.len())
             .map(|g| self.profile(g, f64::INFINITY))
             .fold(f64::INFINITY, f64::min);
+        // Gaps: every front also runs to `reach`, so that where two groups
+        // come within a target length of each other both distances are known.
+        let reach = (0..self.profiles.len())
+            .map(|g| self.profile(g, f64::INFINITY))
+            .fold(0.0, f64::max)
+            * self.scale
+            / GAP_SHARE;
+        let apart = Apart::new(&self.profiles, boundary);
         // The groups' fronts are independent: one chunk of groups per
         // thread, each with its own scratch, and the chunks' minima taken
         // at the end (exact, so the result does not depend on the split).
+        // With the profiles' minimum each chunk keeps the nearest groups.
         let groups: Vec<usize> = (0..self.profiles.len()).collect();
         let chunk = groups.len().div_ceil(rayon::current_num_threads().max(1));
-        let mut h = groups
+        let (mut h, nearest) = groups
             .par_chunks(chunk.max(1))
             .map(|gs| {
                 let mut h = vec![far; n];
+                let mut nearest = vec![Nearest::default(); n];
                 let mut fronts = Fronts::new(n);
                 for &g in gs {
                     let (tag, _, level) = &self.profiles[g];
-                    fronts.run(positions, &nb, boundary, *tag, *level, |v, d| {
-                        h[v] = h[v].min(self.profile(g, d));
+                    fronts.run(positions, &nb, boundary, *tag, level.max(reach), |v, d| {
+                        if d <= *level {
+                            h[v] = h[v].min(self.profile(g, d));
+                        }
+                        nearest[v].add(d, g as u32);
                     });
                 }
-                h
+                (h, nearest)
             })
-            .reduce_with(|mut a, b| {
+            .reduce_with(|(mut a, mut na), (b, nb)| {
                 for (x, y) in a.iter_mut().zip(b) {
                     *x = x.min(y);
                 }
-                a
+                for (x, y) in na.iter_mut().zip(nb) {
+                    for (d, g) in y.0 {
+                        x.add(d, g);
+                    }
+                }
+                (a, na)
             })
-            .unwrap_or_else(|| vec![far; n]);
-        for hv in &mut h {
-            *hv = if hv.is_finite() {
+            .unwrap_or_else(|| (vec![far; n], vec![Nearest::default(); n]));
+        for (hv, near) in h.iter_mut().zip(&nearest) {
+            let profile = if hv.is_finite() {
                 *hv * self.scale
             } else {
                 self.fallback * self.scale
             };
+            let gap = GAP_SHARE * near.gap(&apart);
+            *hv = profile.min(gap.max(GAP_FLOOR * profile));
         }
         h
+    }
+}
+
+/// A gap between two groups (the sum of a vertex's distances to them)
+/// holds edges no longer than this share of its width. The profiles alone
+/// keep a coarse mesh's edges where a body passes a wall or another body
+/// closer than one edge, and the triangles across the gap flatten.
+/// Measured with a disc of diameter 0.5 carried through a gap of 0.6 in 50
+/// frames (worst frame's maximum IMR over the initial maximum, without →
+/// with): edge 0.5: 2.13 → 1.57; 0.35: 2.83 → 2.33; 0.25: 2.31 → 1.70;
+/// 0.18: 1.70 → 1.68; 0.12: 1.20 → 1.13. Eleven paths of finer meshes
+/// give the same results as without.
+const GAP_SHARE: f64 = 1.0;
+
+/// No gap takes the target below this share of the profiles' (a gap that
+/// nearly closes would otherwise refine without bound). A quarter was
+/// measured worse than a half on the gaps above (2.2 times the initial
+/// maximum at every edge length): the wall's side of a gap refines to its
+/// nearest distance while a coarse body's vertices stay further off, and
+/// the triangles between them are needles.
+const GAP_FLOOR: f64 = 0.5;
+
+/// Which pairs of groups can form a gap: those that share no vertex.
+/// Groups that meet (the walls of one loop, a corner between two named
+/// sides) are that close by construction, and their junction is no gap.
+struct Apart {
+    groups: usize,
+    touching: Vec<bool>,
+}
+
+impl Apart {
+    fn new(profiles: &[Profile], boundary: &[([u32; 2], u32)]) -> Self {
+        let groups = profiles.len();
+        let index: std::collections::HashMap<u32, usize> =
+            profiles.iter().enumerate().map(|(g, p)| (p.0, g)).collect();
+        let mut at: Vec<(u32, usize)> = boundary
+            .iter()
+            .filter_map(|(e, t)| index.get(t).map(|&g| [(e[0], g), (e[1], g)]))
+            .flatten()
+            .collect();
+        at.sort_unstable();
+        at.dedup();
+        let mut touching = vec![false; groups * groups];
+        for run in at.chunk_by(|a, b| a.0 == b.0) {
+            for a in run {
+                for b in run {
+                    touching[a.1 * groups + b.1] = true;
+                }
+            }
+        }
+        Apart { groups, touching }
+    }
+
+    fn apart(&self, a: u32, b: u32) -> bool {
+        !self.touching[a as usize * self.groups + b as usize]
+    }
+}
+
+/// The nearest groups of a vertex: up to three `(distance, group)`,
+/// ascending (infinite distances are empty slots).
+#[derive(Clone, Copy, Debug)]
+struct Nearest([(f64, u32); 3]);
+
+impl Default for Nearest {
+    fn default() -> Self {
+        Nearest([(f64::INFINITY, u32::MAX); 3])
+    }
+}
+
+impl Nearest {
+    fn add(&mut self, d: f64, g: u32) {
+        // NaN never enters (a distance is finite or infinite).
+        if d.is_nan() || d >= self.0[2].0 {
+            return;
+        }
+        self.0[2] = (d, g);
+        self.0
+            .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    }
+
+    /// The smallest sum of distances to two groups apart (infinite when
+    /// there are none).
+    fn gap(&self, apart: &Apart) -> f64 {
+        let mut best = f64::INFINITY;
+        for i in 0..3 {
+            for j in i + 1..3 {
+                let ((di, gi), (dj, gj)) = (self.0[i], self.0[j]);
+                if dj.is_finite() && apart.apart(gi, gj) {
+                    best = best.min(di + dj);
+                }
+            }
+        }
+        best
     }
 }
 
@@ -428,5 +547,51 @@ mod tests {
             distances_to(&p, &nb, &b, 1, 2.0)[id(3, 5) as usize],
             f64::INFINITY
         );
+    }
+
+    /// A uniform band between two groups (bottom 1, top 2; the sides 3
+    /// and 4 meet both): on the band itself no target is lowered, not even
+    /// at the corners where the sides meet; squeezed to 0.7 of an edge, the
+    /// targets across it are the gap's width.
+    #[test]
+    fn a_gap_narrower_than_an_edge_lowers_the_targets_across_it() {
+        let (nx, ny) = (10usize, 2usize);
+        let id = |i: usize, j: usize| (j * (nx + 1) + i) as u32;
+        let mut p = Vec::new();
+        for j in 0..=ny {
+            for i in 0..=nx {
+                p.push([i as f64, j as f64]);
+            }
+        }
+        let mut t = Vec::new();
+        for j in 0..ny {
+            for i in 0..nx {
+                t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        let mut b = Vec::new();
+        for i in 0..nx {
+            b.push(([id(i, 0), id(i + 1, 0)], 1));
+            b.push(([id(i + 1, ny), id(i, ny)], 2));
+        }
+        for j in 0..ny {
+            b.push(([id(0, j + 1), id(0, j)], 3));
+            b.push(([id(nx, j), id(nx, j + 1)], 4));
+        }
+        let f = SizeField::from_mesh(&p, &t, &b);
+        let h0 = f.evaluate(&p, &t, &b);
+        let (lo, hi) = h0
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, c), &h| (a.min(h), c.max(h)));
+        assert!(lo > 0.9 && hi / lo < 1.0 + 1e-9, "{lo} {hi}");
+        let squeezed: Vec<[f64; 2]> = p.iter().map(|q| [q[0], q[1] * 0.35]).collect();
+        let h1 = f.evaluate(&squeezed, &t, &b);
+        for j in 0..=ny {
+            for i in 2..nx - 1 {
+                let h = h1[id(i, j) as usize];
+                assert!((h - 0.7).abs() < 1e-9, "vertex ({i}, {j}): {h}");
+            }
+        }
     }
 }
