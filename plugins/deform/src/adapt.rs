@@ -28,11 +28,16 @@
 //!
 //! **The boundary keeps its shape.** Boundary edges are split at their
 //! midpoint (a point of the edge itself, so the polygon is unchanged) and a
-//! boundary vertex is removed only when it lies exactly on the straight
-//! segment between its two boundary neighbours of the same group, in the
-//! reference configuration (exact `orient2d`). Corners and group tags
-//! therefore stay, and a moving group's new vertices have exact reference
-//! positions from which the motion places them.
+//! boundary vertex is removed only when it lies on the straight segment
+//! between its two boundary neighbours of the same group, in the reference
+//! configuration: exactly (`orient2d` = 0), or off it by no more than the
+//! rounding of its coordinates (a split's midpoint is rounded off the
+//! line, and so is a mesher's point on a slanted one; measured: a disc
+//! carried to a wall and back kept 3 of the vertices its splits made, and
+//! the triangles they left stretched to 2.3 times the initial maximum
+//! IMR, 1.38 now). Corners and group tags therefore stay, and a moving
+//! group's new vertices have exact reference positions from which the
+//! motion places them.
 
 use halfmesh::geom::{imr, orient2d};
 use halfmesh::improve::delaunay::{make_delaunay_with, DelaunayOptions};
@@ -283,7 +288,22 @@ impl Work<'_> {
                 .copied()
                 .unwrap_or([f64::NAN; 2])
         };
-        orient2d(p(prev), p(u), p(next)) == 0.0
+        let (a, b, c) = (p(prev), p(u), p(next));
+        let o = orient2d(a, b, c);
+        if o == 0.0 {
+            return true;
+        }
+        // On the segment up to the rounding of its coordinates: a split's
+        // midpoint is rounded off the line by up to half a unit in the last
+        // place, and so is a mesher's point on a slanted line. Such a point
+        // is within a few units of the largest coordinate of the line
+        // (|o| is the distance times |c − a|); a polygon's corner is far
+        // off it. Whether the collapse is valid is still decided exactly.
+        let scale = [a, b, c]
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        o.abs() <= 4.0 * f64::EPSILON * scale * dist(a, c)
     }
 
     /// Collapses `g` (removed vertex = its origin) at its tip, or at the

@@ -20,7 +20,7 @@
 //! Where two groups that share no vertex come closer than a target length
 //! (a body passing a wall or another body), the target across the gap is
 //! lowered to the gap's width (the sum of the distances to both), down to
-//! half the profiles' value.
+//! a quarter of the profiles' value, and graded away from the gap.
 //!
 //! Distances are found by a multi-source Dijkstra over the mesh's edges that
 //! carries the nearest boundary segment from vertex to neighbour (the exact
@@ -395,7 +395,8 @@ impl SizeField {
                 (a, na)
             })
             .unwrap_or_else(|| (vec![far; n], vec![Nearest::default(); n]));
-        for (hv, near) in h.iter_mut().zip(&nearest) {
+        let mut lowered = Vec::new();
+        for (v, (hv, near)) in h.iter_mut().zip(&nearest).enumerate() {
             let profile = if hv.is_finite() {
                 *hv * self.scale
             } else {
@@ -403,7 +404,11 @@ impl SizeField {
             };
             let gap = GAP_SHARE * near.gap(&apart);
             *hv = profile.min(gap.max(GAP_FLOOR * profile));
+            if *hv < profile {
+                lowered.push(v as u32);
+            }
         }
+        grade(&mut h, positions, &nb, &lowered);
         h
     }
 }
@@ -412,20 +417,49 @@ impl SizeField {
 /// holds edges no longer than this share of its width. The profiles alone
 /// keep a coarse mesh's edges where a body passes a wall or another body
 /// closer than one edge, and the triangles across the gap flatten.
-/// Measured with a disc of diameter 0.5 carried through a gap of 0.6 in 50
-/// frames (worst frame's maximum IMR over the initial maximum, without →
-/// with): edge 0.5: 2.13 → 1.57; 0.35: 2.83 → 2.33; 0.25: 2.31 → 1.70;
-/// 0.18: 1.70 → 1.68; 0.12: 1.20 → 1.13. Eleven paths of finer meshes
-/// give the same results as without.
+/// Measured (worst frame's maximum IMR over the initial maximum, without →
+/// with the gap rule, its grading and the boundary collapses of rounded
+/// midpoints, [`crate::adapt`]): a disc of diameter 0.5 carried through a
+/// gap of 0.6 in 50 frames, at edge 0.5: 2.13 → 1.34; 0.35: 2.83 → 1.38;
+/// 0.25: 2.31 → 1.45; 0.18: 1.70 → 1.25; 0.12: 1.20 → 1.21. Two discs
+/// passing 0.04 apart at edge 0.3: 3.57 → 1.27; a disc taken to 3 % of its
+/// gap to a wall and back: 2.84 → 1.32. Eleven paths of finer meshes give
+/// the same results as without.
 const GAP_SHARE: f64 = 1.0;
 
 /// No gap takes the target below this share of the profiles' (a gap that
-/// nearly closes would otherwise refine without bound). A quarter was
-/// measured worse than a half on the gaps above (2.2 times the initial
-/// maximum at every edge length): the wall's side of a gap refines to its
-/// nearest distance while a coarse body's vertices stay further off, and
-/// the triangles between them are needles.
-const GAP_FLOOR: f64 = 0.5;
+/// nearly closes would otherwise refine without bound). An eighth gave the
+/// same figures on the cases above.
+const GAP_FLOOR: f64 = 0.25;
+
+/// How fast a lowered target may grow away from a gap: by this many
+/// times the distance. A gap's vertices on the wall's side are nearer the
+/// gap's narrowest point than a coarse body's vertices across it; without
+/// the grading the wall alone refined, the triangles between were needles
+/// (the disc through the gap at edge 0.35: 2.33, 1.38 with it).
+const GAP_GRADING: f64 = 0.3;
+
+/// Lowers the targets around the `seeds` so that no target exceeds a
+/// neighbour's by more than [`GAP_GRADING`] times their distance (a
+/// Dijkstra from the seeds, smallest target first; it stops where the
+/// targets are already that graded).
+fn grade(h: &mut [f64], positions: &[[f64; 2]], nb: &Csr, seeds: &[u32]) {
+    let mut heap: BinaryHeap<Item> = seeds.iter().map(|&v| Item(h[v as usize], v)).collect();
+    while let Some(Item(hv, v)) = heap.pop() {
+        if hv > h[v as usize] {
+            continue;
+        }
+        let p = positions[v as usize];
+        for &w in nb.row(v as usize) {
+            let q = positions[w as usize];
+            let c = hv + GAP_GRADING * ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+            if c < h[w as usize] {
+                h[w as usize] = c;
+                heap.push(Item(c, w));
+            }
+        }
+    }
+}
 
 /// Which pairs of groups can form a gap: those that share no vertex.
 /// Groups that meet (the walls of one loop, a corner between two named

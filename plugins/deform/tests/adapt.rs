@@ -113,3 +113,42 @@ fn a_count_inside_the_band_is_not_touched() {
     assert_eq!((rep.splits, rep.collapses), (0, 0));
     assert_eq!(out.triangles.len(), n);
 }
+
+#[test]
+fn boundary_points_rounded_off_a_slanted_side_still_collapse_and_corners_stay() {
+    // The grid turned 30°: its sides' points are off their lines by the
+    // rounding of the rotation (as a mesher's points on a slanted line, or
+    // a split's midpoints, are). With targets three edges long, boundary
+    // vertices along the sides collapse; the four corners stay.
+    let (s, c) = 30f64.to_radians().sin_cos();
+    let turn = |p: [f64; 2]| [c * p[0] - s * p[1], s * p[0] + c * p[1]];
+    let mut m = grid(12, 3.0);
+    m.positions.iter_mut().for_each(|p| *p = turn(*p));
+    m.reference = m.positions.clone();
+    let off_line = (1..12).any(|i| {
+        let (a, b, q) = (m.positions[0], m.positions[i], m.positions[12]);
+        halfmesh::geom::orient2d(a, b, q) != 0.0
+    });
+    assert!(
+        off_line,
+        "the rotation left every bottom point exactly on its line"
+    );
+    let (out, rep) = adapt(&m, &SizeRules::default()).unwrap();
+    assert!(rep.collapses > 0);
+    assert_valid(&out);
+    let mut on_boundary: Vec<u32> = out.boundary.iter().flat_map(|b| b.0).collect();
+    on_boundary.sort_unstable();
+    on_boundary.dedup();
+    // Exact collinearity alone left 39 of the 48 (measured).
+    assert!(
+        on_boundary.len() <= 24,
+        "{} boundary vertices",
+        on_boundary.len()
+    );
+    for corner in [[0.0, 0.0], [12.0, 0.0], [12.0, 12.0], [0.0, 12.0]] {
+        assert!(
+            out.positions.contains(&turn(corner)),
+            "corner {corner:?} lost"
+        );
+    }
+}

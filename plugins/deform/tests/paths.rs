@@ -8,7 +8,7 @@ use std::sync::Arc;
 use halfmesh::geom::orient2d;
 use halfmesh::io::MeshData;
 use halfmesh_deform::demo::{mesh_outlines, Outline};
-use halfmesh_deform::frames::{follow_path, FrameView, PathOptions};
+use halfmesh_deform::frames::{follow_path, FrameReport, FrameView, PathOptions};
 use halfmesh_deform::motion::Motion;
 use halfmesh_deform::path::{motion_targets, start, to_mesh_data};
 use halfmesh_deform::pipeline::HeadStart;
@@ -32,6 +32,17 @@ fn run_counted(
     frames: usize,
     tolerance: f64,
 ) -> (bool, usize, MeshData, f64) {
+    let (ok, n, data, lowest, _) = run_framed(mesh, motion, frames, tolerance);
+    (ok, n, data, lowest)
+}
+
+/// [`run_counted`], with the frames' reports.
+fn run_framed(
+    mesh: &MeshData,
+    motion: &Motion,
+    frames: usize,
+    tolerance: f64,
+) -> (bool, usize, MeshData, f64, Vec<FrameReport>) {
     let mut lowest = 1.0f64;
     let n0 = mesh.triangles.len() as f64;
     let s = start(mesh, &[]).unwrap();
@@ -81,7 +92,8 @@ fn run_counted(
             assert_eq!(f.quality.inverted, 0, "frame {}", f.frame);
         }
     }
-    (out.success, out.mesh.triangles.len(), data, lowest)
+    let n = out.mesh.triangles.len();
+    (out.success, n, data, lowest, out.frames)
 }
 
 #[test]
@@ -546,4 +558,75 @@ fn gear_half_turn_as_one_motion() {
     assert!((triangles as f64 - n0).abs() <= 0.1 * n0);
     assert!(q.avg <= 1.05 * initial.avg);
     assert!(q.max <= 1.5 * initial.max);
+}
+
+#[test]
+fn a_coarse_disc_through_a_gap_barely_wider_keeps_every_frame_shaped() {
+    // A box with two notches leaving a gap of 0.6; an octagon 0.54 across
+    // its flats (edges about as long as the mesh's 0.25) goes through it.
+    // The size field alone kept 0.25 edges across clearances of 0.03, and
+    // the triangles there flattened (worst frame 4.39 against an initial
+    // maximum of 1.57, measured); the gap rule refines them on both sides
+    // (2.22), and the vertices its splits add on the octagon collapse again
+    // behind it.
+    let outer = vec![
+        [0.0, 0.0],
+        [3.5, 0.0],
+        [3.5, 1.2],
+        [4.5, 1.2],
+        [4.5, 0.0],
+        [8.0, 0.0],
+        [8.0, 3.0],
+        [4.5, 3.0],
+        [4.5, 1.8],
+        [3.5, 1.8],
+        [3.5, 3.0],
+        [0.0, 3.0],
+    ];
+    let disc: Vec<[f64; 2]> = (0..8)
+        .map(|k| {
+            let a = std::f64::consts::PI * (0.125 + 0.25 * k as f64);
+            [1.5 + 0.29 * a.cos(), 1.5 + 0.29 * a.sin()]
+        })
+        .collect();
+    let mesh = mesh_outlines(
+        &[
+            Outline {
+                name: "walls".into(),
+                corners: outer,
+                spacing: 0.25,
+            },
+            Outline {
+                name: "disc".into(),
+                corners: disc,
+                spacing: 0.25,
+            },
+        ],
+        0.03,
+    )
+    .to_mesh_data();
+    let motion = Motion::from_json(
+        r#"{"moves": [{"boundary": "disc", "translate": [5, 0]}], "frames": 50}"#,
+    )
+    .unwrap();
+    let (ok, n, out, _, frames) = run_framed(&mesh, &motion, 50, 0.1);
+    assert!(ok);
+    let initial = halfmesh::geom::QualityStats::of(&mesh.positions_2d(), &mesh.triangles);
+    let worst = frames.iter().map(|f| f.quality.max).fold(0.0, f64::max);
+    let n0 = mesh.triangles.len();
+    eprintln!(
+        "gap: {n0} -> {n} triangles, worst frame max {worst:.3}, initial max {:.3}",
+        initial.max
+    );
+    assert!(
+        worst <= 1.5 * initial.max,
+        "{worst} against {}",
+        initial.max
+    );
+    let disc_edges = |m: &MeshData| m.line_tags.iter().filter(|&&t| t == 2).count();
+    assert_eq!(
+        disc_edges(&out),
+        disc_edges(&mesh),
+        "the disc's polygon back to its own vertices"
+    );
 }
