@@ -934,3 +934,27 @@ fn json_field_names_are_stable() {
         ]
     );
 }
+
+#[test]
+fn check_names_vertices_no_face_uses() {
+    // The cylinder with one vertex more, used by no triangle: valid, and
+    // said so with the count and the first such vertex.
+    let mut mesh = io::read(&cylinder(), None).unwrap();
+    mesh.positions.push([100.0, 100.0, 0.0]);
+    let path = scratch("unused").join("extra.obj");
+    io::write(&path, &mesh, None).unwrap();
+    let o = run(["check".as_ref(), path.as_os_str()]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let t = stdout(&o);
+    assert!(
+        t.contains("1062 vertices (1 used by no face, vertex 1061 first"),
+        "{t}"
+    );
+    let j = json(&["check".as_ref(), path.as_os_str()]);
+    assert_eq!(
+        (j["ok"].as_bool(), j["unused_vertices"].as_u64()),
+        (Some(true), Some(1))
+    );
+    let j = json(&["check".as_ref(), cylinder().as_os_str()]);
+    assert_eq!(j["unused_vertices"].as_u64(), Some(0));
+}

@@ -149,6 +149,10 @@ def test_deform_errors():
     with pytest.raises(halfmesh.InvariantError) as err:
         halfmesh.deform(far, data.triangles, ([0], [[0.0, 0.0]]))
     assert err.value.reason == "inverted_face"
+    # A vertex no triangle uses: named, before any work.
+    extra = np.vstack([data.points, [[100.0, 100.0, 0.0]]])
+    with pytest.raises(halfmesh.DeformError, match="vertex 1061 is used by no triangle"):
+        halfmesh.deform(extra, data.triangles, ([0], [[0.0, 0.0]]))
 
     def boom(step):
         raise RuntimeError("stop here")

@@ -41,6 +41,9 @@ pub struct Start {
 pub fn start(mesh: &MeshData, fields: &[Field]) -> Result<Start, String> {
     let positions = mesh.positions_2d();
     let n = positions.len();
+    if let Some(msg) = crate::topology::unused_vertices_error(n, &mesh.triangles) {
+        return Err(msg);
+    }
     let mut tag_of = HashMap::with_capacity(mesh.lines.len());
     for (l, &t) in mesh.lines.iter().zip(&mesh.line_tags) {
         tag_of.insert((l[0].min(l[1]), l[0].max(l[1])), t);

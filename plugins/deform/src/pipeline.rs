@@ -246,6 +246,9 @@ pub fn deform_observed(
             "vertex {v} has a non-finite coordinate"
         )));
     }
+    if let Some(msg) = crate::topology::unused_vertices_error(n, triangles) {
+        return Err(DeformError::Input(msg));
+    }
     let fixed = boundary_vertices(n, triangles);
     let mut moved = positions.to_vec();
     for &(v, p) in targets {

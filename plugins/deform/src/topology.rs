@@ -65,6 +65,29 @@ pub fn boundary_vertices(n_vertices: usize, triangles: &[[u32; 3]]) -> Vec<bool>
     on_boundary
 }
 
+/// The vertices of `0..n` that no triangle uses, ascending.
+pub fn unused_vertices(n: usize, triangles: &[[u32; 3]]) -> Vec<u32> {
+    let mut used = vec![false; n];
+    for &v in triangles.iter().flatten() {
+        if let Some(u) = used.get_mut(v as usize) {
+            *u = true;
+        }
+    }
+    (0..n as u32).filter(|&v| !used[v as usize]).collect()
+}
+
+/// Why a mesh with vertices no triangle uses is refused (`None` when
+/// there are none): such a vertex is in no element the method could move
+/// it with, and FEMWARP's system has no equation for it.
+pub fn unused_vertices_error(n: usize, triangles: &[[u32; 3]]) -> Option<String> {
+    let unused = unused_vertices(n, triangles);
+    let first = *unused.first()?;
+    Some(format!(
+        "vertex {first} is used by no triangle ({} such vertices of {n}): remove them first (`halfmesh repair` does)",
+        unused.len()
+    ))
+}
+
 /// Directed boundary edges `(a, b)` (edges used by one triangle, in that
 /// triangle's orientation).
 pub fn boundary_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {

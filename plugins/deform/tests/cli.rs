@@ -682,3 +682,27 @@ fn an_interior_line_group_is_named_left_out_and_cannot_move() {
         "{err}"
     );
 }
+
+#[test]
+fn a_vertex_no_triangle_uses_is_refused_naming_it() {
+    // FEMWARP has no equation for such a vertex; before this check the run
+    // ended in "the FEMWARP matrix is singular".
+    let dir = tmp("unused_vertex");
+    let mut mesh = halfmesh::io::read(&bench("cylinder").join("mesh.msh"), None).unwrap();
+    mesh.positions.push([100.0, 100.0, 0.0]);
+    let input = dir.join("extra.msh");
+    halfmesh::io::write(&input, &mesh, None).unwrap();
+    let err = refused(
+        exe()
+            .arg(&input)
+            .arg(bench("cylinder").join("motion.json"))
+            .arg("-o")
+            .arg(dir.join("out")),
+    );
+    assert!(
+        err.contains("extra.msh: vertex 1061 is used by no triangle (1 such vertices of 1062)")
+            && err.contains("halfmesh repair"),
+        "{err}"
+    );
+    assert!(!dir.join("out").exists(), "nothing is written");
+}

@@ -256,6 +256,11 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
             run.mesh.display()
         )));
     }
+    if let Some(msg) =
+        halfmesh_deform::topology::unused_vertices_error(mesh.positions.len(), &mesh.triangles)
+    {
+        return Err(invalid(format!("{}: {msg}", run.mesh.display())));
+    }
     let reversed = counter_clockwise(&mut mesh, &run.mesh)?;
     let inside = halfmesh_deform::path::drop_interior_lines(&mut mesh);
     for (name, n) in &inside {

@@ -31,6 +31,10 @@ struct CheckReport {
     /// so the plain report keeps its fields).
     #[serde(skip_serializing_if = "Option::is_none")]
     self_intersections: Option<IntersectionReport>,
+    /// Vertices that no face uses (valid, but most tools drop or refuse
+    /// them; `halfmesh repair` removes them), when the file could be read.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    unused_vertices: Option<usize>,
 }
 
 /// Runs `check`: prints `OK` and exits 0, or the build / invariant error and exits 1.
@@ -38,7 +42,18 @@ pub fn run(args: &CheckArgs, json: bool) -> CliResult {
     let a = &args.report;
     let file = a.input.display().to_string();
     let mut found = None;
+    let mut unused: Option<(usize, Option<usize>)> = None;
     let outcome = read_input(&a.input, a.format).and_then(|data| {
+        let mut used = vec![false; data.positions.len()];
+        for &v in data.triangles.iter().flatten() {
+            if let Some(u) = used.get_mut(v as usize) {
+                *u = true;
+            }
+        }
+        unused = Some((
+            used.iter().filter(|u| !**u).count(),
+            used.iter().position(|u| !u),
+        ));
         let built = build(&data, &a.input)?;
         let (kind, checked) = match &built.mesh {
             AnyMesh::Planar(m) => ("planar", m.check()),
@@ -99,6 +114,7 @@ pub fn run(args: &CheckArgs, json: bool) -> CliResult {
                     kind: Some(kind),
                     error: None,
                     self_intersections: found,
+                    unused_vertices: unused.map(|u| u.0),
                 });
             } else {
                 let extra = if found.is_some() {
@@ -106,7 +122,13 @@ pub fn run(args: &CheckArgs, json: bool) -> CliResult {
                 } else {
                     ""
                 };
-                outln!("OK: {file}: {kind} mesh, {v} vertices, {e} edges, {f} triangles{extra}");
+                let isolated = match unused {
+                    Some((k, Some(first))) if k > 0 => format!(
+                        " ({k} used by no face, vertex {first} first; `halfmesh repair` removes them)"
+                    ),
+                    _ => String::new(),
+                };
+                outln!("OK: {file}: {kind} mesh, {v} vertices{isolated}, {e} edges, {f} triangles{extra}");
             }
             Ok(())
         }
@@ -118,6 +140,7 @@ pub fn run(args: &CheckArgs, json: bool) -> CliResult {
                     kind: None,
                     error: Some(err.to_string()),
                     self_intersections: found,
+                    unused_vertices: unused.map(|u| u.0),
                 });
             }
             Err(err)
