@@ -43,6 +43,19 @@ pub fn motion_from_json(text: &str) -> Result<Motion, MotionError> {
         .enumerate()
         .map(|(index, m)| group_move(index, m))
         .collect::<Result<Vec<_>, _>>()?;
+    // Two moves of one group do not compose: say so, rather than meet it as
+    // a vertex the group moves to two places.
+    for (index, m) in moves.iter().enumerate() {
+        if let Some(first) = moves[..index].iter().position(|o| o.boundary == m.boundary) {
+            return Err(MotionError::BadMove {
+                index,
+                boundary: m.boundary.clone(),
+                message: format!(
+                    "move {first} moves this group already; give each group one move (keyframes combine a translation and a rotation over time)"
+                ),
+            });
+        }
+    }
     Ok(Motion {
         moves,
         frames: top.get("frames").map(frames).transpose()?,
@@ -533,6 +546,18 @@ mod tests {
                 alpha: 0.0,
                 beta: 1.0
             })
+        );
+    }
+
+    #[test]
+    fn a_group_moved_twice_is_refused_naming_both_moves() {
+        let text = err(r#"{"moves": [{"boundary": "a", "translate": [1, 0]},
+                          {"boundary": "b", "translate": [0, 1]},
+                          {"boundary": "a", "rotate": {"center": [0, 0], "degrees": 9}}]}"#)
+        .to_string();
+        assert!(
+            text.contains("move 2 (boundary \"a\"): move 0 moves this group already"),
+            "{text}"
         );
     }
 }
