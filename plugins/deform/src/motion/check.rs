@@ -244,6 +244,35 @@ impl Motion {
                     .fill(&check.grid, &x, edges, &check.moving_edges);
                 check.moving_crossing(&x)
             };
+            let now = check.nesting(&x);
+            let mut nesting = None;
+            for (l, (was, is)) in initial.iter().zip(&now).enumerate() {
+                if was == is {
+                    continue;
+                }
+                let vertex = check.loops.probe[l];
+                let name = |m: u32| check.loops.names[m as usize].clone();
+                if let Some(&left) = was.iter().find(|m| !is.contains(m)) {
+                    nesting = Some(MotionError::LeavesDomain {
+                        frame,
+                        time,
+                        body: name(l as u32),
+                        vertex,
+                        container: name(left),
+                    });
+                } else if let Some(&entered) = is.iter().find(|m| !was.contains(m)) {
+                    nesting = Some(MotionError::Overlap {
+                        frame,
+                        time,
+                        body: name(l as u32),
+                        other: name(entered),
+                        vertex,
+                    });
+                }
+                if nesting.is_some() {
+                    break;
+                }
+            }
             if let Some((i, j)) = crossing {
                 // A loop of several groups (walls) also names the edge's own.
                 let body = |e: usize| {
@@ -256,40 +285,23 @@ impl Motion {
                         _ => whole.clone(),
                     }
                 };
-                return Err(MotionError::Crossing {
-                    frame,
-                    time,
-                    a: edges[i],
-                    a_body: body(i),
-                    b: edges[j],
-                    b_body: body(j),
-                });
+                let (a_body, b_body) = (body(i), body(j));
+                // A group moved as a whole folds onto itself only where its
+                // coordinates round together (a body carried 1e20 away):
+                // where it has also left its place, that is the news.
+                if a_body != b_body || nesting.is_none() {
+                    return Err(MotionError::Crossing {
+                        frame,
+                        time,
+                        a: edges[i],
+                        a_body,
+                        b: edges[j],
+                        b_body,
+                    });
+                }
             }
-            let now = check.nesting(&x);
-            for (l, (was, is)) in initial.iter().zip(&now).enumerate() {
-                if was == is {
-                    continue;
-                }
-                let vertex = check.loops.probe[l];
-                let name = |m: u32| check.loops.names[m as usize].clone();
-                if let Some(&left) = was.iter().find(|m| !is.contains(m)) {
-                    return Err(MotionError::LeavesDomain {
-                        frame,
-                        time,
-                        body: name(l as u32),
-                        vertex,
-                        container: name(left),
-                    });
-                }
-                if let Some(&entered) = is.iter().find(|m| !was.contains(m)) {
-                    return Err(MotionError::Overlap {
-                        frame,
-                        time,
-                        body: name(l as u32),
-                        other: name(entered),
-                        vertex,
-                    });
-                }
+            if let Some(e) = nesting {
+                return Err(e);
             }
         }
         Ok(())
@@ -338,6 +350,20 @@ mod tests {
         for json in ok {
             assert_eq!(check(json, None), Ok(()), "{json}");
         }
+    }
+
+    #[test]
+    fn a_body_carried_so_far_that_it_rounds_flat_is_named_as_leaving() {
+        // At 1e20 the body's x coordinates round to one value: its edges
+        // overlap, but that it has left the domain is what to say.
+        let e = check(
+            r#"{"moves": [{"boundary": "body", "translate": [1e20, 0]}]}"#,
+            None,
+        );
+        assert!(
+            matches!(e, Err(MotionError::LeavesDomain { ref body, .. }) if body == "body"),
+            "{e:?}"
+        );
     }
 
     #[test]
