@@ -6,12 +6,16 @@
 //! the corner (a piston pushed by more than one edge folds the boundary)
 //! or leave one long edge behind it (a lid lifted). So a *run* (a straight
 //! stretch of an unmoved group's boundary edges, from a moved vertex to the
-//! next corner, junction with another group, or moved vertex) whose ends
-//! both stay on the run's line at a time has its vertices spread affinely
-//! between the ends' places. The wall keeps its line, so its shape and the
-//! domain's stay; only its vertices slide. When an end leaves the line (a
-//! lid turned, or sheared) the run's vertices stay fixed, as every unmoved
-//! vertex does.
+//! next corner, junction with another group, or moved vertex) has its
+//! vertices spread affinely between the ends' places. While both ends stay
+//! on the run's line the wall keeps it, so its shape and the domain's stay;
+//! only its vertices slide. When an end leaves the line (a
+//! lid turned, or sheared) the run tilts: its vertices stay on the straight
+//! segment between its ends' new places, at their fractions along it. Left
+//! fixed, the wall would end in one edge to the displaced corner (a lid
+//! sheared by an eighth of its width on a chamber of our own: a kink that
+//! left the best mesh at 9.1 times the initial maximum IMR; tilted, the
+//! one step ends at 1.00 times).
 //!
 //! Runs are found once on the initial mesh and recognise their vertices by
 //! reference position, so vertices the adaptation adds on a wall (at
@@ -72,13 +76,9 @@ impl Slides {
             };
             let (a, b) = (run.ends[0].0, run.ends[1].0);
             let (pa, pb) = (place(run.ends[0]), place(run.ends[1]));
-            // An end off the line, or ends that swapped or met (a fold the
-            // path check names), leave the run fixed.
-            if (pa == a && pb == b)
-                || run.along(pa).is_some_and(|(_, off)| off)
-                || run.along(pb).is_some_and(|(_, off)| off)
-                || dot(sub(pb, pa), sub(b, a)) <= 0.0
-            {
+            // Ends that swapped or met (a fold the path check names) leave
+            // the run fixed.
+            if (pa == a && pb == b) || dot(sub(pb, pa), sub(b, a)) <= 0.0 {
                 continue;
             }
             out.extend(run.members(reference, groups).map(|(v, s)| {
@@ -311,7 +311,7 @@ mod tests {
     }
 
     #[test]
-    fn a_lid_lifted_spreads_the_side_walls_and_a_turned_one_does_not() {
+    fn a_lid_lifted_spreads_the_side_walls_and_a_turned_one_tilts_them() {
         let (p, e, g) = chamber();
         let lift =
             Motion::from_json(r#"{"moves": [{"boundary": "top", "translate": [0, 2]}]}"#).unwrap();
@@ -326,7 +326,17 @@ mod tests {
         let s = turn.slides(&p, &e, &g);
         assert_eq!(s.len(), 2);
         let t = turn.resolve_sliding(&p, &g, 1.0, &s).unwrap();
-        assert_eq!(t.len(), 9, "only the lid moves: {t:?}");
+        // The lid's 9 vertices and the side walls' 3 + 3, which stay on the
+        // straight line from their fixed foot to the turned corner.
+        assert_eq!(t.len(), 15, "{t:?}");
+        let (sin, cos) = 5f64.to_radians().sin_cos();
+        let corner = [2.0 - 2.0 * cos, 2.0 - 2.0 * sin];
+        let left_mid = t.iter().find(|x| x.0 == 22).expect("left wall tilts").1;
+        assert!(
+            (left_mid[0] - 0.5 * corner[0]).abs() < 1e-12
+                && (left_mid[1] - 0.5 * corner[1]).abs() < 1e-12,
+            "{left_mid:?} against {corner:?}"
+        );
     }
 
     #[test]
