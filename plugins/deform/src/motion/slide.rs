@@ -77,8 +77,9 @@ impl Slides {
             let (a, b) = (run.ends[0].0, run.ends[1].0);
             let (pa, pb) = (place(run.ends[0]), place(run.ends[1]));
             // Ends that swapped or met (a fold the path check names) leave
-            // the run fixed.
-            if (pa == a && pb == b) || dot(sub(pb, pa), sub(b, a)) <= 0.0 {
+            // the run fixed. Ends back at their places still place the run:
+            // along a path its vertices are where the last frame slid them.
+            if dot(sub(pb, pa), sub(b, a)) <= 0.0 {
                 continue;
             }
             out.extend(run.members(reference, groups).map(|(v, s)| {
@@ -337,6 +338,30 @@ mod tests {
                 && (left_mid[1] - 0.5 * corner[1]).abs() < 1e-12,
             "{left_mid:?} against {corner:?}"
         );
+    }
+
+    #[test]
+    fn a_lid_back_at_its_place_puts_the_side_walls_back_too() {
+        // Along a path the walls' vertices are where the last frame slid
+        // them: a lid back at its start must place them at theirs.
+        let (p, e, g) = chamber();
+        let m = Motion::from_json(
+            r#"{"moves": [{"boundary": "top", "keyframes": [
+                {"time": 0, "translate": [0, 0]},
+                {"time": 1, "translate": [0.5, 1]},
+                {"time": 2, "translate": [0, 0]}]}]}"#,
+        )
+        .unwrap();
+        let s = m.slides(&p, &e, &g);
+        let back = m.resolve_sliding(&p, &g, 2.0, &s).unwrap();
+        for v in [9, 10, 11, 21, 22, 23] {
+            let q = back
+                .iter()
+                .find(|x| x.0 == v)
+                .expect("a wall vertex is placed")
+                .1;
+            assert_eq!(q, p[v as usize], "vertex {v}");
+        }
     }
 
     #[test]
