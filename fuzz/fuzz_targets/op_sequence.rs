@@ -151,7 +151,10 @@ fn run<P: FuzzPoint>(mut m: Mesh<P>, ops: &[u8]) {
             assert!(m.to_indexed() == before, "a refused edit changed the mesh");
             let rows = m.attr_rows(pos).expect("live column");
             assert!(
-                rows.iter().flatten().map(|x| x.to_bits()).eq(rows_before.iter().flatten().map(|x| x.to_bits())),
+                rows.iter()
+                    .flatten()
+                    .map(|x| x.to_bits())
+                    .eq(rows_before.iter().flatten().map(|x| x.to_bits())),
                 "a refused edit changed an attribute"
             );
         }

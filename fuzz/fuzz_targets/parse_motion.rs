@@ -1,7 +1,9 @@
 //! Arbitrary text as a motion.json: the parser never panics; an accepted
 //! motion has a sensible frame count and time span, its targets on a small
 //! fixed domain are finite and sorted, its end equals `resolve`, and
-//! checking its path frame by frame gives an answer, never a panic.
+//! checking its path frame by frame gives an answer, never a panic; on a
+//! chamber of four wall groups the walls it drags (sliding or tilting) get
+//! finite targets, sorted, and its path check answers too.
 #![no_main]
 
 use halfmesh_deform::motion::{Motion, MAX_FRAMES};
@@ -44,6 +46,31 @@ fn domain() -> (Vec<[f64; 2]>, Vec<[u32; 2]>, Vec<(String, Vec<u32>)>) {
     (p, edges, groups)
 }
 
+/// A 4 × 2 chamber walled by "top", "bottom", "left" and "right" (corners
+/// shared, four vertices on each wall between them) around a unit "hole".
+fn chamber() -> (Vec<[f64; 2]>, Vec<[u32; 2]>, Vec<(String, Vec<u32>)>) {
+    let corners = [[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [0.0, 2.0]];
+    let names = ["bottom", "right", "top", "left"];
+    let mut p = Vec::new();
+    let mut groups = Vec::new();
+    for k in 0..4 {
+        let (a, b) = (corners[k], corners[(k + 1) % 4]);
+        let base = p.len() as u32;
+        for i in 0..5 {
+            let t = i as f64 / 5.0;
+            p.push([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
+        }
+        let mut v: Vec<u32> = (base..=base + 5).map(|v| v % 20).collect();
+        v.sort_unstable();
+        groups.push((names[k].to_string(), v));
+    }
+    let mut edges: Vec<[u32; 2]> = (0..20u32).map(|i| [i, (i + 1) % 20]).collect();
+    p.extend([[1.5, 0.5], [2.5, 0.5], [2.5, 1.5], [1.5, 1.5]]);
+    edges.extend((0..4u32).map(|k| [20 + (k + 1) % 4, 20 + k]));
+    groups.push(("hole".to_string(), (20..24).collect()));
+    (p, edges, groups)
+}
+
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
@@ -63,11 +90,16 @@ fuzz_target!(|data: &[u8]| {
     let mut last = start;
     for k in 0..=n {
         let t = motion.frame_time(k, n);
-        assert!(t >= last && t <= end, "frame times increase within the span");
+        assert!(
+            t >= last && t <= end,
+            "frame times increase within the span"
+        );
         last = t;
         if let Ok(targets) = motion.resolve_at(&p, &groups, t) {
             assert!(targets.windows(2).all(|w| w[0].0 < w[1].0));
-            assert!(targets.iter().all(|(_, q)| q[0].is_finite() && q[1].is_finite()));
+            assert!(targets
+                .iter()
+                .all(|(_, q)| q[0].is_finite() && q[1].is_finite()));
         }
     }
     assert_eq!(last, end);
@@ -75,5 +107,17 @@ fuzz_target!(|data: &[u8]| {
         motion.resolve(&p, &groups),
         motion.resolve_at(&p, &groups, end)
     );
+    let _ = motion.check_path(&p, &edges, &groups, n);
+    let (p, edges, groups) = chamber();
+    let slides = motion.slides(&p, &edges, &groups);
+    for k in 0..=n {
+        let t = motion.frame_time(k, n);
+        if let Ok(targets) = motion.resolve_sliding(&p, &groups, t, &slides) {
+            assert!(targets.windows(2).all(|w| w[0].0 < w[1].0));
+            assert!(targets
+                .iter()
+                .all(|(_, q)| q[0].is_finite() && q[1].is_finite()));
+        }
+    }
     let _ = motion.check_path(&p, &edges, &groups, n);
 });
