@@ -613,6 +613,11 @@ impl Runner<'_> {
         let method = &self.opt.method;
         self.frame.substeps += 1;
         state.positions = x;
+        // The adaptation and the swaps change the connectivity, so the
+        // FEMWARP structure kept for halved retries of this increment is of
+        // no more use; it is the largest block the loop holds between
+        // warps (at 1M triangles, about a tenth of the run's peak).
+        self.symbolic = None;
         let mut delaunay = None;
         if self.opt.adapt || method.steps[2] {
             let rules = if self.opt.adapt {

@@ -378,7 +378,7 @@ impl SizeField {
                         if d <= *level {
                             h[v] = h[v].min(self.profile(g, d));
                         }
-                        nearest[v].add(d, g as u32);
+                        nearest[v].add(d as f32, g as u32);
                     });
                 }
                 (h, nearest)
@@ -498,18 +498,21 @@ impl Apart {
 }
 
 /// The nearest groups of a vertex: up to three `(distance, group)`,
-/// ascending (infinite distances are empty slots).
+/// ascending (infinite distances are empty slots). Distances are kept in
+/// single precision: a gap only sets a target length, and one of these per
+/// vertex and thread is 24 bytes instead of 48 (at 1M triangles, 24 MB of
+/// the run's peak).
 #[derive(Clone, Copy, Debug)]
-struct Nearest([(f64, u32); 3]);
+struct Nearest([(f32, u32); 3]);
 
 impl Default for Nearest {
     fn default() -> Self {
-        Nearest([(f64::INFINITY, u32::MAX); 3])
+        Nearest([(f32::INFINITY, u32::MAX); 3])
     }
 }
 
 impl Nearest {
-    fn add(&mut self, d: f64, g: u32) {
+    fn add(&mut self, d: f32, g: u32) {
         // NaN never enters (a distance is finite or infinite).
         if d.is_nan() || d >= self.0[2].0 {
             return;
@@ -527,7 +530,7 @@ impl Nearest {
             for j in i + 1..3 {
                 let ((di, gi), (dj, gj)) = (self.0[i], self.0[j]);
                 if dj.is_finite() && apart.apart(gi, gj) {
-                    best = best.min(di + dj);
+                    best = best.min(f64::from(di) + f64::from(dj));
                 }
             }
         }
@@ -624,7 +627,8 @@ mod tests {
         for j in 0..=ny {
             for i in 2..nx - 1 {
                 let h = h1[id(i, j) as usize];
-                assert!((h - 0.7).abs() < 1e-9, "vertex ({i}, {j}): {h}");
+                // Single-precision distances (see `Nearest`).
+                assert!((h - 0.7).abs() < 1e-6, "vertex ({i}, {j}): {h}");
             }
         }
     }
