@@ -235,6 +235,15 @@ pub(crate) fn deform(
         (None, None) => return Err(PyValueError::new_err("deform needs triangles with points")),
     };
     counter_clockwise(py, &mut input)?;
+    // As the command line: lines inside the domain are named and left out.
+    for (name, n) in halfmesh_deform::path::drop_interior_lines(&mut input) {
+        py.import("warnings")?.call_method1(
+            "warn",
+            (format!(
+                "{n} line element(s) of group {name:?} lie inside the domain, not on its boundary; only boundary groups are kept and moved, so they are left out"
+            ),),
+        )?;
+    }
     let positions = input.positions_2d();
     let named = match groups {
         Some(g) => groups_of(py, g)?,
@@ -440,7 +449,6 @@ fn along_path(
     Ok((outcome.mesh.positions, outcome.mesh.triangles, report))
 }
 
-/// Why a run did not start or stopped.
 /// Reverses a mesh whose triangles all turn clockwise (a surface facing
 /// down, as Gmsh meshes a curve loop drawn clockwise), with a warning, as
 /// the command line does. A mesh whose triangles disagree, or that has a
@@ -465,6 +473,7 @@ fn counter_clockwise(py: Python<'_>, input: &mut MeshData) -> PyResult<()> {
     }
 }
 
+/// Why a run did not start or stopped.
 enum Invalid {
     Build(halfmesh::BuildError),
     Invariant(halfmesh::InvariantError),

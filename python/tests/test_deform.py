@@ -74,6 +74,31 @@ def cylinder():
     return data, motion
 
 
+def test_lines_inside_the_domain_are_named_and_left_out():
+    # Three interior edges as a line group "probe", as an embedded Gmsh
+    # curve gives: a warning names it, and the boundary groups still move.
+    data, motion = cylinder()
+    boundary = set()
+    count = {}
+    for t in data.triangles:
+        for a, b in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])):
+            key = (min(a, b), max(a, b))
+            count[key] = count.get(key, 0) + 1
+    inner = [list(k) for k, c in count.items() if c == 2][:3]
+    tag = max(g[1] for g in data.groups) + 1
+    probe = halfmesh.MeshData(
+        data.points,
+        data.triangles,
+        triangle_tags=data.triangle_tags,
+        lines=np.vstack([data.lines, np.array(inner, dtype=np.uint32)]),
+        line_tags=np.concatenate([data.line_tags, np.full(3, tag, dtype=np.uint32)]),
+        groups=list(data.groups) + [(1, tag, "probe")],
+    )
+    with pytest.warns(UserWarning, match='3 line element.* of group "probe" lie inside'):
+        out = halfmesh.deform(probe, moves=motion)
+    assert out.success
+
+
 def test_targets_equal_moves_and_options_pass_through():
     data, motion = cylinder()
     (dx, dy) = motion["moves"][0]["translate"]
