@@ -887,7 +887,7 @@ fn json_field_names_are_stable() {
     );
     assert_eq!(
         keys(&json(&["check".as_ref(), c.as_os_str()])),
-        ["error", "file", "kind", "ok"]
+        ["error", "file", "isolated_vertices", "kind", "ok"]
     );
     let dir = scratch("keys");
     let out = dir.join("r.msh");
@@ -947,14 +947,14 @@ fn check_names_vertices_no_face_uses() {
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let t = stdout(&o);
     assert!(
-        t.contains("1062 vertices (1 used by no face, vertex 1061 first"),
+        t.contains("1062 vertices (1 isolated: used by no face, vertex 1061 first"),
         "{t}"
     );
     let j = json(&["check".as_ref(), path.as_os_str()]);
     assert_eq!(
-        (j["ok"].as_bool(), j["unused_vertices"].as_u64()),
+        (j["ok"].as_bool(), j["isolated_vertices"].as_u64()),
         (Some(true), Some(1))
     );
     let j = json(&["check".as_ref(), cylinder().as_os_str()]);
-    assert_eq!(j["unused_vertices"].as_u64(), Some(0));
+    assert_eq!(j["isolated_vertices"].as_u64(), Some(0));
 }

@@ -31,10 +31,10 @@ struct CheckReport {
     /// so the plain report keeps its fields).
     #[serde(skip_serializing_if = "Option::is_none")]
     self_intersections: Option<IntersectionReport>,
-    /// Vertices that no face uses (valid, but most tools drop or refuse
+    /// Vertices that no face uses, as `info` counts them (valid, but most tools drop or refuse
     /// them; `halfmesh repair` removes them), when the file could be read.
     #[serde(skip_serializing_if = "Option::is_none")]
-    unused_vertices: Option<usize>,
+    isolated_vertices: Option<usize>,
 }
 
 /// Runs `check`: prints `OK` and exits 0, or the build / invariant error and exits 1.
@@ -114,7 +114,7 @@ pub fn run(args: &CheckArgs, json: bool) -> CliResult {
                     kind: Some(kind),
                     error: None,
                     self_intersections: found,
-                    unused_vertices: unused.map(|u| u.0),
+                    isolated_vertices: unused.map(|u| u.0),
                 });
             } else {
                 let extra = if found.is_some() {
@@ -124,7 +124,7 @@ pub fn run(args: &CheckArgs, json: bool) -> CliResult {
                 };
                 let isolated = match unused {
                     Some((k, Some(first))) if k > 0 => format!(
-                        " ({k} used by no face, vertex {first} first; `halfmesh repair` removes them)"
+                        " ({k} isolated: used by no face, vertex {first} first; `halfmesh repair` removes them)"
                     ),
                     _ => String::new(),
                 };
@@ -140,7 +140,7 @@ pub fn run(args: &CheckArgs, json: bool) -> CliResult {
                     kind: None,
                     error: Some(err.to_string()),
                     self_intersections: found,
-                    unused_vertices: unused.map(|u| u.0),
+                    isolated_vertices: unused.map(|u| u.0),
                 });
             }
             Err(err)
