@@ -34,6 +34,12 @@ fn face_neighbours(t: &[[u32; 3]]) -> Vec<Vec<usize>> {
             n[f].extend(fs.iter().copied().filter(|&g| g != f));
         }
     }
+    // In face order: the map's order changes from run to run, and with it
+    // the cuts grown from these lists (a 12-edge hole now and then, where
+    // the refinement test needs a large one).
+    for l in &mut n {
+        l.sort_unstable();
+    }
     n
 }
 
