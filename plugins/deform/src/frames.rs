@@ -616,8 +616,8 @@ impl Runner<'_> {
         // The adaptation and the swaps change the connectivity, so the
         // FEMWARP structure kept for halved retries of this increment is of
         // no more use; it is the largest block the loop holds between
-        // warps (particles_1m: peak 1021 MB -> 784 MB with the gaps' single
-        // precision, which is 24 MB of it).
+        // warps (particles_1m, with the gaps' single precision: peak RSS
+        // 945 -> 830 MB with --no-pictures, 1021 -> 986 MB with every output).
         self.symbolic = None;
         let mut delaunay = None;
         if self.opt.adapt || method.steps[2] {

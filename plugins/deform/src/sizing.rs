@@ -500,8 +500,8 @@ impl Apart {
 /// The nearest groups of a vertex: up to three `(distance, group)`,
 /// ascending (infinite distances are empty slots). Distances are kept in
 /// single precision: a gap only sets a target length, and one of these per
-/// vertex and thread is 24 bytes instead of 48 (at 1M triangles, 24 MB of
-/// the run's peak).
+/// vertex and thread is 24 bytes instead of 48 (24 MB less at 1M
+/// triangles, on two threads).
 #[derive(Clone, Copy, Debug)]
 struct Nearest([(f32, u32); 3]);
 
