@@ -2,15 +2,23 @@
 
 use super::{StepReport, Work, REMOVED};
 
+/// Which of the vertices `0..n` some triangle uses (indices `>= n` are
+/// ignored): the test of this step, of `halfmesh check`, and of callers
+/// that refuse such vertices.
+pub fn used_vertices(n: usize, triangles: &[[u32; 3]]) -> Vec<bool> {
+    let mut used = vec![false; n];
+    for &v in triangles.iter().flatten() {
+        if let Some(u) = used.get_mut(v as usize) {
+            *u = true;
+        }
+    }
+    used
+}
+
 /// Drops unreferenced vertices of `work` (ids: input vertices).
 pub fn remove_unreferenced(work: &mut Work) -> StepReport {
     let n = work.positions.len();
-    let mut used = vec![false; n];
-    for t in &work.triangles {
-        for &v in t {
-            used[v as usize] = true;
-        }
-    }
+    let used = used_vertices(n, &work.triangles);
     let mut report = StepReport::default();
     if used.iter().all(|&u| u) {
         return report;

@@ -67,12 +67,7 @@ pub fn boundary_vertices(n_vertices: usize, triangles: &[[u32; 3]]) -> Vec<bool>
 
 /// The vertices of `0..n` that no triangle uses, ascending.
 pub fn unused_vertices(n: usize, triangles: &[[u32; 3]]) -> Vec<u32> {
-    let mut used = vec![false; n];
-    for &v in triangles.iter().flatten() {
-        if let Some(u) = used.get_mut(v as usize) {
-            *u = true;
-        }
-    }
+    let used = halfmesh::repair::compact::used_vertices(n, triangles);
     (0..n as u32).filter(|&v| !used[v as usize]).collect()
 }
 

@@ -44,12 +44,7 @@ pub fn run(args: &CheckArgs, json: bool) -> CliResult {
     let mut found = None;
     let mut unused: Option<(usize, Option<usize>)> = None;
     let outcome = read_input(&a.input, a.format).and_then(|data| {
-        let mut used = vec![false; data.positions.len()];
-        for &v in data.triangles.iter().flatten() {
-            if let Some(u) = used.get_mut(v as usize) {
-                *u = true;
-            }
-        }
+        let used = halfmesh::repair::compact::used_vertices(data.positions.len(), &data.triangles);
         unused = Some((
             used.iter().filter(|u| !**u).count(),
             used.iter().position(|u| !u),
