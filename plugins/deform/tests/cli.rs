@@ -231,6 +231,28 @@ fn a_path_run_writes_its_frames_and_a_misspelt_key_is_refused() {
 }
 
 /// Every file of `dir` (recursively), by path relative to it.
+/// Frames are written by an output thread while the next is computed; a
+/// frame it cannot write stops the run with that file named.
+#[test]
+fn a_frame_that_cannot_be_written_stops_the_run_naming_it() {
+    let out = tmp("unwritable-frame");
+    let blocked = out.join("frames").join("frame_0002.vtk");
+    std::fs::create_dir_all(&blocked).unwrap();
+    let err = refused(
+        exe()
+            .arg(bench("cylinder").join("mesh.msh"))
+            .arg(bench("cylinder").join("motion.json"))
+            .args(["--frames", "4", "-o"])
+            .arg(&out),
+    );
+    assert!(err.contains("frame_0002.vtk"), "{err}");
+    assert!(!err.contains("output thread"), "{err}");
+    // Frames before it are complete, and the report of a stopped run is not
+    // written as if it had finished.
+    assert!(out.join("frames").join("frame_0001.vtk").is_file());
+    assert!(!out.join("report.json").exists());
+}
+
 #[test]
 fn the_count_of_files_written_is_the_count_in_the_folder() {
     let dir = tmp("count");

@@ -521,8 +521,9 @@ fn run_path(
         .map_err(|e| invalid(format!("{}: {e}", frames_dir.display())))?;
     let refs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     let frame_path = |k: usize| frames_dir.join(format!("frame_{k:04}.vtk"));
-    let write_frame = |k: usize, m: &AdaptMesh, velocity: Vec<[f64; 3]>| -> Result<(), Failure> {
-        let data = to_mesh_data(m, run.mesh);
+    // A frame's outputs, built here from its mesh; the output thread
+    // formats and writes them while the next frame is computed.
+    let frame_output = |k: usize, m: &AdaptMesh, velocity: Vec<[f64; 3]>, title: Option<String>| {
         let mut extras = VtkExtras::default();
         extras
             .point_vectors
@@ -547,37 +548,37 @@ fn run_path(
                 extras.point_vectors.push((f.name, v));
             }
         }
-        io::vtk::write_vtk(&frame_path(k), &data, &extras, &refs).map_err(invalid)
+        FrameOutput {
+            k,
+            data: to_mesh_data(m, run.mesh),
+            extras,
+            title,
+        }
     };
     let n_frames = run.times.len().saturating_sub(1);
-    write_frame(0, &start.state, vec![[0.0; 3]; start.state.positions.len()])?;
     // The frames coloured by IMR, as an animated PNG: frame 0, every
     // `stride`-th frame and the last, so long runs stay a few megabytes.
     let stride = n_frames.div_ceil(ANIMATION_FRAMES).max(1);
     let shown = |k: usize| k % stride == 0 || k == n_frames;
     let n_shown = (0..=n_frames).filter(|&k| shown(k)).count();
     let case = halfmesh_deform::output::case_name(inputs);
-    let mut anim = if common.no_pictures {
+    let anim = if common.no_pictures {
         None
     } else {
         let o = halfmesh::io::render::RenderOptions {
             width: 480,
             ..Default::default()
         };
-        let mut a = AnimationWriter::create(
-            &out.join("animation.png"),
-            &o,
-            n_shown as u32,
-            ANIMATION_FPS,
-            &refs,
+        Some(
+            AnimationWriter::create(
+                &out.join("animation.png"),
+                &o,
+                n_shown as u32,
+                ANIMATION_FPS,
+                &refs,
+            )
+            .map_err(invalid)?,
         )
-        .map_err(invalid)?;
-        a.push(
-            &to_mesh_data(&start.state, run.mesh),
-            &format!("{case} · frame 0 of {n_frames}"),
-        )
-        .map_err(invalid)?;
-        Some(a)
     };
     let bar = frame_bar(n_frames as u64);
     // The one step's final mesh is written again below.
@@ -599,43 +600,77 @@ fn run_path(
     // The worst frame's IMR distribution (most inverted, then the largest
     // maximum, the first of equals), for the chart beside the animation.
     let mut worst: Option<((usize, f64), usize, Distribution)> = None;
-    let mut on_frame = |f: &FrameView| -> Result<(), Failure> {
-        write_frame(f.report.frame, f.mesh, velocity(f))?;
-        let rank = (f.report.quality.inverted, f.report.quality.max);
-        if !common.no_pictures && worst.as_ref().is_none_or(|(w, _, _)| rank > *w) {
-            let d = Distribution::of(
-                format!("worst frame {}", f.report.frame),
-                &f.mesh.positions,
-                &f.mesh.triangles,
-            );
-            worst = Some((rank, f.report.frame, d));
-        }
-        if let Some(a) = anim.as_mut().filter(|_| shown(f.report.frame)) {
-            let title = format!(
-                "{case} · frame {} of {n_frames}, time {:.4}",
-                f.report.frame, f.report.time
-            );
-            a.push(&to_mesh_data(f.mesh, run.mesh), &title)
-                .map_err(invalid)?;
-        }
-        if let Some(b) = &bar {
-            b.set_position(f.report.frame as u64);
-            b.set_message(format!(
-                "{} triangles, IMR max {:.3}, {} inverted",
-                f.report.triangles, f.report.quality.max, f.report.quality.inverted
-            ));
-        }
-        Ok(())
-    };
     let initial = QualityStats::of(&start.state.positions, &start.state.triangles);
-    let outcome = follow_path(
-        start.state.clone(),
-        &start.names,
-        &run.times,
-        run.targets.as_ref(),
-        &popt,
-        &mut on_frame,
-    )?;
+    let (sender, frames_out) = std::sync::mpsc::sync_channel::<FrameOutput>(1);
+    let (outcome, anim) = std::thread::scope(|s| {
+        // The VTK frames and the animation, in frame order (byte for byte
+        // what writing them here would give), one frame behind the work.
+        let writer = s.spawn(|| -> Result<Option<AnimationWriter>, Failure> {
+            let mut anim = anim;
+            for f in frames_out {
+                io::vtk::write_vtk(&frame_path(f.k), &f.data, &f.extras, &refs).map_err(invalid)?;
+                if let (Some(a), Some(title)) = (anim.as_mut(), &f.title) {
+                    a.push(&f.data, title).map_err(invalid)?;
+                }
+            }
+            Ok(anim)
+        });
+        // A send fails only once the writer has stopped on an error, which
+        // the join below reports.
+        let stopped = || invalid("the output thread stopped");
+        let first = frame_output(
+            0,
+            &start.state,
+            vec![[0.0; 3]; start.state.positions.len()],
+            Some(format!("{case} · frame 0 of {n_frames}")),
+        );
+        let mut on_frame = |f: &FrameView| -> Result<(), Failure> {
+            let k = f.report.frame;
+            let title = (!common.no_pictures && shown(k)).then(|| {
+                format!(
+                    "{case} · frame {k} of {n_frames}, time {:.4}",
+                    f.report.time
+                )
+            });
+            sender
+                .send(frame_output(k, f.mesh, velocity(f), title))
+                .map_err(|_| stopped())?;
+            let rank = (f.report.quality.inverted, f.report.quality.max);
+            if !common.no_pictures && worst.as_ref().is_none_or(|(w, _, _)| rank > *w) {
+                let d = Distribution::of(
+                    format!("worst frame {k}"),
+                    &f.mesh.positions,
+                    &f.mesh.triangles,
+                );
+                worst = Some((rank, k, d));
+            }
+            if let Some(b) = &bar {
+                b.set_position(k as u64);
+                b.set_message(format!(
+                    "{} triangles, IMR max {:.3}, {} inverted",
+                    f.report.triangles, f.report.quality.max, f.report.quality.inverted
+                ));
+            }
+            Ok(())
+        };
+        let outcome = sender.send(first).map_err(|_| stopped()).and_then(|()| {
+            follow_path(
+                start.state.clone(),
+                &start.names,
+                &run.times,
+                run.targets.as_ref(),
+                &popt,
+                &mut on_frame,
+            )
+        });
+        drop(sender);
+        let anim = writer
+            .join()
+            .unwrap_or_else(|_| Err(invalid("the output thread panicked")));
+        // The writer's error is the cause of a failed send.
+        let anim = anim?;
+        outcome.map(|o| (o, anim))
+    })?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -710,6 +745,16 @@ fn run_path(
         message: outcome.message,
     };
     finish(&report, out, &refs, common, written)
+}
+
+/// One frame's VTK file and animation picture, for the output thread.
+struct FrameOutput {
+    /// Frame number.
+    k: usize,
+    data: MeshData,
+    extras: VtkExtras,
+    /// The animation picture's title, when the frame is shown.
+    title: Option<String>,
 }
 
 /// Writes the report, prints the table, and gives the exit code.
