@@ -253,6 +253,37 @@ fn a_frame_that_cannot_be_written_stops_the_run_naming_it() {
     assert!(!out.join("report.json").exists());
 }
 
+/// A rerun on a previous run's output into the same folder is refused
+/// before any work (nothing written); inputs the run does not write beside
+/// its outputs are fine.
+#[test]
+fn an_input_the_outputs_would_replace_is_refused_before_any_work() {
+    let out = tmp("rerun");
+    let motion = out.join("motion.json");
+    std::fs::copy(bench("cylinder").join("motion.json"), &motion).unwrap();
+    for name in ["deformed.msh", "frames/frame_0001.vtk"] {
+        let mesh = out.join(name);
+        std::fs::create_dir_all(mesh.parent().unwrap()).unwrap();
+        std::fs::copy(bench("cylinder").join("mesh.msh"), &mesh).unwrap();
+        let before = files_of(&out);
+        let err = refused(exe().arg(&mesh).arg(&motion).arg("-o").arg(&out));
+        assert!(err.contains(name.rsplit('/').next().unwrap()), "{err}");
+        assert!(err.contains("overwrite"), "{err}");
+        assert_eq!(files_of(&out), before, "{name}: files changed");
+        std::fs::remove_file(&mesh).unwrap();
+    }
+    let mesh = out.join("mesh.msh");
+    std::fs::copy(bench("cylinder").join("mesh.msh"), &mesh).unwrap();
+    succeed(
+        exe()
+            .arg(&mesh)
+            .arg(&motion)
+            .args(["--no-pictures", "-o"])
+            .arg(&out),
+    );
+    assert!(out.join("deformed.msh").is_file());
+}
+
 #[test]
 fn the_count_of_files_written_is_the_count_in_the_folder() {
     let dir = tmp("count");

@@ -249,6 +249,16 @@ fn groups_of(mesh: &MeshData) -> Vec<(String, Vec<u32>)> {
 
 fn run_files(run: &RunArgs) -> Result<u8, Failure> {
     let opt = options(&run.common)?;
+    let final_name = run
+        .mesh
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| format!("deformed.{e}"));
+    refuse_overwriting_inputs(
+        &run.output,
+        &[run.mesh.clone(), run.motion.clone()],
+        final_name.as_deref(),
+    )?;
     let (mut mesh, fields) = read_mesh(&run.mesh)?;
     if !mesh.is_planar() {
         return Err(invalid(format!(
@@ -374,11 +384,6 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
             .flat_map(|(_, v)| v.iter().copied())
             .collect()
     };
-    let final_name = run
-        .mesh
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| format!("deformed.{e}"));
     let inputs = vec![run.mesh.clone(), run.motion.clone()];
     let path = |prior: Option<Failed>, common: &Common| {
         let (times, along) = source.schedule(&positions, &edges, frames);
@@ -745,6 +750,76 @@ fn run_path(
         message: outcome.message,
     };
     finish(&report, out, &refs, common, written)
+}
+
+/// Refuses, before any work, a run whose outputs would replace one of its
+/// inputs, such as a rerun on a previous run's `deformed.msh` into the same
+/// folder. The writers refuse that too, but only once the work is done.
+fn refuse_overwriting_inputs(
+    out: &Path,
+    inputs: &[PathBuf],
+    final_name: Option<&str>,
+) -> Result<(), Failure> {
+    // A folder that does not exist yet holds no input.
+    let Ok(out) = std::fs::canonicalize(out) else {
+        return Ok(());
+    };
+    let frames = out.join("frames");
+    for input in inputs {
+        let Ok(p) = std::fs::canonicalize(input) else {
+            continue;
+        };
+        let (Some(dir), Some(name)) = (p.parent(), p.file_name().and_then(|n| n.to_str())) else {
+            continue;
+        };
+        let ours = if dir == out {
+            Some(name) == final_name || is_output_name(name)
+        } else {
+            dir == frames && name.starts_with("frame_") && name.ends_with(".vtk")
+        };
+        if ours {
+            return Err(invalid(format!(
+                "{}: this run would overwrite it (an input) in {}; give another output folder (-o)",
+                input.display(),
+                out.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Whether a run may write a file of this name into its output folder (the
+/// final mesh's name aside): the report, the frame series, the charts, and
+/// each snapshot's VTK file and pictures (`femwarp.vtk`, `02_femwarp.png`,
+/// `02_femwarp_zoom.svg`).
+fn is_output_name(name: &str) -> bool {
+    const LABELS: [&str; 6] = [
+        "initial",
+        "boundary_moved",
+        "femwarp",
+        "untangle",
+        "swap",
+        "smooth",
+    ];
+    if matches!(name, "report.json" | "frames.pvd" | "animation.png") {
+        return true;
+    }
+    let Some((stem, ext)) = name.rsplit_once('.') else {
+        return false;
+    };
+    if !matches!(ext, "vtk" | "png" | "svg") {
+        return false;
+    }
+    if matches!(stem, "quality_histogram" | "frames_histogram") {
+        return true;
+    }
+    // `NN_label` and `NN_label_zoom` beside the pictures, `label` without.
+    let label = match stem.as_bytes() {
+        [a, b, b'_', ..] if a.is_ascii_digit() && b.is_ascii_digit() => &stem[3..],
+        _ => stem,
+    };
+    let label = label.strip_suffix("_zoom").unwrap_or(label);
+    LABELS.contains(&label)
 }
 
 /// One frame's VTK file and animation picture, for the output thread.
