@@ -35,6 +35,21 @@ def test_meshio_reads_the_same_groups():
     np.testing.assert_array_equal(theirs.line_tags, ours.line_tags)
 
 
+def test_halfmesh_reads_what_meshio_writes_as_msh22(tmp_path):
+    # meshio writes MSH 2.2 binary unless told otherwise.
+    ours = halfmesh.read(BENCH / "bar" / "mesh.msh")
+    m = meshio.read(BENCH / "bar" / "mesh.msh")
+    for binary in (True, False):
+        path = tmp_path / f"bar_{binary}.msh"
+        meshio.write(path, m, file_format="gmsh22", binary=binary)
+        back = halfmesh.read(path)
+        assert sorted(back.groups) == sorted(ours.groups)
+        np.testing.assert_array_equal(back.points, ours.points)
+        np.testing.assert_array_equal(back.triangles, ours.triangles)
+        np.testing.assert_array_equal(back.triangle_tags, ours.triangle_tags)
+        np.testing.assert_array_equal(back.line_tags, ours.line_tags)
+
+
 def test_meshio_reads_what_halfmesh_writes(tmp_path):
     d = halfmesh.read(BENCH / "cylinder" / "mesh.msh")
     for ext in ("vtk", "obj"):

@@ -1,4 +1,4 @@
-//! Reading and writing meshes: OBJ, glTF 2.0 / GLB, Gmsh MSH 4.1 (and 2.2 ASCII, read), legacy VTK, PLY, STL,
+//! Reading and writing meshes: OBJ, glTF 2.0 / GLB, Gmsh MSH 4.1 (and 2.2, read), legacy VTK, PLY, STL,
 //! SVG and PNG.
 //!
 //! Every reader produces the same format-neutral [`MeshData`] (an indexed triangle list

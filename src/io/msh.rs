@@ -1,8 +1,8 @@
-//! Gmsh MSH 4.1, ASCII and binary, and MSH 2.2 ASCII (read only).
+//! Gmsh MSH 4.1, ASCII and binary, and MSH 2.2, ASCII and binary (read only).
 //!
-//! ASCII files are parsed here (so errors carry line numbers and every declared count is
-//! checked against the bytes left before anything is allocated); binary files go through
-//! `mshio` after the same count checks. `$PhysicalNames` (which `mshio` skips) is always
+//! ASCII and binary 2.2 files are parsed here (so errors carry line numbers or record
+//! numbers, and every declared count is checked against the bytes left before anything is
+//! allocated); binary 4.1 files go through `mshio` after the same count checks. `$PhysicalNames` (which `mshio` skips) is always
 //! parsed here.
 //!
 //! Mapping: triangles (type 2) become [`MeshData::triangles`] tagged with the first
@@ -11,7 +11,8 @@
 //! other element type is an [`IoError::UnsupportedElement`]. Nodes are numbered 0.. in
 //! the order they appear in `$Nodes` (for Gmsh's usual files node tag `t` is vertex
 //! `t - 1`). `$NodeData` sections are read by [`read_msh_with_data`] (and skipped by
-//! [`read_msh`]); other sections (`$Periodic`, `$ElementData`, ...) are skipped.
+//! [`read_msh`], but for binary MSH 2.2, where only their records tell where they end);
+//! other sections (`$Periodic`, `$ElementData`, ...) are skipped.
 
 use super::text::{fmt_f64, fmt_point, lossy, Tokens};
 use super::{line_of, read_bytes, require_triangles, Group, IoError, MeshData};
@@ -87,7 +88,7 @@ fn parse_msh(
         return Err(IoError::Unsupported {
             path: path.to_path_buf(),
             what: format!(
-                "MSH version {} on line {vline} (4.1 and ASCII 2.2 are read; re-export with Gmsh's -format msh41)",
+                "MSH version {} on line {vline} (4.1 and 2.2 are read; re-export with Gmsh's -format msh41)",
                 String::from_utf8_lossy(version)
             ),
         });
@@ -96,15 +97,7 @@ fn parse_msh(
     let data_size = t.u64("data size")?;
     match file_type {
         0 => {}
-        1 if legacy => {
-            return Err(IoError::Unsupported {
-                path: path.to_path_buf(),
-                what: format!(
-                    "binary MSH {} (line {vline}; 4.1 binary and 2.2 ASCII are read: re-export with Gmsh's -format msh41 or -format msh22 without -bin)",
-                    String::from_utf8_lossy(version)
-                ),
-            });
-        }
+        1 if legacy => return legacy_binary::parse(t, data_size, with_data),
         1 => {
             let (mesh, map) = binary::parse(bytes, path, data_size)?;
             let data = if with_data {
@@ -121,19 +114,35 @@ fn parse_msh(
         }
     }
     t.expect(b"$EndMeshFormat")?;
-    ascii(t, with_data, legacy)
+    let dialect = if legacy {
+        Dialect::Text22
+    } else {
+        Dialect::Text41
+    };
+    sections(t, with_data, dialect)
 }
 
 /// Physical tags of entities: (dim, entity tag) → first physical tag.
 type EntityTags = HashMap<(u8, i64), u32>;
 
-/// The ASCII sections after `$MeshFormat`; `legacy`: MSH 2.x, whose
-/// `$Nodes` and `$Elements` are flat lists (elements carrying their
-/// physical tag) and which has no `$Entities`.
-fn ascii(
+/// How the sections after `$MeshFormat` are laid out (binary 4.1 goes
+/// through `mshio`).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Dialect {
+    /// MSH 4.1 text.
+    Text41,
+    /// MSH 2.x text, whose `$Nodes` and `$Elements` are flat lists
+    /// (elements carrying their physical tag) and which has no `$Entities`.
+    Text22,
+    /// MSH 2.2 binary: the sections of 2.2 with binary records.
+    Binary22,
+}
+
+/// The sections after `$MeshFormat`.
+fn sections(
     mut t: Tokens<'_>,
     with_data: bool,
-    legacy: bool,
+    dialect: Dialect,
 ) -> Result<(MeshData, Vec<NodeData>), IoError> {
     let mut mesh = MeshData::default();
     let mut data = Vec::new();
@@ -148,10 +157,11 @@ fn ascii(
                 if nodes.is_some() {
                     return Err(t.err_at(line, "a second $Nodes section".into()));
                 }
-                nodes = Some(if legacy {
-                    legacy::nodes(&mut t, &mut mesh.positions)?
-                } else {
-                    nodes_section(&mut t, &mut mesh.positions)?
+                let positions = &mut mesh.positions;
+                nodes = Some(match dialect {
+                    Dialect::Text41 => nodes_section(&mut t, positions)?,
+                    Dialect::Text22 => legacy::nodes(&mut t, positions)?,
+                    Dialect::Binary22 => legacy_binary::nodes(&mut t, positions)?,
                 });
             }
             b"$Elements" => {
@@ -162,20 +172,25 @@ fn ascii(
                 if have_elements {
                     return Err(t.err_at(line, "a second $Elements section".into()));
                 }
-                if legacy {
-                    legacy::elements(&mut t, map, &mut mesh)?;
-                } else {
-                    elements_section(&mut t, map, &entities, &mut mesh)?;
+                match dialect {
+                    Dialect::Text41 => elements_section(&mut t, map, &entities, &mut mesh)?,
+                    Dialect::Text22 => legacy::elements(&mut t, map, &mut mesh)?,
+                    Dialect::Binary22 => legacy_binary::elements(&mut t, map, &mut mesh)?,
                 }
                 have_elements = true;
             }
-            b"$NodeData" if with_data => {
+            // Binary records are read even when the fields are not wanted: a
+            // text search for the section's end could stop inside them.
+            b"$NodeData" if with_data || dialect == Dialect::Binary22 => {
                 let map = nodes.as_ref().ok_or_else(|| IoError::Missing {
                     path: t.path.to_path_buf(),
                     what: format!("$Nodes section (it must come before $NodeData on line {line})"),
                 })?;
-                let d = node_data_section(&mut t, map, mesh.positions.len(), false)?;
-                keep_last(&mut data, d);
+                let binary = dialect == Dialect::Binary22;
+                let d = node_data_section(&mut t, map, mesh.positions.len(), binary)?;
+                if with_data {
+                    keep_last(&mut data, d);
+                }
             }
             w if w.starts_with(b"$") && !w.starts_with(b"$End") => {
                 let mut end = b"$End".to_vec();
@@ -624,6 +639,13 @@ fn read_element(
             count: nodes.len,
         })?;
     }
+    push_element(mesh, ty, v, phys);
+    Ok(())
+}
+
+/// Adds a line (type 1) or triangle (type 2) of nodes `v` tagged `phys`;
+/// a point is dropped.
+fn push_element(mesh: &mut MeshData, ty: i64, v: [u32; 3], phys: u32) {
     match ty {
         1 => {
             mesh.lines.push([v[0], v[1]]);
@@ -635,6 +657,36 @@ fn read_element(
         }
         _ => {}
     }
+}
+
+/// Adds node `tag` at `p` as the next vertex (MSH 2.x), refusing a
+/// non-finite coordinate or a tag seen before; `line` for text files.
+fn add_node(
+    t: &Tokens<'_>,
+    (map, positions): (&mut NodeMap, &mut Vec<[f64; 3]>),
+    tag: u64,
+    p: [f64; 3],
+    line: Option<usize>,
+) -> Result<(), IoError> {
+    let index = positions.len();
+    if !p.iter().all(|c| c.is_finite()) {
+        return Err(IoError::NonFinite {
+            path: t.path.to_path_buf(),
+            vertex: index,
+            line,
+        });
+    }
+    if !map.insert(tag, index as u32) {
+        let msg = format!("node tag {tag} appears twice");
+        return Err(match line {
+            Some(l) => t.err_at(l, msg),
+            None => IoError::Format {
+                path: t.path.to_path_buf(),
+                msg: format!("$Nodes: {msg}"),
+            },
+        });
+    }
+    positions.push(p);
     Ok(())
 }
 
@@ -643,7 +695,7 @@ mod legacy {
     //! `$Elements` is `n` then `tag type ntags tags… nodes…` per element,
     //! the first tag being the physical group (0 or absent: none).
 
-    use super::{element_nodes, read_element, IoError, MeshData, NodeMap, Tokens};
+    use super::{add_node, element_nodes, read_element, IoError, MeshData, NodeMap, Tokens};
 
     pub(super) fn nodes(
         t: &mut Tokens<'_>,
@@ -662,18 +714,7 @@ mod legacy {
             for c in &mut p {
                 *c = t.f64("node coordinate")?.0;
             }
-            let index = positions.len();
-            if !p.iter().all(|c| c.is_finite()) {
-                return Err(IoError::NonFinite {
-                    path: t.path.to_path_buf(),
-                    vertex: index,
-                    line: Some(tag_line),
-                });
-            }
-            if !map.insert(tag, index as u32) {
-                return Err(t.err_at(tag_line, format!("node tag {tag} appears twice")));
-            }
-            positions.push(p);
+            add_node(t, (&mut map, positions), tag, p, Some(tag_line))?;
         }
         t.expect(b"$EndNodes")?;
         Ok(map)
@@ -711,6 +752,181 @@ mod legacy {
                 }
             }
             read_element(t, nodes, mesh, (etag, line), (ty, n_nodes), phys)?;
+        }
+        t.expect(b"$EndElements")?;
+        Ok(())
+    }
+}
+
+mod legacy_binary {
+    //! MSH 2.2 binary. The section names and counts are text; after the
+    //! format line comes the integer 1 in binary (the byte order). `$Nodes`
+    //! records are `int tag, double x, y, z`; `$Elements` come in blocks,
+    //! each headed by `int type, int count, int ntags` and holding `count`
+    //! elements of `int tag, ntags ints (the first the physical group), the
+    //! nodes' ints`. `$NodeData` records are `int tag` and doubles, as in
+    //! binary 4.1. Ints are 4 bytes; only little-endian files with 8-byte
+    //! doubles are read.
+
+    use super::{
+        add_node, element_nodes, push_element, IoError, MeshData, NodeData, NodeMap, Tokens,
+    };
+
+    /// Takes `N` bytes at the cursor, or names what was cut off.
+    fn take<const N: usize>(
+        t: &mut Tokens<'_>,
+        what: &dyn Fn() -> String,
+    ) -> Result<[u8; N], IoError> {
+        let b =
+            t.s.get(t.pos..t.pos + N)
+                .and_then(|b| <[u8; N]>::try_from(b).ok())
+                .ok_or_else(|| IoError::Truncated {
+                    path: t.path.to_path_buf(),
+                    what: what(),
+                })?;
+        t.pos += N;
+        // Line numbers after binary records stay those of the file.
+        t.line += b.iter().filter(|&&x| x == b'\n').count();
+        Ok(b)
+    }
+
+    fn int(t: &mut Tokens<'_>, what: &dyn Fn() -> String) -> Result<i32, IoError> {
+        take::<4>(t, what).map(i32::from_le_bytes)
+    }
+
+    fn format_error(t: &Tokens<'_>, msg: String) -> IoError {
+        IoError::Format {
+            path: t.path.to_path_buf(),
+            msg,
+        }
+    }
+
+    /// The file after `2.2 1 SIZE` on the format line.
+    pub(super) fn parse(
+        mut t: Tokens<'_>,
+        data_size: u64,
+        with_data: bool,
+    ) -> Result<(MeshData, Vec<NodeData>), IoError> {
+        if data_size != 8 {
+            return Err(IoError::Unsupported {
+                path: t.path.to_path_buf(),
+                what: format!("binary MSH 2.2 with {data_size}-byte doubles (only 8)"),
+            });
+        }
+        t.rest_of_line();
+        match int(&mut t, &|| {
+            "the byte-order integer after the format line".into()
+        })? {
+            1 => {}
+            x if x.swap_bytes() == 1 => {
+                return Err(IoError::Unsupported {
+                    path: t.path.to_path_buf(),
+                    what: "big-endian binary MSH 2.2".into(),
+                })
+            }
+            x => {
+                return Err(format_error(
+                    &t,
+                    format!(
+                        "binary MSH 2.2: byte-order integer {x} after the format line (1 expected)"
+                    ),
+                ))
+            }
+        }
+        t.expect(b"$EndMeshFormat")?;
+        super::sections(t, with_data, super::Dialect::Binary22)
+    }
+
+    pub(super) fn nodes(
+        t: &mut Tokens<'_>,
+        positions: &mut Vec<[f64; 3]>,
+    ) -> Result<NodeMap, IoError> {
+        let n = t.count("number of nodes", 28)?;
+        if n > u64::from(u32::MAX) {
+            return Err(t.err(format!("{n} nodes exceed the 32-bit vertex index")));
+        }
+        t.rest_of_line();
+        positions.reserve(n as usize);
+        let mut map = NodeMap::default();
+        for k in 0..n {
+            let what = || format!("$Nodes: node {k} of {n}");
+            let tag = int(t, &what)?;
+            let mut p = [0.0; 3];
+            for c in &mut p {
+                *c = f64::from_le_bytes(take::<8>(t, &what)?);
+            }
+            let tag = u64::try_from(tag)
+                .map_err(|_| format_error(t, format!("$Nodes: node {k} has tag {tag}")))?;
+            add_node(t, (&mut map, positions), tag, p, None)?;
+        }
+        t.expect(b"$EndNodes")?;
+        Ok(map)
+    }
+
+    pub(super) fn elements(
+        t: &mut Tokens<'_>,
+        nodes: &NodeMap,
+        mesh: &mut MeshData,
+    ) -> Result<(), IoError> {
+        // An element is at least a tag and a node: 8 bytes.
+        let n = t.count("number of elements", 8)?;
+        t.rest_of_line();
+        let mut read = 0u64;
+        while read < n {
+            let what = || format!("$Elements: the block header after {read} of {n} elements");
+            let (ty, count, n_tags) = (int(t, &what)?, int(t, &what)?, int(t, &what)?);
+            let Some(n_nodes) = element_nodes(i64::from(ty)) else {
+                let first =
+                    t.s.get(t.pos..t.pos + 4)
+                        .map_or(0, |b| i32::from_le_bytes(b.try_into().unwrap_or_default()));
+                return Err(IoError::UnsupportedElement {
+                    path: t.path.to_path_buf(),
+                    element_tag: u64::try_from(first).unwrap_or(0),
+                    element_type: i64::from(ty),
+                    line: None,
+                });
+            };
+            let count = u64::try_from(count)
+                .ok()
+                .filter(|&c| c >= 1 && c <= n - read);
+            let n_tags = usize::try_from(n_tags).ok();
+            let (Some(count), Some(n_tags)) = (count, n_tags) else {
+                return Err(format_error(
+                    t,
+                    format!("$Elements: a block after {read} of {n} elements declares a bad element or tag count"),
+                ));
+            };
+            for k in 0..count {
+                let what = || format!("$Elements: element {} of {n}", read + k);
+                let etag = int(t, &what)?;
+                let mut phys = 0u32;
+                for j in 0..n_tags {
+                    let tag = int(t, &what)?;
+                    if j == 0 {
+                        phys = u32::try_from(tag).map_err(|_| {
+                            format_error(
+                                t,
+                                format!("element {etag}: physical tag {tag} is not a group"),
+                            )
+                        })?;
+                    }
+                }
+                let mut v = [0u32; 3];
+                for slot in v.iter_mut().take(n_nodes) {
+                    let nt = int(t, &what)?;
+                    *slot = u64::try_from(nt)
+                        .ok()
+                        .and_then(|nt| nodes.get(nt))
+                        .ok_or_else(|| IoError::IndexOutOfRange {
+                            path: t.path.to_path_buf(),
+                            element: format!("element {etag}"),
+                            index: i64::from(nt),
+                            count: nodes.len,
+                        })?;
+                }
+                push_element(mesh, i64::from(ty), v, phys);
+            }
+            read += count;
         }
         t.expect(b"$EndElements")?;
         Ok(())
@@ -1320,6 +1536,146 @@ mod tests {
     }
 
     #[test]
+    fn binary_msh22_reads_as_its_ascii_twin() {
+        // Gmsh wrote the binary file from the ASCII one, with its field, and
+        // numbered the nodes in another order: compare by coordinates.
+        let (text, text_data) = read_msh_with_data(&data_dir().join("msh22.msh")).unwrap();
+        let (bin, bin_data) = read_msh_with_data(&data_dir().join("msh22_binary.msh")).unwrap();
+        let cells = |m: &MeshData| {
+            let key = |v: u32| m.positions[v as usize].map(f64::to_bits);
+            let mut t: Vec<_> = m
+                .triangles
+                .iter()
+                .zip(&m.triangle_tags)
+                .map(|(t, &g)| (t.map(key), g))
+                .collect();
+            let mut l: Vec<_> = m
+                .lines
+                .iter()
+                .zip(&m.line_tags)
+                .map(|(l, &g)| (l.map(key), g))
+                .collect();
+            t.sort_unstable();
+            l.sort_unstable();
+            (t, l)
+        };
+        assert_eq!(bin.positions.len(), text.positions.len());
+        assert_eq!(cells(&bin), cells(&text));
+        assert_eq!(bin.groups, text.groups);
+        assert!(!bin.lines.is_empty() && bin.groups.len() == 3);
+        let field = |m: &MeshData, d: &[NodeData]| {
+            let mut v: Vec<_> = m
+                .positions
+                .iter()
+                .zip(&d[0].values)
+                .map(|(p, x)| (p.map(f64::to_bits), x.to_bits()))
+                .collect();
+            v.sort_unstable();
+            v
+        };
+        assert_eq!(bin_data.len(), 1);
+        assert_eq!(bin_data[0].name, text_data[0].name);
+        assert_eq!(field(&bin, &bin_data), field(&text, &text_data));
+    }
+
+    /// An element as `(tag, tags, nodes)`.
+    type Element22 = (i32, Vec<i32>, Vec<i32>);
+
+    /// A binary MSH 2.2 file of nodes `(tag, x, y)` and element blocks
+    /// `(type, ntags, elements)`, with `order` as its byte-order integer.
+    fn msh22_binary(
+        order: i32,
+        nodes: &[(i32, f64, f64)],
+        blocks: &[(i32, i32, Vec<Element22>)],
+        declared_elements: usize,
+    ) -> Vec<u8> {
+        let mut b = b"$MeshFormat\n2.2 1 8\n".to_vec();
+        b.extend(order.to_le_bytes());
+        b.extend(format!("\n$EndMeshFormat\n$Nodes\n{}\n", nodes.len()).bytes());
+        for &(tag, x, y) in nodes {
+            b.extend(tag.to_le_bytes());
+            for c in [x, y, 0.0] {
+                b.extend(c.to_le_bytes());
+            }
+        }
+        b.extend(format!("\n$EndNodes\n$Elements\n{declared_elements}\n").bytes());
+        for (ty, ntags, els) in blocks {
+            b.extend(ty.to_le_bytes());
+            b.extend((els.len() as i32).to_le_bytes());
+            b.extend(ntags.to_le_bytes());
+            for (tag, tags, vs) in els {
+                for x in std::iter::once(tag).chain(tags).chain(vs) {
+                    b.extend(x.to_le_bytes());
+                }
+            }
+        }
+        b.extend(b"\n$EndElements\n");
+        b
+    }
+
+    #[test]
+    fn binary_msh22_errors_name_the_problem() {
+        let nodes = [(1, 0.0, 0.0), (2, 1.0, 0.0), (3, 0.0, 1.0)];
+        let tri = |v: Vec<i32>| vec![(7, vec![4, 1], v)];
+        let ok = msh22_binary(
+            1,
+            &nodes,
+            &[
+                (2, 2, tri(vec![1, 2, 3])),
+                (1, 2, vec![(8, vec![5, 2], vec![1, 2])]),
+            ],
+            2,
+        );
+        let m = read_msh_bytes(&ok, "ok.msh").unwrap();
+        assert_eq!(
+            (m.triangles.clone(), m.triangle_tags.clone()),
+            (vec![[0, 1, 2]], vec![4])
+        );
+        assert_eq!(
+            (m.lines.clone(), m.line_tags.clone()),
+            (vec![[0, 1]], vec![5])
+        );
+        let err = |b: &[u8]| read_msh_bytes(b, "b.msh").unwrap_err().to_string();
+        let e = err(&msh22_binary(
+            1i32.swap_bytes(),
+            &nodes,
+            &[(2, 2, tri(vec![1, 2, 3]))],
+            1,
+        ));
+        assert!(e.contains("big-endian"), "{e}");
+        let e = err(&msh22_binary(1, &nodes, &[(2, 2, tri(vec![1, 2, 9]))], 1));
+        assert!(e.contains("element 7") && e.contains("index 9"), "{e}");
+        let e = err(&msh22_binary(
+            1,
+            &nodes,
+            &[(3, 2, tri(vec![1, 2, 3, 3]))],
+            1,
+        ));
+        assert!(e.contains("element 7") && e.contains("type 3"), "{e}");
+        // A block of more elements than the section declares.
+        let two = vec![
+            (7, vec![4, 1], vec![1, 2, 3]),
+            (9, vec![4, 1], vec![1, 3, 2]),
+        ];
+        let e = err(&msh22_binary(1, &nodes, &[(2, 2, two)], 1));
+        assert!(e.contains("bad element or tag count"), "{e}");
+        let mut cut = msh22_binary(1, &nodes, &[(2, 2, tri(vec![1, 2, 3]))], 1);
+        cut.truncate(cut.len() - 30);
+        let e = err(&cut);
+        assert!(
+            e.contains("truncated") && e.contains("element 0 of 1"),
+            "{e}"
+        );
+        let e = err(&msh22_binary(
+            1,
+            &[(1, f64::NAN, 0.0), (2, 1.0, 0.0), (3, 0.0, 1.0)],
+            &[(2, 2, tri(vec![1, 2, 3]))],
+            1,
+        ));
+        assert!(e.contains("non-finite"), "{e}");
+    }
+
+    #[test]
     fn msh22_errors_name_their_place() {
         let head = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n";
         let ok = format!("{head}$Elements\n1\n1 2 2 7 1 1 2 3\n$EndElements\n");
@@ -1350,9 +1706,6 @@ mod tests {
         );
         let short = format!("{head}$Elements\n2\n1 2 2 7 1 1 2 3\n$EndElements\n");
         assert!(read_msh_bytes(short.as_bytes(), "s.msh").is_err());
-        let binary = "$MeshFormat\n2.2 1 8\n$EndMeshFormat\n";
-        let e = read_msh_bytes(binary.as_bytes(), "b.msh").unwrap_err();
-        assert!(e.to_string().contains("binary MSH 2.2"), "{e}");
         let v3 = "$MeshFormat\n3.0 0 8\n$EndMeshFormat\n";
         let e = read_msh_bytes(v3.as_bytes(), "v.msh").unwrap_err();
         assert!(e.to_string().contains("MSH version 3.0"), "{e}");
