@@ -289,7 +289,12 @@ fn non_manifold_files_read_but_do_not_build() {
 #[test]
 fn prefixes_and_corruptions_do_not_panic() {
     let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data");
-    let files = ["square.msh", "square_binary.msh", "square.obj"];
+    let files = [
+        "square.msh",
+        "square_binary.msh",
+        "msh22_binary.msh",
+        "square.obj",
+    ];
     for f in files {
         let bytes = std::fs::read(data.join(f)).unwrap();
         for cut in 0..bytes.len() {
