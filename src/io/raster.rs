@@ -57,16 +57,21 @@ impl Image {
     }
 }
 
-/// One recorded shape: a convex polygon (3 or 4 corners) of one colour, clipped to a rectangle.
+/// One recorded shape: a convex polygon (3 or 4 corners) of one colour, clipped to a
+/// rectangle. 48 bytes: a picture of a million triangles holds a million of them.
 #[derive(Debug, Clone, Copy)]
 struct Shape {
-    corners: [[f64; 2]; 4],
-    n: u8,
+    /// Corners in pixels, in single precision (rounding of at most a few thousandths of a
+    /// pixel on any picture); rasterized in double precision from these stored values, so
+    /// neighbours still agree on a shared edge to the bit.
+    corners: [[f32; 2]; 4],
+    /// Triangles only: half the width of the lines along its edges (0: none).
+    edge_hw: f32,
     colour: [u8; 3],
-    /// Clip rectangle and bounding box intersected, in output pixels `[x0, y0, x1, y1]`.
-    bounds: [f64; 4],
-    /// Triangles only: half the width of the lines along its edges, and their colour.
-    edge: Option<(f64, [u8; 3])>,
+    edge_colour: [u8; 3],
+    n: u8,
+    /// Its clip rectangle, an index into [`Canvas::clips`].
+    clip: u32,
 }
 
 /// Shapes to draw on a picture of a given size, in drawing order.
@@ -76,7 +81,8 @@ pub(crate) struct Canvas {
     height: u32,
     background: [u8; 3],
     shapes: Vec<Shape>,
-    clip: [f64; 4],
+    /// Clip rectangles in pixels `[x0, y0, x1, y1]`; the last is the current one.
+    clips: Vec<[f64; 4]>,
 }
 
 /// Output rows per parallel band (small enough to share the work, large enough that the
@@ -91,7 +97,7 @@ impl Canvas {
             height,
             background,
             shapes: Vec::new(),
-            clip: [0.0, 0.0, f64::from(width), f64::from(height)],
+            clips: vec![[0.0, 0.0, f64::from(width), f64::from(height)]],
         }
     }
 
@@ -103,7 +109,7 @@ impl Canvas {
     /// Clips later shapes to `[x0, y0, x1, y1]` (in pixels); `None` clips to the picture.
     pub(crate) fn set_clip(&mut self, clip: Option<[f64; 4]>) {
         let full = [0.0, 0.0, f64::from(self.width), f64::from(self.height)];
-        self.clip = clip.map_or(full, |c| {
+        let c = clip.map_or(full, |c| {
             [
                 c[0].max(0.0),
                 c[1].max(0.0),
@@ -111,6 +117,9 @@ impl Canvas {
                 c[3].min(full[3]),
             ]
         });
+        if self.clips.last() != Some(&c) {
+            self.clips.push(c);
+        }
     }
 
     fn push(&mut self, corners: [[f64; 2]; 4], n: u8, colour: [u8; 3]) {
@@ -124,28 +133,27 @@ impl Canvas {
         colour: [u8; 3],
         edge: Option<(f64, [u8; 3])>,
     ) {
-        let mut b = self.clip;
-        let (mut lx, mut ly, mut hx, mut hy) = (
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        );
-        for c in &corners[..n as usize] {
-            if !(c[0].is_finite() && c[1].is_finite()) {
-                return;
-            }
-            (lx, ly, hx, hy) = (lx.min(c[0]), ly.min(c[1]), hx.max(c[0]), hy.max(c[1]));
+        let corners = corners.map(|c| c.map(|x| x as f32));
+        if !corners[..n as usize]
+            .iter()
+            .flatten()
+            .all(|x| x.is_finite())
+        {
+            return;
         }
-        b = [b[0].max(lx), b[1].max(ly), b[2].min(hx), b[3].min(hy)];
+        let clip = u32::try_from(self.clips.len() - 1).unwrap_or(u32::MAX);
+        let (hw, edge_colour) = edge.map_or((0.0, [0; 3]), |(hw, c)| (hw as f32, c));
+        let shape = Shape {
+            corners,
+            edge_hw: hw,
+            colour,
+            edge_colour,
+            n,
+            clip,
+        };
+        let b = shape.bounds(&self.clips);
         if b[0] < b[2] && b[1] < b[3] {
-            self.shapes.push(Shape {
-                corners,
-                n,
-                colour,
-                bounds: b,
-                edge,
-            });
+            self.shapes.push(shape);
         }
     }
 
@@ -237,7 +245,8 @@ impl Canvas {
         let mut bins = vec![Vec::new(); n];
         let band = |y: f64| ((y.max(0.0) / f64::from(BAND_ROWS)) as usize).min(n - 1);
         for (i, sh) in self.shapes.iter().enumerate() {
-            for b in &mut bins[band(sh.bounds[1])..=band(sh.bounds[3])] {
+            let bounds = sh.bounds(&self.clips);
+            for b in &mut bins[band(bounds[1])..=band(bounds[3])] {
                 b.push(i as u32);
             }
         }
@@ -257,9 +266,14 @@ impl Canvas {
         let (band_lo, band_hi) = (y0 as usize * s, y0 as usize * s + sh);
         for &i in &bins[band] {
             let shape = &self.shapes[i as usize];
-            let b = shape.bounds;
+            let b = shape.bounds(&self.clips);
             let edges = shape.edges();
-            let lines = shape.edge.map(|(hw, c)| (shape.inner_lines(hw), pack(c)));
+            let lines = (shape.edge_hw > 0.0).then(|| {
+                (
+                    shape.inner_lines(f64::from(shape.edge_hw)),
+                    pack(shape.edge_colour),
+                )
+            });
             let first = (ceil(b[1] * ssf - 0.5).max(0.0) as usize).max(band_lo);
             let last = (ceil(b[3] * ssf - 0.5).max(0.0) as usize).min(band_hi);
             for gy in first..last {
@@ -383,8 +397,32 @@ impl InnerLine {
 
 impl Shape {
     /// The three edge lines of a triangle, with normals pointing inwards.
+    /// The corners in double precision.
+    fn corners64(&self) -> [[f64; 2]; 4] {
+        self.corners.map(|c| c.map(f64::from))
+    }
+
+    /// Its clip rectangle intersected with its bounding box, in pixels `[x0, y0, x1, y1]`.
+    fn bounds(&self, clips: &[[f64; 4]]) -> [f64; 4] {
+        let b = clips
+            .get(self.clip as usize)
+            .or(clips.last())
+            .copied()
+            .unwrap_or_default();
+        let (mut lx, mut ly, mut hx, mut hy) = (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for c in &self.corners64()[..self.n as usize] {
+            (lx, ly, hx, hy) = (lx.min(c[0]), ly.min(c[1]), hx.max(c[0]), hy.max(c[1]));
+        }
+        [b[0].max(lx), b[1].max(ly), b[2].min(hx), b[3].min(hy)]
+    }
+
     fn inner_lines(&self, hw: f64) -> [InnerLine; 3] {
-        let [a, b, c, _] = self.corners;
+        let [a, b, c, _] = self.corners64();
         let area2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
         let sign = if area2 < 0.0 { -1.0 } else { 1.0 };
         let pts = [a, b, c];
@@ -408,7 +446,8 @@ impl Shape {
     /// The edges, each computed from its endpoints in (y, x) order, so the two shapes
     /// sharing an edge agree on its crossings to the bit.
     fn edges(&self) -> [Edge; 4] {
-        let c = &self.corners[..self.n as usize];
+        let all = self.corners64();
+        let c = &all[..self.n as usize];
         let mut out = [Edge::default(); 4];
         for (i, e) in out.iter_mut().enumerate().take(c.len()) {
             let (mut p, mut q) = (c[i], c[(i + 1) % c.len()]);
@@ -473,6 +512,12 @@ mod tests {
         assert_eq!(count(&img, [128, 128, 128]), 6);
         let png = img.to_png().unwrap();
         assert_eq!(&png[1..4], b"PNG");
+    }
+
+    #[test]
+    fn a_shape_stays_small() {
+        // A million-triangle picture holds a million shapes.
+        assert!(std::mem::size_of::<Shape>() <= 48);
     }
 
     #[test]

@@ -575,7 +575,7 @@ fn supersampling(pixels: f64) -> u32 {
 
 /// Renders a planar mesh into an RGB picture (the same picture as [`svg_to_string`]).
 pub fn render_image(mesh: &MeshData, o: &RenderOptions) -> Result<Image, String> {
-    let sc = scene(mesh, o)?;
+    let mut sc = scene(mesh, o)?;
     if sc.width * sc.height > 2e8 {
         return Err(format!(
             "picture of {} × {} pixels is too large",
@@ -585,8 +585,10 @@ pub fn render_image(mesh: &MeshData, o: &RenderOptions) -> Result<Image, String>
     let mut cv = Canvas::new(sc.width as u32, sc.height as u32, [255, 255, 255]);
     cv.reserve(sc.triangles.len() * 4 + sc.boundary.len() + sc.marks.len() + 512);
     cv.set_clip(Some(sc.plot));
-    let (normal, inverted): (Vec<&Tri>, Vec<&Tri>) = sc.triangles.iter().partition(|t| !t.inverted);
-    for t in &normal {
+    // The scene's triangles are freed once they are shapes: with a million of
+    // them, both lists at once would double the picture's memory.
+    let triangles = std::mem::take(&mut sc.triangles);
+    for t in triangles.iter().filter(|t| !t.inverted) {
         if t.edges {
             cv.triangle_with_edges(t.px, t.colour, sc.edge_width, EDGE);
         } else {
@@ -594,12 +596,13 @@ pub fn render_image(mesh: &MeshData, o: &RenderOptions) -> Result<Image, String>
         }
     }
     let red_width = (sc.edge_width * 3.0).max(1.5);
-    for t in &inverted {
+    for t in triangles.iter().filter(|t| t.inverted) {
         cv.triangle(t.px, t.colour);
         for k in 0..3 {
             cv.line(t.px[k], t.px[(k + 1) % 3], red_width, true, RED);
         }
     }
+    drop(triangles);
     let bw = (sc.edge_width * 5.0).max(2.0);
     for (seg, g) in &sc.boundary {
         cv.line(seg[0], seg[1], bw, true, GROUP_COLOURS[*g]);
