@@ -15,7 +15,7 @@
 //!
 //! **Rules, with hysteresis** (relative to the edge target `h`):
 //! * an edge shorter than `collapse_below · h` (0.5) collapses, unless an
-//!   edge of the result would be longer than `collapse_limit · h` (1.2) or a
+//!   edge of the result would be longer than `collapse_limit · h` (1.45) or a
 //!   triangle of the result worse than `worst_imr`;
 //! * an edge longer than `split_above · h` (1.5) is split at its midpoint,
 //!   unless a new edge to an opposite corner would be shorter than
@@ -24,7 +24,8 @@
 //!   lowers its IMR: smoothing cannot mend a flat triangle on a wall edge.
 //!
 //! A split edge leaves halves of at least 0.75 h and a collapse no edge
-//! over 1.2 h, so neither undoes the other in the next frame.
+//! over 1.45 h (under the 1.5 h that splits), so neither undoes the other
+//! in the next frame.
 //!
 //! **The boundary keeps its shape.** Boundary edges are split at their
 //! midpoint (a point of the edge itself, so the polygon is unchanged) and a
