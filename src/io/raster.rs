@@ -274,33 +274,45 @@ impl Canvas {
                     pack(shape.edge_colour),
                 )
             });
-            let first = (ceil(b[1] * ssf - 0.5).max(0.0) as usize).max(band_lo);
-            let last = (ceil(b[3] * ssf - 0.5).max(0.0) as usize).min(band_hi);
+            let first = sample_at(b[1], ssf, band_lo, band_hi);
+            let last = sample_at(b[3], ssf, band_lo, band_hi);
             for gy in first..last {
                 let y = (gy as f64 + 0.5) / ssf;
-                let (mut xl, mut xr) = (f64::INFINITY, f64::NEG_INFINITY);
+                // Plain comparisons: every x here is finite, and `f64::min`'s NaN
+                // handling was a tenth of the drawing time.
+                let (mut xl, mut xr) = (b[0], b[2]);
+                let (mut il, mut ir) = (f64::INFINITY, f64::NEG_INFINITY);
                 for e in &edges[..shape.n as usize] {
                     // Half-open in y: an edge covers y_top ≤ y < y_bottom.
                     if e.y0 <= y && y < e.y1 {
                         let x = e.x0 + (y - e.y0) * e.slope;
-                        xl = xl.min(x);
-                        xr = xr.max(x);
+                        if x < il {
+                            il = x;
+                        }
+                        if x > ir {
+                            ir = x;
+                        }
                     }
                 }
-                let (xl, xr) = (xl.max(b[0]), xr.min(b[2]));
+                if il > xl {
+                    xl = il;
+                }
+                if ir < xr {
+                    xr = ir;
+                }
                 if xl >= xr {
                     continue;
                 }
-                let lo = ceil(xl * ssf - 0.5).max(0.0) as usize;
-                let hi = ceil(xr * ssf - 0.5).clamp(0.0, sw as f64) as usize;
+                let lo = sample_at(xl, ssf, 0, sw);
+                let hi = sample_at(xr, ssf, 0, sw);
                 if lo < hi {
                     let row = &mut buf[(gy - band_lo) * sw..][..sw];
                     row[lo..hi].fill(pack(shape.colour));
                     if let Some((lines, c)) = &lines {
                         for l in lines {
                             let (a, b) = l.covered(y, xl, xr);
-                            let a = ceil(a * ssf - 0.5).max(lo as f64) as usize;
-                            let b = ceil(b * ssf - 0.5).min(hi as f64) as usize;
+                            let a = sample_at(a, ssf, lo, hi);
+                            let b = sample_at(b, ssf, lo, hi);
                             if a < b {
                                 row[a..b].fill(*c);
                             }
@@ -318,15 +330,20 @@ impl Canvas {
     }
 }
 
-/// `x.ceil()` without the libm call that the baseline x86-64 target makes of it
-/// (it sits in the innermost loop); exact for |x| < 2⁶³.
-fn ceil(x: f64) -> f64 {
-    let t = x as i64 as f64;
-    if t < x {
-        t + 1.0
+/// The first sample (of `ss` per pixel, at sub-pixel centres) at or after pixel
+/// coordinate `x`, clamped to `[lo, hi]`: `ceil(x · ss − ½)` in integers, without the
+/// libm call that the baseline x86-64 target makes of `f64::ceil` (it sits in the
+/// innermost loop).
+fn sample_at(x: f64, ss: f64, lo: usize, hi: usize) -> usize {
+    let v = x * ss - 0.5;
+    // Saturating conversion; exact for |v| < 2⁶³.
+    let t = v as i64;
+    let c = if (t as f64) < v {
+        t.saturating_add(1)
     } else {
         t
-    }
+    };
+    (c.max(lo as i64) as usize).min(hi)
 }
 
 fn pack(c: [u8; 3]) -> u32 {
