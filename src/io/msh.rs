@@ -2,8 +2,8 @@
 //!
 //! ASCII and binary 2.2 files are parsed here (so errors carry line numbers or record
 //! numbers, and every declared count is checked against the bytes left before anything is
-//! allocated); binary 4.1 files go through `mshio` after the same count checks. `$PhysicalNames` (which `mshio` skips) is always
-//! parsed here.
+//! allocated); binary 4.1 files go through `mshio` after the same count checks.
+//! `$PhysicalNames` (which `mshio` skips) is always parsed here.
 //!
 //! Mapping: triangles (type 2) become [`MeshData::triangles`] tagged with the first
 //! physical tag of their surface entity; lines (type 1) become [`MeshData::lines`] tagged
@@ -160,8 +160,8 @@ fn sections(
                 let positions = &mut mesh.positions;
                 nodes = Some(match dialect {
                     Dialect::Text41 => nodes_section(&mut t, positions)?,
-                    Dialect::Text22 => legacy::nodes(&mut t, positions)?,
-                    Dialect::Binary22 => legacy_binary::nodes(&mut t, positions)?,
+                    Dialect::Text22 => legacy::nodes(&mut t, positions, false)?,
+                    Dialect::Binary22 => legacy::nodes(&mut t, positions, true)?,
                 });
             }
             b"$Elements" => {
@@ -659,62 +659,61 @@ fn push_element(mesh: &mut MeshData, ty: i64, v: [u32; 3], phys: u32) {
     }
 }
 
-/// Adds node `tag` at `p` as the next vertex (MSH 2.x), refusing a
-/// non-finite coordinate or a tag seen before; `line` for text files.
-fn add_node(
-    t: &Tokens<'_>,
-    (map, positions): (&mut NodeMap, &mut Vec<[f64; 3]>),
-    tag: u64,
-    p: [f64; 3],
-    line: Option<usize>,
-) -> Result<(), IoError> {
-    let index = positions.len();
-    if !p.iter().all(|c| c.is_finite()) {
-        return Err(IoError::NonFinite {
-            path: t.path.to_path_buf(),
-            vertex: index,
-            line,
-        });
-    }
-    if !map.insert(tag, index as u32) {
-        let msg = format!("node tag {tag} appears twice");
-        return Err(match line {
-            Some(l) => t.err_at(l, msg),
-            None => IoError::Format {
-                path: t.path.to_path_buf(),
-                msg: format!("$Nodes: {msg}"),
-            },
-        });
-    }
-    positions.push(p);
-    Ok(())
-}
-
 mod legacy {
     //! MSH 2.x ASCII: `$Nodes` is `n` then `tag x y z` per node;
     //! `$Elements` is `n` then `tag type ntags tags… nodes…` per element,
     //! the first tag being the physical group (0 or absent: none).
 
-    use super::{add_node, element_nodes, read_element, IoError, MeshData, NodeMap, Tokens};
+    use super::{element_nodes, read_element, IoError, MeshData, NodeMap, Tokens};
 
+    /// `$Nodes`, text or (`binary`) binary records.
     pub(super) fn nodes(
         t: &mut Tokens<'_>,
         positions: &mut Vec<[f64; 3]>,
+        binary: bool,
     ) -> Result<NodeMap, IoError> {
-        // A node takes at least "t x y z\n": 8 bytes.
-        let n = t.count("number of nodes", 8)?;
+        // A node takes at least "t x y z\n" as text (8 bytes), an int and
+        // three doubles in binary (28).
+        let n = t.count("number of nodes", if binary { 28 } else { 8 })?;
         if n > u64::from(u32::MAX) {
             return Err(t.err(format!("{n} nodes exceed the 32-bit vertex index")));
         }
+        if binary {
+            t.rest_of_line();
+        }
         positions.reserve(n as usize);
         let mut map = NodeMap::default();
-        for _ in 0..n {
-            let (tag, tag_line) = t.parse::<u64>("node tag")?;
-            let mut p = [0.0; 3];
-            for c in &mut p {
-                *c = t.f64("node coordinate")?.0;
+        for k in 0..n {
+            let (tag, p, line) = if binary {
+                let (tag, p) = super::legacy_binary::node(t, k, n)?;
+                (tag, p, None)
+            } else {
+                let (tag, tag_line) = t.parse::<u64>("node tag")?;
+                let mut p = [0.0; 3];
+                for c in &mut p {
+                    *c = t.f64("node coordinate")?.0;
+                }
+                (tag, p, Some(tag_line))
+            };
+            let index = positions.len();
+            if !p.iter().all(|c| c.is_finite()) {
+                return Err(IoError::NonFinite {
+                    path: t.path.to_path_buf(),
+                    vertex: index,
+                    line,
+                });
             }
-            add_node(t, (&mut map, positions), tag, p, Some(tag_line))?;
+            if !map.insert(tag, index as u32) {
+                let msg = format!("node tag {tag} appears twice");
+                return Err(match line {
+                    Some(l) => t.err_at(l, msg),
+                    None => IoError::Format {
+                        path: t.path.to_path_buf(),
+                        msg: format!("$Nodes: {msg}"),
+                    },
+                });
+            }
+            positions.push(p);
         }
         t.expect(b"$EndNodes")?;
         Ok(map)
@@ -768,9 +767,7 @@ mod legacy_binary {
     //! binary 4.1. Ints are 4 bytes; only little-endian files with 8-byte
     //! doubles are read.
 
-    use super::{
-        add_node, element_nodes, push_element, IoError, MeshData, NodeData, NodeMap, Tokens,
-    };
+    use super::{element_nodes, push_element, IoError, MeshData, NodeData, NodeMap, Tokens};
 
     /// Takes `N` bytes at the cursor, or names what was cut off.
     fn take<const N: usize>(
@@ -837,30 +834,17 @@ mod legacy_binary {
         super::sections(t, with_data, super::Dialect::Binary22)
     }
 
-    pub(super) fn nodes(
-        t: &mut Tokens<'_>,
-        positions: &mut Vec<[f64; 3]>,
-    ) -> Result<NodeMap, IoError> {
-        let n = t.count("number of nodes", 28)?;
-        if n > u64::from(u32::MAX) {
-            return Err(t.err(format!("{n} nodes exceed the 32-bit vertex index")));
+    /// Node record `k` of `n`: its tag and coordinates.
+    pub(super) fn node(t: &mut Tokens<'_>, k: u64, n: u64) -> Result<(u64, [f64; 3]), IoError> {
+        let what = || format!("$Nodes: node {k} of {n}");
+        let tag = int(t, &what)?;
+        let mut p = [0.0; 3];
+        for c in &mut p {
+            *c = f64::from_le_bytes(take::<8>(t, &what)?);
         }
-        t.rest_of_line();
-        positions.reserve(n as usize);
-        let mut map = NodeMap::default();
-        for k in 0..n {
-            let what = || format!("$Nodes: node {k} of {n}");
-            let tag = int(t, &what)?;
-            let mut p = [0.0; 3];
-            for c in &mut p {
-                *c = f64::from_le_bytes(take::<8>(t, &what)?);
-            }
-            let tag = u64::try_from(tag)
-                .map_err(|_| format_error(t, format!("$Nodes: node {k} has tag {tag}")))?;
-            add_node(t, (&mut map, positions), tag, p, None)?;
-        }
-        t.expect(b"$EndNodes")?;
-        Ok(map)
+        let tag = u64::try_from(tag)
+            .map_err(|_| format_error(t, format!("$Nodes: node {k} has tag {tag}")))?;
+        Ok((tag, p))
     }
 
     pub(super) fn elements(
