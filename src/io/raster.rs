@@ -141,7 +141,8 @@ impl Canvas {
         {
             return;
         }
-        let clip = u32::try_from(self.clips.len() - 1).unwrap_or(u32::MAX);
+        // Clips are only added, so the last one's index stays valid.
+        let clip = (self.clips.len() - 1) as u32;
         let (hw, edge_colour) = edge.map_or((0.0, [0; 3]), |(hw, c)| (hw as f32, c));
         let shape = Shape {
             corners,
@@ -413,7 +414,6 @@ impl InnerLine {
 }
 
 impl Shape {
-    /// The three edge lines of a triangle, with normals pointing inwards.
     /// The corners in double precision.
     fn corners64(&self) -> [[f64; 2]; 4] {
         self.corners.map(|c| c.map(f64::from))
@@ -421,11 +421,7 @@ impl Shape {
 
     /// Its clip rectangle intersected with its bounding box, in pixels `[x0, y0, x1, y1]`.
     fn bounds(&self, clips: &[[f64; 4]]) -> [f64; 4] {
-        let b = clips
-            .get(self.clip as usize)
-            .or(clips.last())
-            .copied()
-            .unwrap_or_default();
+        let b = clips[self.clip as usize];
         let (mut lx, mut ly, mut hx, mut hy) = (
             f64::INFINITY,
             f64::INFINITY,
@@ -438,6 +434,7 @@ impl Shape {
         [b[0].max(lx), b[1].max(ly), b[2].min(hx), b[3].min(hy)]
     }
 
+    /// The three edge lines of a triangle, with normals pointing inwards.
     fn inner_lines(&self, hw: f64) -> [InnerLine; 3] {
         let [a, b, c, _] = self.corners64();
         let area2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);

@@ -254,11 +254,8 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
         .extension()
         .and_then(|e| e.to_str())
         .map(|e| format!("deformed.{e}"));
-    refuse_overwriting_inputs(
-        &run.output,
-        &[run.mesh.clone(), run.motion.clone()],
-        final_name.as_deref(),
-    )?;
+    let inputs = vec![run.mesh.clone(), run.motion.clone()];
+    refuse_overwriting_inputs(&run.output, &inputs, final_name.as_deref())?;
     let (mut mesh, fields) = read_mesh(&run.mesh)?;
     if !mesh.is_planar() {
         return Err(invalid(format!(
@@ -384,7 +381,6 @@ fn run_files(run: &RunArgs) -> Result<u8, Failure> {
             .flat_map(|(_, v)| v.iter().copied())
             .collect()
     };
-    let inputs = vec![run.mesh.clone(), run.motion.clone()];
     let path = |prior: Option<Failed>, common: &Common| {
         let (times, along) = source.schedule(&positions, &edges, frames);
         let p = PathRun {
