@@ -598,6 +598,10 @@ struct WarpLog<'a> {
     fixed: &'a [bool],
     coef: Coefficients,
     symbolic: Option<SymbolicFactor>,
+    /// The last operator and the positions it was assembled on: a sub-step
+    /// retried with half the length starts from the same state, so its
+    /// operator is this one again (only the solve differs).
+    last: Option<(Vec<[f64; 2]>, Femwarp)>,
     femwarp_time: f64,
     untangle_time: f64,
     untangle_it: usize,
@@ -618,6 +622,7 @@ impl<'a> WarpLog<'a> {
             fixed,
             coef,
             symbolic: None,
+            last: None,
             femwarp_time: 0.0,
             untangle_time: 0.0,
             untangle_it: 0,
@@ -633,16 +638,24 @@ impl<'a> WarpLog<'a> {
         target: &[[f64; 2]],
     ) -> Result<Vec<[f64; 2]>, DeformError> {
         let t = Instant::now();
-        let op = Femwarp::with_symbolic(
-            from,
-            self.tris,
-            self.fixed,
-            self.coef,
-            self.symbolic.clone(),
-        )?;
-        if self.symbolic.is_none() {
-            self.symbolic = op.symbolic();
-        }
+        // A stale operator is dropped before the next is built: one factor
+        // alive at a time.
+        let (at, op) = match self.last.take().filter(|(at, _)| at.as_slice() == from) {
+            Some(cached) => cached,
+            None => {
+                let op = Femwarp::with_symbolic(
+                    from,
+                    self.tris,
+                    self.fixed,
+                    self.coef,
+                    self.symbolic.clone(),
+                )?;
+                if self.symbolic.is_none() {
+                    self.symbolic = op.symbolic();
+                }
+                (from.to_vec(), op)
+            }
+        };
         let x = op.solve(target)?;
         self.femwarp_time += t.elapsed().as_secs_f64();
         if self.first.is_none() {
@@ -656,6 +669,7 @@ impl<'a> WarpLog<'a> {
                 f(&x);
             }
         }
+        self.last = Some((at, op));
         Ok(x)
     }
 
