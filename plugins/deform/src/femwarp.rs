@@ -3,8 +3,12 @@
 //! The P1 stiffness matrix of `-α u_xx - β u_yy` is assembled on the
 //! *initial* mesh, split into interior (I) and fixed (B) blocks, and
 //! `A_II x̂_I = -A_IB x̂_B` is solved for both coordinates with one sparse
-//! Cholesky factorization (faer's supernodal/simplicial `Llt`, AMD
-//! fill-reducing ordering) and one two-column solve.
+//! Cholesky factorization (faer's supernodal `Llt`) and one two-column
+//! solve. The fill-reducing ordering of large systems is a geometric nested
+//! dissection ([`crate::ordering`]) rather than faer's AMD, whose analysis
+//! dominated: one factorization with its analysis takes 357 -> 211 ms on
+//! `particles_200k` and 2.75 -> 1.73 s on `particles_1m`, with factors of
+//! 1.06 and 0.93 times the size.
 
 use std::time::Instant;
 
@@ -153,12 +157,26 @@ struct Plan {
     cholesky: Option<SymbolicCholesky<usize>>,
 }
 
+/// Interior vertex count from which the ordering is a nested dissection
+/// instead of AMD. Below it AMD's analysis costs little (12 ms more at
+/// 22K interior vertices) and its factor is smaller, and small meshes keep
+/// the results they had: their untangling follows the last bits of the
+/// FEMWARP solution (the bar in one step untangled in 1270 iterations with
+/// AMD's rounding and 4695 with the dissection's, final maximum IMR 1.39
+/// against 1.53).
+const DISSECTION_FROM: usize = 50_000;
+
 /// Flag of a slot that points into `A_IB`.
 const IB: u32 = 1 << 31;
 
 impl Plan {
     /// The plan and the seconds its symbolic Cholesky analysis took.
-    fn new(triangles: &[[u32; 3]], fixed: &[bool]) -> Result<(Plan, f64), FemwarpError> {
+    fn new(
+        positions: &[[f64; 2]],
+        triangles: &[[u32; 3]],
+        fixed: &[bool],
+        dissection_from: usize,
+    ) -> Result<(Plan, f64), FemwarpError> {
         let n = fixed.len();
         let mut interior_index = vec![u32::MAX; n];
         let mut interior = Vec::new();
@@ -239,8 +257,20 @@ impl Plan {
                 supernodal_flop_ratio_threshold: SUPERNODAL,
                 ..Default::default()
             };
+            let (fwd, inv);
+            let ordering = if ni < dissection_from {
+                SymmetricOrdering::Amd
+            } else {
+                fwd = dissection(positions, &interior, &col_ptr, &row_idx);
+                let mut inverse = vec![0usize; ni];
+                for (k, &v) in fwd.iter().enumerate() {
+                    inverse[v] = k;
+                }
+                inv = inverse;
+                SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(&fwd, &inv, ni))
+            };
             Some(
-                factorize_symbolic_cholesky(pattern, Side::Upper, SymmetricOrdering::Amd, params)
+                factorize_symbolic_cholesky(pattern, Side::Upper, ordering, params)
                     .map_err(|e| FemwarpError::Factorization(format!("{e:?}")))?,
             )
         };
@@ -258,6 +288,47 @@ impl Plan {
         };
         Ok((plan, symbolic_seconds))
     }
+}
+
+/// The nested-dissection order of the interior vertices (interior
+/// numbers), from the upper triangle of `A_II` made symmetric.
+fn dissection(
+    positions: &[[f64; 2]],
+    interior: &[u32],
+    col_ptr: &[usize],
+    row_idx: &[usize],
+) -> Vec<usize> {
+    let ni = interior.len();
+    let mut degree = vec![0usize; ni + 1];
+    for c in 0..ni {
+        for &r in &row_idx[col_ptr[c]..col_ptr[c + 1]] {
+            if r != c {
+                degree[r + 1] += 1;
+                degree[c + 1] += 1;
+            }
+        }
+    }
+    for v in 0..ni {
+        degree[v + 1] += degree[v];
+    }
+    let ptr = degree;
+    let mut fill = ptr.clone();
+    let mut adjacency = vec![0u32; ptr[ni]];
+    for c in 0..ni {
+        for &r in &row_idx[col_ptr[c]..col_ptr[c + 1]] {
+            if r != c {
+                adjacency[fill[r]] = c as u32;
+                fill[r] += 1;
+                adjacency[fill[c]] = r as u32;
+                fill[c] += 1;
+            }
+        }
+    }
+    let points: Vec<[f64; 2]> = interior.iter().map(|&v| positions[v as usize]).collect();
+    crate::ordering::nested_dissection(&points, &ptr, &adjacency)
+        .into_iter()
+        .map(|v| v as usize)
+        .collect()
 }
 
 /// A factorized FEMWARP operator on one mesh; solves for any boundary
@@ -302,6 +373,19 @@ impl Femwarp {
         coef: Coefficients,
         symbolic: Option<SymbolicFactor>,
     ) -> Result<Self, FemwarpError> {
+        Self::build(positions, triangles, fixed, coef, symbolic, DISSECTION_FROM)
+    }
+
+    /// [`Femwarp::with_symbolic`], ordering by nested dissection from
+    /// `dissection_from` interior vertices.
+    fn build(
+        positions: &[[f64; 2]],
+        triangles: &[[u32; 3]],
+        fixed: &[bool],
+        coef: Coefficients,
+        symbolic: Option<SymbolicFactor>,
+        dissection_from: usize,
+    ) -> Result<Self, FemwarpError> {
         let n = positions.len();
         if fixed.len() != n {
             return Err(FemwarpError::Length {
@@ -330,7 +414,7 @@ impl Femwarp {
         let (plan, symbolic_seconds) = match symbolic {
             Some(SymbolicFactor(p)) if p.triangles == triangles && p.fixed == fixed => (p, 0.0),
             _ => {
-                let (p, s) = Plan::new(triangles, fixed)?;
+                let (p, s) = Plan::new(positions, triangles, fixed, dissection_from)?;
                 (Arc::new(p), s)
             }
         };
@@ -586,5 +670,32 @@ mod tests {
         let other = Femwarp::new(&p2, &t2, &fixed2, coef).unwrap();
         let rebuilt = Femwarp::with_symbolic(&q, &t, &fixed, coef, other.symbolic()).unwrap();
         assert_eq!(rebuilt.solve(&moved).unwrap(), fresh.solve(&moved).unwrap());
+    }
+
+    #[test]
+    fn both_orderings_solve_the_same_system() {
+        let (p, t) = grid(24);
+        let fixed = crate::topology::boundary_vertices(p.len(), &t);
+        let coef = Coefficients {
+            alpha: 0.3,
+            beta: 1.0,
+        };
+        let mut moved = p.clone();
+        for (v, m) in moved.iter_mut().enumerate() {
+            if fixed[v] {
+                *m = [m[0] + 0.05 * (3.0 * m[1]).sin(), m[1] + 0.1 * m[0] * m[0]];
+            }
+        }
+        let amd = Femwarp::build(&p, &t, &fixed, coef, None, usize::MAX).unwrap();
+        let nd = Femwarp::build(&p, &t, &fixed, coef, None, 0).unwrap();
+        let (a, b) = (amd.solve(&moved).unwrap(), nd.solve(&moved).unwrap());
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(u, v)| (u[0] - v[0]).abs().max((u[1] - v[1]).abs()))
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-12, "orderings differ by {worst}");
+        // The interior moved (the comparison is not of two copies of `p`).
+        assert!(a.iter().zip(&p).any(|(u, v)| (u[1] - v[1]).abs() > 1e-3));
     }
 }

@@ -27,6 +27,7 @@ pub mod frames;
 pub mod kernels;
 pub mod motion;
 pub mod nlcg;
+mod ordering;
 pub mod output;
 pub mod path;
 pub mod pipeline;
