@@ -103,6 +103,17 @@ pub struct PathOptions {
     /// path (which converges to the method's own tolerance); see the module
     /// docs.
     pub frame_tolerance: f64,
+    /// Most swap + smoothing rounds of an increment that does not end its
+    /// frame (a halved piece, or the head of a one-step fallback): no one
+    /// sees that mesh, and the frame's next increment swaps and smooths on
+    /// from it. `particles_1m` in one step (seven increments in its one
+    /// frame): the frame 47.5 s -> 42.4 s at 1 round instead of 6, final
+    /// IMR average 1.0444 -> 1.0455 and maximum 1.307 -> 1.323 (the
+    /// initial maximum is 1.417); the nine cases of the robustness sweep
+    /// with such increments all still succeed, their worst frames moved by
+    /// −0.02…+0.05 of the initial maximum and their final averages by at
+    /// most 0.004 of the initial.
+    pub inner_rounds: usize,
     /// Over-relaxation of the smoothing's Newton steps in every increment
     /// ([`crate::smooth::SmoothOptions::relaxation`]).
     pub relaxation: f64,
@@ -131,6 +142,7 @@ impl Default for PathOptions {
             adapt: true,
             max_halvings: 7,
             frame_tolerance: 1e-3,
+            inner_rounds: 1,
             relaxation: 1.3,
             first_increment: 1.0,
             head_start: None,
@@ -258,6 +270,8 @@ struct Runner<'a> {
     frame: FrameReport,
     /// The path's last time: the increment that reaches it converges fully.
     end: f64,
+    /// The time the current frame ends at.
+    frame_end: f64,
 }
 
 /// Follows the motion through `times` (`times[0]` is the start, where
@@ -304,6 +318,7 @@ pub fn follow_path<E: From<DeformError>>(
         integral: 1.0,
         frame: empty_frame(),
         end: times.last().copied().unwrap_or(0.0),
+        frame_end: 0.0,
     };
     let mut state = start;
     let first_level = halvings_of(opt.first_increment);
@@ -315,6 +330,7 @@ pub fn follow_path<E: From<DeformError>>(
         r.frame = empty_frame();
         r.frame.frame = k + 1;
         r.frame.time = w[1];
+        r.frame_end = w[1];
         let width = state.data.width;
         for (v, p) in state.positions.iter().enumerate() {
             state.data.values[v * width] = p[0];
@@ -666,6 +682,9 @@ impl Runner<'_> {
             f64::from(method.max_power) / f64::from(method.smooth.power.max(1));
         if t1 != self.end {
             method.smooth.tolerance = method.smooth.tolerance.max(self.opt.frame_tolerance);
+        }
+        if t1 != self.frame_end {
+            method.max_rounds = method.max_rounds.min(self.opt.inner_rounds.max(1));
         }
         let imp = swap_and_smooth(
             &mut state.positions,
