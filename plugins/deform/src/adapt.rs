@@ -167,6 +167,81 @@ pub struct AdaptMesh {
     pub data: VertexData,
 }
 
+impl AdaptMesh {
+    /// Renumbers the mesh for memory locality: the boundary vertices first,
+    /// in their present order, then the interior vertices along a Hilbert
+    /// curve, and the triangles by their smallest vertex. The adaptation
+    /// puts a new vertex in whatever slot a collapse freed, so neighbours
+    /// drift apart in memory frame after frame; on `particles_1m` (one
+    /// frame of seven increments) renumbering before every adaptation
+    /// takes the frame from 42 s to 28 s. The boundary keeps its block and
+    /// order: with the boundary vertices spread along the curve among the
+    /// interior ones, the same frame ended with a fan of two triangles at a
+    /// boundary vertex of IMR 1.54 (the input's maximum is 1.42; 1.32–1.37
+    /// with the boundary first), on Morton and Hilbert orders alike.
+    pub fn renumber_for_locality(&mut self) {
+        let n = self.positions.len();
+        let mut on_boundary = vec![false; n];
+        for &([a, b], _) in &self.boundary {
+            for v in [a, b] {
+                if let Some(f) = on_boundary.get_mut(v as usize) {
+                    *f = true;
+                }
+            }
+        }
+        let keys = halfmesh::geom::hilbert_keys(&self.positions);
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        order.sort_unstable_by_key(|&v| {
+            let v = v as usize;
+            // Boundary vertices sort by index alone, before every interior one.
+            (!on_boundary[v], if on_boundary[v] { 0 } else { keys[v] }, v)
+        });
+        let mut new_of = vec![0u32; n];
+        for (k, &old) in order.iter().enumerate() {
+            new_of[old as usize] = k as u32;
+        }
+        fn permuted<T: Copy>(values: &mut Vec<T>, order: &[u32]) {
+            if values.len() == order.len() {
+                *values = order.iter().map(|&o| values[o as usize]).collect();
+            }
+        }
+        permuted(&mut self.positions, &order);
+        permuted(&mut self.size, &order);
+        permuted(&mut self.size_factor, &order);
+        permuted(&mut self.reference, &order);
+        let w = self.data.width;
+        if w > 0 && self.data.values.len() == n * w {
+            let old = std::mem::take(&mut self.data.values);
+            self.data.values = order
+                .iter()
+                .flat_map(|&o| old[o as usize * w..(o as usize + 1) * w].iter().copied())
+                .collect();
+        }
+        let map = |v: u32| new_of.get(v as usize).copied().unwrap_or(v);
+        let mut tris: Vec<(u32, usize)> = self
+            .triangles
+            .iter()
+            .enumerate()
+            .map(|(i, t)| (t.iter().map(|&v| map(v)).min().unwrap_or(0), i))
+            .collect();
+        tris.sort_unstable();
+        let tagged = self.triangle_tags.len() == self.triangles.len();
+        let (old_t, old_g) = (
+            std::mem::take(&mut self.triangles),
+            std::mem::take(&mut self.triangle_tags),
+        );
+        self.triangles = tris.iter().map(|&(_, i)| old_t[i].map(map)).collect();
+        self.triangle_tags = if tagged {
+            tris.iter().map(|&(_, i)| old_g[i]).collect()
+        } else {
+            old_g
+        };
+        for (e, _) in &mut self.boundary {
+            *e = e.map(map);
+        }
+    }
+}
+
 /// What [`adapt`] did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct AdaptReport {

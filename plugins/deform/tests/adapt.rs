@@ -152,3 +152,110 @@ fn boundary_points_rounded_off_a_slanted_side_still_collapse_and_corners_stay() 
         );
     }
 }
+
+#[test]
+fn renumbering_for_locality_keeps_the_mesh_and_what_its_vertices_carry() {
+    let n = 24;
+    let mut m = grid(n, 1.0);
+    // Scramble the numbering first (a fixed odd stride modulo the count),
+    // so that the renumbering has something to do; tag a side 2 and the
+    // triangles by row, and give every vertex values to carry.
+    let nv = m.positions.len();
+    let stride = 7919 % nv;
+    let scrambled: Vec<u32> = (0..nv).map(|i| ((i * stride) % nv) as u32).collect();
+    let mut p = vec![[0.0; 2]; nv];
+    for (old, &new) in scrambled.iter().enumerate() {
+        p[new as usize] = m.positions[old];
+    }
+    m.positions = p;
+    m.triangles = m
+        .triangles
+        .iter()
+        .map(|t| t.map(|v| scrambled[v as usize]))
+        .collect();
+    m.triangle_tags = (0..m.triangles.len())
+        .map(|t| (t / (2 * n)) as u32)
+        .collect();
+    for (e, tag) in &mut m.boundary {
+        *e = e.map(|v| scrambled[v as usize]);
+        if m.positions[e[0] as usize][1] == 0.0 && m.positions[e[1] as usize][1] == 0.0 {
+            *tag = 2;
+        }
+    }
+    m.reference = m.positions.iter().map(|q| [q[0] + 0.5, q[1]]).collect();
+    m.size = m
+        .positions
+        .iter()
+        .map(|q| 1.0 + q[0] + 100.0 * q[1])
+        .collect();
+    m.size_factor = m.positions.iter().map(|q| q[0] * q[1]).collect();
+    m.data = VertexData {
+        width: 2,
+        values: m.positions.iter().flat_map(|q| [q[1], -q[0]]).collect(),
+    };
+    let spread = |m: &AdaptMesh| -> f64 {
+        let s: u64 = m
+            .triangles
+            .iter()
+            .map(|t| u64::from(t.iter().max().unwrap() - t.iter().min().unwrap()))
+            .sum();
+        s as f64 / m.triangles.len() as f64
+    };
+    let before = m.clone();
+    m.renumber_for_locality();
+    assert_valid(&m);
+    // Every vertex carries its own values.
+    assert_eq!(m.positions.len(), nv);
+    for (v, q) in m.positions.iter().enumerate() {
+        assert_eq!(m.reference[v], [q[0] + 0.5, q[1]]);
+        assert_eq!(m.size[v], 1.0 + q[0] + 100.0 * q[1]);
+        assert_eq!(m.size_factor[v], q[0] * q[1]);
+        assert_eq!(&m.data.values[2 * v..2 * v + 2], &[q[1], -q[0]]);
+    }
+    // The same triangles (as corner positions, with their tags) and the
+    // same tagged boundary edges.
+    let corners = |m: &AdaptMesh| {
+        let mut t: Vec<(Vec<[u64; 2]>, u32)> = m
+            .triangles
+            .iter()
+            .zip(&m.triangle_tags)
+            .map(|(t, &g)| {
+                let mut c: Vec<[u64; 2]> = t
+                    .iter()
+                    .map(|&v| m.positions[v as usize].map(f64::to_bits))
+                    .collect();
+                c.sort_unstable();
+                (c, g)
+            })
+            .collect();
+        t.sort_unstable();
+        t
+    };
+    assert_eq!(corners(&m), corners(&before));
+    let edges = |m: &AdaptMesh| {
+        let mut e: Vec<([[u64; 2]; 2], u32)> = m
+            .boundary
+            .iter()
+            .map(|&(e, g)| (e.map(|v| m.positions[v as usize].map(f64::to_bits)), g))
+            .collect();
+        e.sort_unstable();
+        e
+    };
+    assert_eq!(edges(&m), edges(&before));
+    // Boundary vertices come first, and the triangles are near in memory.
+    let nb = 4 * n;
+    assert!(m
+        .boundary
+        .iter()
+        .all(|(e, _)| e.iter().all(|&v| (v as usize) < nb)));
+    assert!(m
+        .triangles
+        .windows(2)
+        .all(|w| w[0].iter().min() <= w[1].iter().min()));
+    assert!(
+        spread(&m) * 4.0 < spread(&before),
+        "{} -> {}",
+        spread(&before),
+        spread(&m)
+    );
+}
