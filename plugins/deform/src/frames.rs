@@ -82,13 +82,6 @@ use crate::sizing::SizeField;
 use crate::topology::count_inverted;
 use crate::untangle::LocalUntangler;
 
-/// Vertex count from which every adaptation starts by renumbering the mesh
-/// for memory locality ([`AdaptMesh::renumber_for_locality`]). Smaller
-/// meshes are held by the caches in any order: the stirrer's 72 frames
-/// (4K vertices) take 1.39 s either way, and keep the order of their
-/// sweeps and edits, hence their figures.
-const RENUMBER_FROM: usize = 50_000;
-
 /// Where the moving boundary vertices are at a time: given the reference
 /// positions of all vertices, the named groups with their vertices, and the
 /// time, the targets `(vertex, position)` of the moved vertices.
@@ -121,6 +114,12 @@ pub struct PathOptions {
     /// −0.02…+0.05 of the initial maximum and their final averages by at
     /// most 0.004 of the initial.
     pub inner_rounds: usize,
+    /// Vertex count from which every adaptation starts by renumbering the
+    /// mesh for memory locality ([`AdaptMesh::renumber_for_locality`]).
+    /// Smaller meshes are held by the caches in any order: the stirrer's 72
+    /// frames (4K vertices) take 1.39 s either way, and keep the order of
+    /// their sweeps and edits, hence their figures. Default 50,000.
+    pub renumber_from: usize,
     /// Over-relaxation of the smoothing's Newton steps in every increment
     /// ([`crate::smooth::SmoothOptions::relaxation`]).
     pub relaxation: f64,
@@ -150,6 +149,7 @@ impl Default for PathOptions {
             max_halvings: 7,
             frame_tolerance: 1e-3,
             inner_rounds: 1,
+            renumber_from: 50_000,
             relaxation: 1.3,
             first_increment: 1.0,
             head_start: None,
@@ -636,7 +636,7 @@ impl Runner<'_> {
         let method = &self.opt.method;
         self.frame.substeps += 1;
         state.positions = x;
-        if self.opt.adapt && state.positions.len() >= RENUMBER_FROM {
+        if self.opt.adapt && state.positions.len() >= self.opt.renumber_from {
             // The adaptation renumbers anyway; see the method's docs.
             state.renumber_for_locality();
         }

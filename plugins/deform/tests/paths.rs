@@ -43,6 +43,17 @@ fn run_framed(
     frames: usize,
     tolerance: f64,
 ) -> (bool, usize, MeshData, f64, Vec<FrameReport>) {
+    run_with(mesh, motion, frames, tolerance, &PathOptions::default())
+}
+
+/// [`run_framed`] with the loop's settings `opt`.
+fn run_with(
+    mesh: &MeshData,
+    motion: &Motion,
+    frames: usize,
+    tolerance: f64,
+    opt: &PathOptions,
+) -> (bool, usize, MeshData, f64, Vec<FrameReport>) {
     let mut lowest = 1.0f64;
     let n0 = mesh.triangles.len() as f64;
     let s = start(mesh, &[]).unwrap();
@@ -82,7 +93,7 @@ fn run_framed(
         &s.names,
         &times,
         targets.as_ref(),
-        &PathOptions::default(),
+        opt,
         &mut on_frame,
     )
     .unwrap();
@@ -313,6 +324,34 @@ fn a_head_start_on_the_path_skips_the_increments_it_covers() {
         ..on_path
     };
     assert_eq!(run(Some(odd)), 4, "a share no increment ends at");
+}
+
+#[test]
+fn renumbering_before_every_adaptation_keeps_every_frame_valid_and_on_target() {
+    // Large meshes are renumbered for locality before every adaptation;
+    // here the bar's motion in 6 frames, renumbered at any size: every
+    // frame passes the checks of `run_with` (valid, boundary on the
+    // motion's targets, count held), and the last one's boundary groups
+    // and fields come out as in the unrenumbered run.
+    let (mesh, motion) = bench("bar");
+    let renumbered = PathOptions {
+        renumber_from: 0,
+        ..PathOptions::default()
+    };
+    let (ok, n, data, lowest, frames) = run_with(&mesh, &motion, 6, 0.1, &renumbered);
+    assert!(ok && frames.len() == 6);
+    assert!(lowest >= 0.98, "on size {lowest}");
+    let (ok0, n0, data0, _, _) = run_with(&mesh, &motion, 6, 0.1, &PathOptions::default());
+    assert!(ok0);
+    assert!(n.abs_diff(n0) * 20 <= n0, "{n} against {n0} triangles");
+    assert_eq!(data.groups, data0.groups);
+    let line_tags = |d: &MeshData| {
+        let mut t = d.line_tags.clone();
+        t.sort_unstable();
+        t.dedup();
+        t
+    };
+    assert_eq!(line_tags(&data), line_tags(&data0));
 }
 
 #[test]
