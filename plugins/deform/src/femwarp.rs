@@ -5,7 +5,7 @@
 //! `A_II x̂_I = -A_IB x̂_B` is solved for both coordinates with one sparse
 //! Cholesky factorization (faer's supernodal `Llt`) and one two-column
 //! solve. The fill-reducing ordering of large systems is a geometric nested
-//! dissection ([`crate::ordering`]) rather than faer's AMD, whose analysis
+//! dissection (the crate's `ordering` module) rather than faer's AMD, whose analysis
 //! dominated: one factorization with its analysis takes 357 -> 211 ms on
 //! `particles_200k` and 2.75 -> 1.73 s on `particles_1m`, with factors of
 //! 1.06 and 0.93 times the size.
