@@ -26,7 +26,15 @@
 //! `p = 2` one ([`Options::high_tolerance_scale`] = `max_power / power`):
 //! the stirrer 1.41 s to 1.30 s, `particles_200k` 6.6 s to 5.7 s whole,
 //! final averages within ±0.4 % and worst frames within ±4 % of the
-//! initial maximum on eleven paths.
+//! initial maximum on eleven paths. An increment that does not end its
+//! frame runs a single swap + smoothing round
+//! ([`PathOptions::inner_rounds`]).
+//!
+//! **Large meshes.** From [`PathOptions::renumber_from`] vertices, every
+//! adaptation starts by renumbering the mesh along a Hilbert curve
+//! ([`AdaptMesh::renumber_for_locality`]), since the edits scatter
+//! neighbours in memory; FEMWARP orders such systems by nested dissection
+//! ([`crate::femwarp`]).
 //!
 //! **Targets.** An increment's target edge lengths are the size field's
 //! profiles at the vertices' current distances to the bodies
