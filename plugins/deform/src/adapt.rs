@@ -168,6 +168,19 @@ pub struct AdaptMesh {
 }
 
 impl AdaptMesh {
+    /// Whether each vertex is an end of a boundary edge.
+    pub fn boundary_flags(&self) -> Vec<bool> {
+        let mut flags = vec![false; self.positions.len()];
+        for &([a, b], _) in &self.boundary {
+            for v in [a, b] {
+                if let Some(f) = flags.get_mut(v as usize) {
+                    *f = true;
+                }
+            }
+        }
+        flags
+    }
+
     /// Renumbers the mesh for memory locality: the boundary vertices first,
     /// in their present order, then the interior vertices along a Hilbert
     /// curve, and the triangles by their smallest vertex. The adaptation
@@ -181,14 +194,7 @@ impl AdaptMesh {
     /// with the boundary first), on Morton and Hilbert orders alike.
     pub fn renumber_for_locality(&mut self) {
         let n = self.positions.len();
-        let mut on_boundary = vec![false; n];
-        for &([a, b], _) in &self.boundary {
-            for v in [a, b] {
-                if let Some(f) = on_boundary.get_mut(v as usize) {
-                    *f = true;
-                }
-            }
-        }
+        let on_boundary = self.boundary_flags();
         let keys = halfmesh::geom::hilbert_keys(&self.positions);
         let mut order: Vec<u32> = (0..n as u32).collect();
         order.sort_unstable_by_key(|&v| {

@@ -552,7 +552,8 @@ impl Runner<'_> {
         }
         let p = p as u64;
         let groups = groups_of(state, self.names);
-        let mut want: Vec<Option<[f64; 2]>> = boundary_flags(state)
+        let mut want: Vec<Option<[f64; 2]>> = state
+            .boundary_flags()
             .iter()
             .zip(&state.positions)
             .map(|(&b, &q)| b.then_some(q))
@@ -584,7 +585,7 @@ impl Runner<'_> {
         let method = &self.opt.method;
         let groups = groups_of(state, self.names);
         let targets = (self.targets_at)(&state.reference, &groups, t1)?;
-        let fixed = boundary_flags(state);
+        let fixed = state.boundary_flags();
         let mut moved = state.positions.clone();
         for &(v, p) in &targets {
             match moved.get_mut(v as usize) {
@@ -692,7 +693,7 @@ impl Runner<'_> {
             }
             delaunay = Some((swapper, adapted));
         }
-        let fixed = boundary_flags(state);
+        let fixed = state.boundary_flags();
         // Flipped triangles keep their slot's tag: tags only differ across
         // 2D groups, whose shared edges are not worth a constraint here.
         let mut method = method.clone();
@@ -803,15 +804,6 @@ impl Runner<'_> {
 }
 
 /// True for the vertices on the boundary of `m` (they do not move freely).
-fn boundary_flags(m: &AdaptMesh) -> Vec<bool> {
-    let mut fixed = vec![false; m.positions.len()];
-    for &([a, b], _) in &m.boundary {
-        fixed[a as usize] = true;
-        fixed[b as usize] = true;
-    }
-    fixed
-}
-
 fn adapt_error(e: AdaptError) -> DeformError {
     DeformError::Input(e.to_string())
 }
