@@ -132,10 +132,15 @@ pub fn write_snapshots(
     std::fs::create_dir_all(dir).map_err(|e| IoError::io(dir, e))?;
     let inputs: Vec<&Path> = opt.inputs.iter().map(PathBuf::as_path).collect();
     let case = case_name(&opt.inputs);
-    let per_snapshot: Vec<Result<Vec<PathBuf>, IoError>> = snapshots
+    let jobs: Vec<(usize, usize)> = (0..snapshots.len())
+        .flat_map(|k| (0..parts(opt)).map(move |part| (k, part)))
+        .collect();
+    let per_snapshot: Vec<Result<Vec<PathBuf>, IoError>> = jobs
         .par_iter()
-        .enumerate()
-        .map(|(k, s)| write_one(dir, base, initial, k, s, opt, &inputs, &case))
+        .map(|&(k, part)| {
+            let s = &snapshots[k];
+            write_part(dir, base, initial, k, s, opt, &inputs, &case, part)
+        })
         .collect();
     let mut written = Vec::new();
     for r in per_snapshot {
@@ -166,9 +171,16 @@ pub fn write_final_snapshot(
     Ok(Some(path))
 }
 
-/// The VTK file and pictures of snapshot `k`.
+/// The files of one snapshot come in independent parts (the VTK file, the
+/// picture, the zoomed picture), so two threads can share a snapshot's work.
+fn parts(opt: &OutputOptions) -> usize {
+    2 + usize::from(opt.zoom.is_some())
+}
+
+/// Part `part` of snapshot `k`'s files (see [`parts`]): 0 the VTK file,
+/// 1 the picture, 2 the zoomed one (each PNG, with SVG when asked).
 #[allow(clippy::too_many_arguments)]
-fn write_one(
+fn write_part(
     dir: &Path,
     base: &MeshData,
     initial: &[[f64; 2]],
@@ -177,50 +189,51 @@ fn write_one(
     opt: &OutputOptions,
     inputs: &[&Path],
     case: &str,
+    part: usize,
 ) -> Result<Vec<PathBuf>, IoError> {
-    let mut written = Vec::new();
     let mesh = with_snapshot(base, s);
     let stem = format!("{k:02}_{}", s.label);
-    let disp: Vec<[f64; 3]> = s
-        .positions
-        .iter()
-        .zip(initial)
-        .map(|(p, q)| [p[0] - q[0], p[1] - q[1], 0.0])
-        .collect();
-    let extras = VtkExtras {
-        point_vectors: vec![("displacement".into(), disp)],
-        ..Default::default()
-    };
-    let vtk = dir.join(format!("{stem}.vtk"));
-    write_vtk(&vtk, &mesh, &extras, inputs)?;
-    written.push(vtk);
-    let title = format!("{case} · step {}", step_title(k, s.label));
-    let mut views = vec![(stem.clone(), None, title.clone())];
-    if let Some(z) = opt.zoom {
-        views.push((format!("{stem}_zoom"), Some(z), format!("{title} (zoom)")));
-    }
-    for (name, window, title) in views {
-        let ro = RenderOptions {
-            window,
-            title: Some(title),
+    if part == 0 {
+        let disp: Vec<[f64; 3]> = s
+            .positions
+            .iter()
+            .zip(initial)
+            .map(|(p, q)| [p[0] - q[0], p[1] - q[1], 0.0])
+            .collect();
+        let extras = VtkExtras {
+            point_vectors: vec![("displacement".into(), disp)],
             ..Default::default()
         };
-        let png = dir.join(format!("{name}.png"));
-        let bytes = png_to_bytes(&mesh, &ro).map_err(|msg| IoError::Invalid {
-            path: png.clone(),
+        let vtk = dir.join(format!("{stem}.vtk"));
+        write_vtk(&vtk, &mesh, &extras, inputs)?;
+        return Ok(vec![vtk]);
+    }
+    let title = format!("{case} · step {}", step_title(k, s.label));
+    let (name, window, title) = match (part, opt.zoom) {
+        (1, _) => (stem, None, title),
+        (_, Some(z)) => (format!("{stem}_zoom"), Some(z), format!("{title} (zoom)")),
+        _ => return Ok(Vec::new()),
+    };
+    let ro = RenderOptions {
+        window,
+        title: Some(title),
+        ..Default::default()
+    };
+    let png = dir.join(format!("{name}.png"));
+    let bytes = png_to_bytes(&mesh, &ro).map_err(|msg| IoError::Invalid {
+        path: png.clone(),
+        msg,
+    })?;
+    write_atomic(&png, inputs, |w| w.write_all(&bytes))?;
+    let mut written = vec![png];
+    if opt.svg {
+        let svg = dir.join(format!("{name}.svg"));
+        let text = svg_to_string(&mesh, &ro).map_err(|msg| IoError::Invalid {
+            path: svg.clone(),
             msg,
         })?;
-        write_atomic(&png, inputs, |w| w.write_all(&bytes))?;
-        written.push(png);
-        if opt.svg {
-            let svg = dir.join(format!("{name}.svg"));
-            let text = svg_to_string(&mesh, &ro).map_err(|msg| IoError::Invalid {
-                path: svg.clone(),
-                msg,
-            })?;
-            write_atomic(&svg, inputs, |w| w.write_all(text.as_bytes()))?;
-            written.push(svg);
-        }
+        write_atomic(&svg, inputs, |w| w.write_all(text.as_bytes()))?;
+        written.push(svg);
     }
     Ok(written)
 }
@@ -276,9 +289,11 @@ pub type Written = (crate::Deformed, Result<Vec<PathBuf>, IoError>);
 /// Runs the one-shot deformation of `base` with `targets` while a second
 /// thread writes every snapshot as it comes: the initial and moved meshes
 /// during step 1, each step's mesh during the next steps. The histogram,
-/// a differing final mesh and `deformed.<ext>` follow the run. The files
-/// are those of [`write_snapshots`], byte for byte (each depends on its
-/// snapshot alone); `progress` is called after every step.
+/// a differing final mesh and `deformed.<ext>` (not for a run that the
+/// increments will follow, [`crate::Options::increments_follow`]) follow
+/// the run; once it is done, its thread helps write the queued snapshots.
+/// The files are those of [`write_snapshots`], byte for byte (each depends
+/// on its snapshot alone); `progress` is called after every step.
 pub fn deform_and_write(
     dir: &Path,
     base: &MeshData,
@@ -310,44 +325,53 @@ pub fn deform_and_write(
         )?;
         return Ok((d, Err(IoError::io(dir, e))));
     }
-    let (tx, rx) = std::sync::mpsc::channel::<(usize, StepSnapshot)>();
-    std::thread::scope(|scope| {
-        let (initial, inputs, case) = (&initial, &inputs, &case);
-        let writer = scope.spawn(move || -> Result<Vec<PathBuf>, IoError> {
-            let mut written = Vec::new();
-            let mut failed = None;
-            for (k, s) in rx {
-                if failed.is_some() {
-                    continue; // drain, so the run never blocks on a full queue
-                }
-                let snap = Snapshot {
-                    label: &s.name,
-                    positions: &s.positions,
-                    triangles: &s.triangles,
-                };
-                match write_one(dir, base, initial, k, &snap, out, inputs, case) {
-                    Ok(w) => written.extend(w),
-                    Err(e) => failed = Some(e),
-                }
+    // Snapshot `k`, part of its files.
+    type Job = (usize, usize, std::sync::Arc<StepSnapshot>);
+    let (tx, rx) = std::sync::mpsc::channel::<Job>();
+    // Both threads take parts of snapshots off this queue: the writer from
+    // the start, the run's thread once the run is done, so what is still
+    // queued then is written two at a time.
+    let queue = std::sync::Mutex::new(rx);
+    let failed = std::sync::atomic::AtomicBool::new(false);
+    let drain = || {
+        let mut done = Vec::new();
+        loop {
+            let next = queue.lock().ok().and_then(|rx| rx.recv().ok());
+            let Some((k, part, s)) = next else { break };
+            if failed.load(std::sync::atomic::Ordering::Relaxed) {
+                continue; // drain, so the run never blocks on a full queue
             }
-            failed.map_or(Ok(written), Err)
-        });
+            let snap = Snapshot {
+                label: &s.name,
+                positions: &s.positions,
+                triangles: &s.triangles,
+            };
+            let r = write_part(dir, base, &initial, k, &snap, out, &inputs, &case, part);
+            if r.is_err() {
+                failed.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
+            done.push(((k, part), r));
+        }
+        done
+    };
+    std::thread::scope(|scope| {
+        let writer = scope.spawn(drain);
         let send = |k: usize, name: &str, p: &[[f64; 2]], t: &[[u32; 3]]| {
-            // A writer that stopped early has its error; the run goes on.
-            let _ = tx.send((
-                k,
-                StepSnapshot {
-                    name: name.into(),
-                    positions: p.to_vec(),
-                    triangles: t.to_vec(),
-                },
-            ));
+            let snap = std::sync::Arc::new(StepSnapshot {
+                name: name.into(),
+                positions: p.to_vec(),
+                triangles: t.to_vec(),
+            });
+            for part in 0..parts(out) {
+                // A writer that stopped early has its error; the run goes on.
+                let _ = tx.send((k, part, snap.clone()));
+            }
         };
-        send(0, "initial", initial, &base.triangles);
+        send(0, "initial", &initial, &base.triangles);
         send(1, "boundary_moved", &moved, &base.triangles);
         let mut k = 2;
         let run = deform_observed(
-            initial,
+            &initial,
             &base.triangles,
             targets,
             &opt,
@@ -373,11 +397,11 @@ pub fn deform_and_write(
             send(k, "final", &d.positions, &d.triangles);
         }
         drop(tx);
-        // The histogram and the final mesh while the writer drains.
+        // The histogram and the final mesh while the writer works on.
         let mut all = vec![
             Snapshot {
                 label: "initial",
-                positions: initial,
+                positions: &initial,
                 triangles: &base.triangles,
             },
             Snapshot {
@@ -401,18 +425,38 @@ pub fn deform_and_write(
         if differs {
             all.push(last);
         }
+        // A run that the increments will follow gets its final mesh from
+        // them: this one's would only be written over.
+        let followed =
+            opt.increments_follow && (!d.report.success || d.report.quality_shortfall().is_some());
         let tail = (|| {
-            let mut w = write_histogram(dir, &all, out, inputs, case)?;
-            w.extend(write_final_snapshot(dir, base, &last, out, inputs)?);
+            let mut w = write_histogram(dir, &all, out, &inputs, &case)?;
+            if !followed {
+                w.extend(write_final_snapshot(dir, base, &last, out, &inputs)?);
+            }
             Ok(w)
         })();
-        let steps = writer
-            .join()
-            .unwrap_or_else(|_| Err(IoError::io(dir, std::io::Error::other("writer panicked"))));
-        let files = steps.and_then(|mut w| {
-            w.extend(tail?);
-            Ok(w)
-        });
+        let mut steps = drain();
+        match writer.join() {
+            Ok(w) => steps.extend(w),
+            Err(_) => {
+                let e = IoError::io(dir, std::io::Error::other("writer panicked"));
+                steps.push(((usize::MAX, 0), Err(e)));
+            }
+        }
+        // Files in snapshot order, whichever thread wrote them; the first
+        // snapshot that failed is the error.
+        steps.sort_by_key(|s| s.0);
+        let files = steps
+            .into_iter()
+            .try_fold(Vec::new(), |mut all, (_, w)| {
+                all.extend(w?);
+                Ok(all)
+            })
+            .and_then(|mut w| {
+                w.extend(tail?);
+                Ok(w)
+            });
         Ok((d, files))
     })
 }

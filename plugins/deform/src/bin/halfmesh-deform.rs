@@ -25,6 +25,7 @@ use halfmesh_deform::pipeline::{deform_with_progress, CoefficientChoice, HeadSta
 use halfmesh_deform::report::{MeshSize, Report, StepReport};
 use halfmesh_deform::{demo, Deformed};
 use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -1066,22 +1067,29 @@ fn execute(
                 triangles: &tris,
             });
         }
-        let mut v = Vec::new();
         std::fs::create_dir_all(out).map_err(|e| invalid(format!("{}: {e}", out.display())))?;
         let refs: Vec<&Path> = oo.inputs.iter().map(PathBuf::as_path).collect();
-        for s in &snapshots {
-            let m = halfmesh_deform::output::with_snapshot(mesh, s);
-            let p = out.join(format!("{}.vtk", s.label));
-            io::vtk::write_vtk(&p, &m, &Default::default(), &refs).map_err(invalid)?;
-            v.push(p);
+        // Each file depends on its snapshot alone: written two at a time.
+        let mut v = snapshots
+            .par_iter()
+            .map(|s| {
+                let m = halfmesh_deform::output::with_snapshot(mesh, s);
+                let p = out.join(format!("{}.vtk", s.label));
+                io::vtk::write_vtk(&p, &m, &Default::default(), &refs).map(|()| p)
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(invalid)?;
+        // The final mesh in the input's format, as with pictures (unless
+        // the increments follow and write theirs).
+        let followed = allow_fallback && (!report.success || report.quality_shortfall().is_some());
+        if !followed {
+            let last = Snapshot {
+                label: "final",
+                positions: &x,
+                triangles: &tris,
+            };
+            v.extend(write_final_snapshot(out, mesh, &last, &oo, &refs).map_err(invalid)?);
         }
-        // The final mesh in the input's format, as with pictures.
-        let last = Snapshot {
-            label: "final",
-            positions: &x,
-            triangles: &tris,
-        };
-        v.extend(write_final_snapshot(out, mesh, &last, &oo, &refs).map_err(invalid)?);
         (report, v, head_start)
     } else {
         // Each step's files are written while the next steps run.
