@@ -151,6 +151,61 @@ impl Chunks<'_> {
     }
 }
 
+impl Chunks<'_> {
+    /// Lines `0..n`, line `i` written by `item` (without its newline): the
+    /// lines are formatted in parallel, [`PIECE`] to a piece and a bounded
+    /// window of pieces at a time, and written in order, so the text is
+    /// the sequential one byte for byte and memory stays bounded.
+    fn lines(
+        &mut self,
+        n: usize,
+        item: &(dyn Fn(&mut String, usize) + Sync),
+    ) -> std::io::Result<()> {
+        use rayon::prelude::*;
+        let piece = |lo: usize, hi: usize| {
+            let mut s = String::with_capacity((hi - lo) * 24);
+            for i in lo..hi {
+                item(&mut s, i);
+                s.push('\n');
+            }
+            s
+        };
+        if n <= PIECE {
+            self.s.push_str(&piece(0, n));
+            return self.flush_full();
+        }
+        self.w.write_all(self.s.as_bytes())?;
+        self.s.clear();
+        let mut lo = 0;
+        while lo < n {
+            let hi = (lo + PIECE * WINDOW).min(n);
+            let starts: Vec<usize> = (lo..hi).step_by(PIECE).collect();
+            let texts: Vec<String> = starts
+                .par_iter()
+                .map(|&a| piece(a, (a + PIECE).min(hi)))
+                .collect();
+            for t in &texts {
+                self.w.write_all(t.as_bytes())?;
+            }
+            lo = hi;
+        }
+        Ok(())
+    }
+
+    fn flush_full(&mut self) -> std::io::Result<()> {
+        if self.s.len() >= CHUNK {
+            self.w.write_all(self.s.as_bytes())?;
+            self.s.clear();
+        }
+        Ok(())
+    }
+}
+
+/// Lines per piece of [`Chunks::lines`].
+const PIECE: usize = 8192;
+/// Pieces formatted at once by [`Chunks::lines`] (a few megabytes of text).
+const WINDOW: usize = 32;
+
 /// Writes the VTK text of `mesh` (see [`vtk_to_string`]) into `w`.
 pub fn write_vtk_to(
     w: &mut dyn Write,
@@ -166,81 +221,62 @@ pub fn write_vtk_to(
     c.s.push_str("# vtk DataFile Version 3.0\nhalfmesh\nASCII\nDATASET UNSTRUCTURED_GRID\n");
     let _ = write!(c.s, "POINTS {np} double");
     c.line_done()?;
-    let triple = |c: &mut Chunks, p: &[f64; 3]| {
-        fmt_f64(&mut c.s, p[0]);
-        c.s.push(' ');
-        fmt_f64(&mut c.s, p[1]);
-        c.s.push(' ');
-        fmt_f64(&mut c.s, p[2]);
-        c.line_done()
+    let triple = |s: &mut String, p: &[f64; 3]| {
+        fmt_f64(s, p[0]);
+        s.push(' ');
+        fmt_f64(s, p[1]);
+        s.push(' ');
+        fmt_f64(s, p[2]);
     };
-    for p in &mesh.positions {
-        triple(&mut c, p)?;
-    }
+    c.lines(np, &|s, i| triple(s, &mesh.positions[i]))?;
     let _ = write!(c.s, "CELLS {nc} {}", 4 * nc);
     c.line_done()?;
-    for t in &mesh.triangles {
-        c.s.push_str("3 ");
-        fmt_u32(&mut c.s, t[0]);
-        c.s.push(' ');
-        fmt_u32(&mut c.s, t[1]);
-        c.s.push(' ');
-        fmt_u32(&mut c.s, t[2]);
-        c.line_done()?;
-    }
+    c.lines(nc, &|s, i| {
+        let t = mesh.triangles[i];
+        s.push_str("3 ");
+        fmt_u32(s, t[0]);
+        s.push(' ');
+        fmt_u32(s, t[1]);
+        s.push(' ');
+        fmt_u32(s, t[2]);
+    })?;
     let _ = write!(c.s, "CELL_TYPES {nc}");
     c.line_done()?;
-    for _ in 0..nc {
-        c.s.push('5');
-        c.line_done()?;
-    }
+    c.lines(nc, &|s, _| s.push('5'))?;
     let _ = write!(c.s, "CELL_DATA {nc}");
     c.line_done()?;
-    let int_array = |c: &mut Chunks, name: &str, vals: &mut dyn Iterator<Item = u32>| {
+    let int_array = |c: &mut Chunks, name: &str, n: usize, val: &(dyn Fn(usize) -> u32 + Sync)| {
         let _ = write!(c.s, "SCALARS {name} int 1\nLOOKUP_TABLE default");
         c.line_done()?;
-        for v in vals {
-            fmt_u32(&mut c.s, v);
-            c.line_done()?;
-        }
-        Ok::<(), std::io::Error>(())
+        c.lines(n, &|s, i| fmt_u32(s, val(i)))
     };
-    let float_array = |c: &mut Chunks, name: &str, vals: &mut dyn Iterator<Item = f64>| {
-        let _ = write!(
-            c.s,
-            "SCALARS {} double 1\nLOOKUP_TABLE default",
-            array_name(name)
-        );
-        c.line_done()?;
-        for v in vals {
-            fmt_f64(&mut c.s, v);
+    let float_array =
+        |c: &mut Chunks, name: &str, n: usize, val: &(dyn Fn(usize) -> f64 + Sync)| {
+            let _ = write!(
+                c.s,
+                "SCALARS {} double 1\nLOOKUP_TABLE default",
+                array_name(name)
+            );
             c.line_done()?;
-        }
-        Ok::<(), std::io::Error>(())
-    };
-    int_array(&mut c, "tag", &mut mesh.triangle_tags.iter().copied())?;
+            c.lines(n, &|s, i| fmt_f64(s, val(i)))
+        };
+    let tags = &mesh.triangle_tags;
+    int_array(&mut c, "tag", tags.len(), &|i| tags[i])?;
     if quality && mesh.is_planar() {
         let p2 = mesh.positions_2d();
-        let corners = |t: &[u32; 3]| t.map(|k| p2.get(k as usize).copied().unwrap_or([0.0; 2]));
-        float_array(
-            &mut c,
-            "imr",
-            &mut mesh.triangles.iter().map(|t| {
-                let [a, b, d] = corners(t);
-                imr(a, b, d).min(IMR_CAP)
-            }),
-        )?;
-        int_array(
-            &mut c,
-            "inverted",
-            &mut mesh.triangles.iter().map(|t| {
-                let [a, b, d] = corners(t);
-                u32::from(orient2d(a, b, d) <= 0.0)
-            }),
-        )?;
+        let corners =
+            |i: usize| mesh.triangles[i].map(|k| p2.get(k as usize).copied().unwrap_or([0.0; 2]));
+        float_array(&mut c, "imr", nc, &|i| {
+            let [a, b, d] = corners(i);
+            imr(a, b, d).min(IMR_CAP)
+        })?;
+        int_array(&mut c, "inverted", nc, &|i| {
+            let [a, b, d] = corners(i);
+            u32::from(orient2d(a, b, d) <= 0.0)
+        })?;
     }
     for (name, v) in extras.cell_scalars.iter().filter(|(_, v)| v.len() == nc) {
-        float_array(&mut c, name, &mut v.iter().copied())?;
+        float_array(&mut c, name, nc, &|i| v[i])?;
     }
     let ps: Vec<_> = extras
         .point_scalars
@@ -256,14 +292,12 @@ pub fn write_vtk_to(
         let _ = write!(c.s, "POINT_DATA {np}");
         c.line_done()?;
         for (name, v) in ps {
-            float_array(&mut c, name, &mut v.iter().copied())?;
+            float_array(&mut c, name, np, &|i| v[i])?;
         }
         for (name, v) in pv {
             let _ = write!(c.s, "VECTORS {} double", array_name(name));
             c.line_done()?;
-            for d in v {
-                triple(&mut c, d)?;
-            }
+            c.lines(np, &|s, i| triple(s, &v[i]))?;
         }
     }
     c.finish()
@@ -890,6 +924,65 @@ mod tests {
             Some(extras.point_vectors[0].1.as_slice())
         );
         assert_eq!(x.point_scalars, extras.point_scalars);
+    }
+
+    /// A mesh with more cells than one window of parallel pieces: the text
+    /// is the same on one and two threads, and reads back as written, in
+    /// order, with one line per number group.
+    #[test]
+    fn large_meshes_are_formatted_in_order_on_any_thread_count() {
+        let w = 381usize;
+        let id = |i: usize, j: usize| (j * w + i) as u32;
+        let mut m = MeshData::default();
+        for j in 0..w {
+            for i in 0..w {
+                m.positions
+                    .push([i as f64 / 3.0, j as f64 * 0.1 + (i % 7) as f64 * 1e-3, 0.0]);
+            }
+        }
+        for j in 0..w - 1 {
+            for i in 0..w - 1 {
+                m.triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                m.triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        m.triangle_tags = (0..m.triangles.len() as u32).map(|t| t % 5).collect();
+        assert!(m.triangles.len() > PIECE * WINDOW);
+        let extras = VtkExtras {
+            point_vectors: vec![(
+                "velocity".into(),
+                m.positions.iter().map(|p| [p[1], -p[0], 0.0]).collect(),
+            )],
+            point_scalars: vec![(
+                "h".into(),
+                (0..m.positions.len()).map(|v| v as f64 * 0.5).collect(),
+            )],
+            ..VtkExtras::default()
+        };
+        let on = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| vtk_to_string(&m, &extras, true))
+        };
+        let text = on(2);
+        assert!(text == on(1), "the text differs between 1 and 2 threads");
+        // 18 header lines; per point its position, `h` and velocity; per
+        // cell its connectivity, type, tag, IMR and inverted flag.
+        let lines = 18 + 3 * m.positions.len() + 5 * m.triangles.len();
+        assert_eq!(text.lines().count(), lines);
+        let (back, x) = read_vtk_bytes(text.as_bytes(), "t.vtk").unwrap();
+        assert_eq!(back.positions, m.positions);
+        assert_eq!(back.triangles, m.triangles);
+        assert_eq!(back.triangle_tags, m.triangle_tags);
+        assert_eq!(x.point_scalars, extras.point_scalars);
+        assert_eq!(
+            x.point_vector("velocity"),
+            Some(extras.point_vectors[0].1.as_slice())
+        );
+        let inverted = x.cell_scalar("inverted").unwrap();
+        assert!(inverted.iter().all(|&v| v == 0.0));
     }
 
     #[test]
