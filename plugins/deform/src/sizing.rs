@@ -239,8 +239,10 @@ impl SizeField {
         tags.dedup();
         let mut all = len.clone();
         let fallback = quantile(&mut all, 0.5);
+        // One front over the whole mesh per group, independent: in
+        // parallel (the collected order is the tags' order).
         let profiles = tags
-            .into_iter()
+            .into_par_iter()
             .map(|tag| {
                 let d = distances_to(positions, &nb, boundary, tag, f64::INFINITY);
                 let mut s: Vec<(f64, f64)> = d
@@ -538,12 +540,15 @@ impl Nearest {
     }
 }
 
+/// The value of rank `round((len − 1) · q)` in `v` (reordered), by
+/// selection: the value a full sort gives, in linear time (the fit takes
+/// the median of every edge's ratio).
 fn quantile(v: &mut [f64], q: f64) -> f64 {
     if v.is_empty() {
         return 0.0;
     }
-    v.sort_unstable_by(f64::total_cmp);
-    v[((v.len() - 1) as f64 * q).round() as usize]
+    let k = ((v.len() - 1) as f64 * q).round() as usize;
+    *v.select_nth_unstable_by(k, f64::total_cmp).1
 }
 
 #[cfg(test)]

@@ -604,7 +604,7 @@ fn run_path(
     let mut worst: Option<((usize, f64), usize, Distribution)> = None;
     let initial = QualityStats::of(&start.state.positions, &start.state.triangles);
     let (sender, frames_out) = std::sync::mpsc::sync_channel::<FrameOutput>(1);
-    let (outcome, anim) = std::thread::scope(|s| {
+    let (outcome, anim, final_written) = std::thread::scope(|s| {
         // The VTK frames and the animation, in frame order (byte for byte
         // what writing them here would give), one frame behind the work.
         let writer = s.spawn(|| -> Result<Option<AnimationWriter>, Failure> {
@@ -666,12 +666,25 @@ fn run_path(
             )
         });
         drop(sender);
+        // The final mesh in the input's format while the writer finishes
+        // the last frame.
+        let final_written = match (&outcome, &final_name) {
+            (Ok(o), Some(name)) => {
+                let carried = fields_of(&o.mesh, &start.fields);
+                let m = to_mesh_data(&o.mesh, run.mesh);
+                halfmesh_deform::path::write_final(&out.join(name), &m, &carried, &refs)
+                    .map(|()| true)
+                    .map_err(invalid)
+            }
+            _ => Ok(false),
+        };
         let anim = writer
             .join()
             .unwrap_or_else(|_| Err(invalid("the output thread panicked")));
         // The writer's error is the cause of a failed send.
         let anim = anim?;
-        outcome.map(|o| (o, anim))
+        let final_written = final_written?;
+        outcome.map(|o| (o, anim, final_written))
     })?;
     if let Some(b) = bar {
         b.finish_and_clear();
@@ -728,13 +741,7 @@ fn run_path(
     }
     text.push_str("  </Collection>\n</VTKFile>\n");
     io::write_atomic(&pvd, &refs, |w| w.write_all(text.as_bytes())).map_err(invalid)?;
-    let final_mesh = to_mesh_data(&outcome.mesh, run.mesh);
-    if let Some(name) = &final_name {
-        let carried = fields_of(&outcome.mesh, &start.fields);
-        halfmesh_deform::path::write_final(&out.join(name), &final_mesh, &carried, &refs)
-            .map_err(invalid)?;
-        written += 1;
-    }
+    written += usize::from(final_written);
     let report = Report {
         mesh: MeshSize {
             triangles: outcome.mesh.triangles.len(),
