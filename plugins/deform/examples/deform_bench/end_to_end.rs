@@ -178,7 +178,8 @@ pub fn run(cases: &[String]) {
         notes.push(per_file_costs(&mesh, final_snapshot.as_ref(), &out, n));
         let _ = std::fs::remove_dir_all(&out);
     }
-    println!("(out/st: the run with every output over the same run without (measured first), target <= 1.3; read excluded)");
+    println!("(out/st: the run with every output over the same run without (measured first), read excluded; target <= 1.3)");
+    println!("(rows run through the command line: its wall time over the seconds of the steps and frames in its report, so reading, checking the input and the path's set-up count with the outputs)");
     for n in notes {
         println!("{n}");
     }
