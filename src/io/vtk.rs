@@ -139,19 +139,13 @@ struct Chunks<'a> {
 impl Chunks<'_> {
     fn line_done(&mut self) -> std::io::Result<()> {
         self.s.push('\n');
-        if self.s.len() >= CHUNK {
-            self.w.write_all(self.s.as_bytes())?;
-            self.s.clear();
-        }
-        Ok(())
+        self.flush_full()
     }
 
     fn finish(self) -> std::io::Result<()> {
         self.w.write_all(self.s.as_bytes())
     }
-}
 
-impl Chunks<'_> {
     /// Lines `0..n`, line `i` written by `item` (without its newline): the
     /// lines are formatted in parallel, [`PIECE`] to a piece and a bounded
     /// window of pieces at a time, and written in order, so the text is

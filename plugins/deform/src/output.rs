@@ -427,8 +427,7 @@ pub fn deform_and_write(
         }
         // A run that the increments will follow gets its final mesh from
         // them: this one's would only be written over.
-        let followed =
-            opt.increments_follow && (!d.report.success || d.report.quality_shortfall().is_some());
+        let followed = opt.increments_follow && d.report.needs_increments();
         let tail = (|| {
             let mut w = write_histogram(dir, &all, out, &inputs, &case)?;
             if !followed {

@@ -83,6 +83,13 @@ impl Report {
         })
     }
 
+    /// Whether a one-step run hands over to increments along the path: it
+    /// left triangles inverted, or its mesh misses the quality targets
+    /// ([`Report::quality_shortfall`]).
+    pub fn needs_increments(&self) -> bool {
+        !self.success || self.quality_shortfall().is_some()
+    }
+
     /// The share of the motion the first untangled sub-step of steps 1–2
     /// covered (1 when the whole motion untangled at once), from the
     /// untangling step's `first_substep` detail; `None` when no sub-step

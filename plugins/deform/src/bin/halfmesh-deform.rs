@@ -1088,7 +1088,7 @@ fn execute(
             .map_err(invalid)?;
         // The final mesh in the input's format, as with pictures (unless
         // the increments follow and write theirs).
-        let followed = allow_fallback && (!report.success || report.quality_shortfall().is_some());
+        let followed = allow_fallback && report.needs_increments();
         if !followed {
             let last = Snapshot {
                 label: "final",
@@ -1107,7 +1107,7 @@ fn execute(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    if allow_fallback && (!report.success || report.quality_shortfall().is_some()) {
+    if allow_fallback && report.needs_increments() {
         // The caller follows the motion in increments instead.
         return Ok(Err(Failed {
             report,
