@@ -56,6 +56,20 @@
 //! walking a square while it turns and three discs closing on each other
 //! and back, every frame stays within −6.0 %…+5.8 %.
 //!
+//! **Repair at a frame's end.** An adaptation sees the increment's
+//! untangled positions, before the smoothing moves them; where a gap
+//! nearly closes, the smoothing then pushes interior vertices into the gap
+//! and the flat triangles there are left with edges the adaptation would
+//! have split or collapsed at the smoothed positions. So a frame that ends
+//! with its worst triangle above [`PathOptions::repair_above`] times the
+//! initial maximum is adapted and smoothed again from where it ended, at
+//! most [`PathOptions::repair_passes`] times, while that helps. Measured on
+//! a disc of radius 0.4 driven toward a wall (edge 0.04) to 2 %, 1 % and
+//! 0.5 % of its gap of 0.6: the worst frame's maximum over the initial
+//! went 1.55 → 1.12, 2.36 → 1.25, 4.29 → 1.55 in one frame and 1.30 →
+//! 1.12, 2.01 → 1.12, 3.42 → 1.55 in ten. Paths whose frames end below the
+//! threshold never run it.
+//!
 //! An increment that cannot be untangled is halved, and each half gets the
 //! whole method, recursively, at most [`PathOptions::max_halvings`] times.
 //! The first frame may start from a smaller piece
@@ -87,6 +101,7 @@ use crate::motion::{bbox_diagonal, MotionError};
 use crate::pipeline::{swap_and_smooth, CoefficientChoice, DeformError, HeadStart, Options};
 use crate::report::Report;
 use crate::sizing::SizeField;
+use crate::smooth::imr_value;
 use crate::topology::count_inverted;
 use crate::untangle::LocalUntangler;
 
@@ -122,6 +137,14 @@ pub struct PathOptions {
     /// −0.02…+0.05 of the initial maximum and their final averages by at
     /// most 0.004 of the initial.
     pub inner_rounds: usize,
+    /// A frame's end is repaired (see the module docs) when its largest IMR
+    /// exceeds this many times the initial mesh's largest. Default 1.25:
+    /// under the 1.5 that counts as a bad frame, above every frame of the
+    /// bench's paths (at most 1.07).
+    pub repair_above: f64,
+    /// At most this many repairs per frame (default 3; the gap cases of the
+    /// module docs needed one or two).
+    pub repair_passes: usize,
     /// Vertex count from which every adaptation starts by renumbering the
     /// mesh for memory locality ([`AdaptMesh::renumber_for_locality`]).
     /// Smaller meshes are held by the caches in any order: the stirrer's 72
@@ -157,6 +180,8 @@ impl Default for PathOptions {
             max_halvings: 7,
             frame_tolerance: 1e-3,
             inner_rounds: 1,
+            repair_above: 1.25,
+            repair_passes: 3,
             renumber_from: 50_000,
             relaxation: 1.3,
             first_increment: 1.0,
@@ -205,6 +230,8 @@ pub struct FrameReport {
     pub substeps: usize,
     /// Increments given up and halved.
     pub failed_substeps: usize,
+    /// Repairs of the frame's end ([`PathOptions::repair_above`]).
+    pub repairs: usize,
     /// Flips (adaptation, swaps and the worst-triangle repair).
     pub flips: usize,
     /// Edge splits.
@@ -401,6 +428,18 @@ pub fn follow_path<E: From<DeformError>>(
     })
 }
 
+/// The largest IMR of `m`'s triangles (infinite if one is inverted).
+fn largest_imr(m: &AdaptMesh) -> f64 {
+    m.triangles.iter().fold(0.0f64, |w, t| {
+        let q = imr_value(
+            m.positions[t[0] as usize],
+            m.positions[t[1] as usize],
+            m.positions[t[2] as usize],
+        );
+        w.max(q.unwrap_or(f64::INFINITY))
+    })
+}
+
 /// How many halvings of a whole take it to `share` (the nearest power of
 /// ½; 0 for shares of 1 or more, or not a number).
 fn halvings_of(share: f64) -> usize {
@@ -418,6 +457,7 @@ fn empty_frame() -> FrameReport {
         seconds: 0.0,
         substeps: 0,
         failed_substeps: 0,
+        repairs: 0,
         flips: 0,
         splits: 0,
         collapses: 0,
@@ -642,7 +682,6 @@ impl Runner<'_> {
         x: Vec<[f64; 2]>,
         t1: f64,
     ) -> Result<(), DeformError> {
-        let method = &self.opt.method;
         self.frame.substeps += 1;
         state.positions = x;
         if self.opt.adapt && state.positions.len() >= self.opt.renumber_from {
@@ -655,6 +694,39 @@ impl Runner<'_> {
         // warps (particles_1m, with the gaps' single precision: peak RSS
         // 945 -> 830 MB with --no-pictures, 1021 -> 986 MB with every output).
         self.symbolic = None;
+        let gain = self.adapt_and_smooth(state, t1, None)?;
+        if !self.opt.adapt || t1 != self.frame_end {
+            return Ok(());
+        }
+        let mut worst = largest_imr(state);
+        for _ in 0..self.opt.repair_passes {
+            if worst <= self.opt.repair_above * self.worst_allowed {
+                break;
+            }
+            self.frame.repairs += 1;
+            // The count control already answered for this increment: its
+            // factor is reused, not fed the same count again.
+            self.adapt_and_smooth(state, t1, Some(gain))?;
+            let now = largest_imr(state);
+            if now >= worst {
+                break;
+            }
+            worst = now;
+        }
+        Ok(())
+    }
+
+    /// Adaptation, swaps and smoothing of `state` at the motion's time
+    /// `t1`, with the count control's factor `gain` (a new one when
+    /// `None`); returns the factor used.
+    fn adapt_and_smooth(
+        &mut self,
+        state: &mut AdaptMesh,
+        t1: f64,
+        gain: Option<f64>,
+    ) -> Result<f64, DeformError> {
+        let method = &self.opt.method;
+        let mut used = 1.0;
         let mut delaunay = None;
         if self.opt.adapt || method.steps[2] {
             let rules = if self.opt.adapt {
@@ -675,9 +747,12 @@ impl Runner<'_> {
             for (h, f) in state.size.iter_mut().zip(&state.size_factor) {
                 *h *= f;
             }
-            let gain = self.count_gain(state);
+            used = match gain {
+                Some(g) => g,
+                None => self.count_gain(state),
+            };
             for h in &mut state.size {
-                *h *= gain;
+                *h *= used;
             }
             let band = self.opt.adapt.then(|| self.band());
             let (next, rep, swapper) =
@@ -716,7 +791,7 @@ impl Runner<'_> {
             t1 != self.end,
         )?;
         self.frame.flips += imp.flips;
-        Ok(())
+        Ok(used)
     }
 
     /// The factor on this increment's targets `state.size` (the size field

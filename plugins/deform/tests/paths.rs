@@ -669,3 +669,53 @@ fn a_coarse_disc_through_a_gap_barely_wider_keeps_every_frame_shaped() {
         "the disc's polygon back to its own vertices"
     );
 }
+
+#[test]
+fn a_disc_driven_to_half_a_percent_of_its_gap_to_a_wall_is_repaired_at_the_frames_end() {
+    // A disc of radius 0.4 (edge 0.04) 0.6 above a wall, driven to 0.003
+    // from it in one frame (measured: the worst triangle 2.12 times the
+    // initial maximum without the repair, 0.85 times after two). The adaptation sees the untangled positions;
+    // the smoothing then packs vertices into the gap, and without a second
+    // adaptation at the frame's end the flat triangles there stay.
+    let disc = (0..64)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 64.0;
+            [1.5 + 0.4 * a.cos(), 1.0 + 0.4 * a.sin()]
+        })
+        .collect();
+    let mesh = mesh_outlines(
+        &[
+            Outline {
+                name: "outer".into(),
+                corners: vec![[0.0, 0.0], [3.0, 0.0], [3.0, 2.0], [0.0, 2.0]],
+                spacing: 0.04,
+            },
+            Outline {
+                name: "disc".into(),
+                corners: disc,
+                spacing: 0.04,
+            },
+        ],
+        0.0008,
+    )
+    .to_mesh_data();
+    let motion =
+        Motion::from_json(r#"{"moves": [{"boundary": "disc", "translate": [0, -0.597]}]}"#)
+            .unwrap();
+    let initial = halfmesh::geom::QualityStats::of(&mesh.positions_2d(), &mesh.triangles).max;
+    let worst = |opt: &PathOptions| {
+        let (ok, _, _, _, frames) = run_with(&mesh, &motion, 1, 0.1, opt);
+        assert!(ok, "the gap closes to 0.5 % without an inverted triangle");
+        (frames[0].quality.max / initial, frames[0].repairs)
+    };
+    let (repaired, repairs) = worst(&PathOptions::default());
+    let (plain, none) = worst(&PathOptions {
+        repair_passes: 0,
+        ..PathOptions::default()
+    });
+    eprintln!("gap at 0.5 %: worst {plain:.2}x without repair, {repaired:.2}x with {repairs}");
+    assert_eq!(none, 0);
+    assert!(repairs >= 1);
+    assert!(plain > 1.5, "{plain}: the case no longer needs the repair");
+    assert!(repaired <= 1.5, "{repaired}");
+}
