@@ -70,6 +70,24 @@
 //! 1.12, 2.01 → 1.12, 3.42 → 1.55 in ten. Paths whose frames end below the
 //! threshold never run it.
 //!
+//! **Polish at the path's end.** Long paths leave the connectivity of many
+//! adaptations, which the last increment's smoothing converges but does
+//! not mend: a stirrer's 72 frames end at an IMR average 1.041 times the
+//! initial. While the average is above [`PathOptions::polish_above`] times
+//! the initial, the swaps and smoothing run again with the worst-triangle
+//! repair tried on every triangle above the mesh's present maximum (the
+//! smoothing raises some, and their flips are the valence fixes the
+//! Delaunay criterion does not make), at most
+//! [`PathOptions::polish_passes`] times and while a pass gains 0.1 % of
+//! the average. Measured, final average over the initial, before → after:
+//! the stirrer's 360° in 72 frames 1.041 → 1.039 (one pass), its 720° in
+//! 144 frames 1.044 → 1.037, a plate spinning 360° in a tight box in 36
+//! frames 1.051 → 1.048, two discs orbiting 360° in 72 frames 1.051 →
+//! 1.042, an ellipse carried 3 along while turning 270° in 60 frames
+//! 1.042 → 1.037, a disc walking a Lissajous path while turning 1200° in
+//! 240 frames 1.052 → 1.041; the frames' maxima and counts unchanged. Each
+//! pass costs about one last increment's swaps and smoothing.
+//!
 //! An increment that cannot be untangled is halved, and each half gets the
 //! whole method, recursively, at most [`PathOptions::max_halvings`] times.
 //! The first frame may start from a smaller piece
@@ -145,6 +163,13 @@ pub struct PathOptions {
     /// At most this many repairs per frame (default 3; the gap cases of the
     /// module docs needed one or two).
     pub repair_passes: usize,
+    /// The path's end is polished (see the module docs) while its IMR
+    /// average exceeds this many times the initial average. Default 1.04:
+    /// under the 1.05 the paths aim at; the bench's particles cases end
+    /// at 1.03 and pay nothing.
+    pub polish_above: f64,
+    /// At most this many polishing passes (default 4).
+    pub polish_passes: usize,
     /// Vertex count from which every adaptation starts by renumbering the
     /// mesh for memory locality ([`AdaptMesh::renumber_for_locality`]).
     /// Smaller meshes are held by the caches in any order: the stirrer's 72
@@ -182,6 +207,8 @@ impl Default for PathOptions {
             inner_rounds: 1,
             repair_above: 1.25,
             repair_passes: 3,
+            polish_above: 1.04,
+            polish_passes: 4,
             renumber_from: 50_000,
             relaxation: 1.3,
             first_increment: 1.0,
@@ -232,6 +259,8 @@ pub struct FrameReport {
     pub failed_substeps: usize,
     /// Repairs of the frame's end ([`PathOptions::repair_above`]).
     pub repairs: usize,
+    /// Polishing passes at the path's end ([`PathOptions::polish_above`]).
+    pub polishes: usize,
     /// Flips (adaptation, swaps and the worst-triangle repair).
     pub flips: usize,
     /// Edge splits.
@@ -305,6 +334,7 @@ struct Runner<'a> {
     symbolic: Option<SymbolicFactor>,
     field: SizeField,
     initial_triangles: usize,
+    initial_average: f64,
     /// [`metric_area`] of the initial mesh's targets.
     initial_metric: f64,
     /// The integral term of [`Runner::count_gain`].
@@ -356,6 +386,7 @@ pub fn follow_path<E: From<DeformError>>(
         symbolic: None,
         field,
         initial_triangles: start.triangles.len().max(1),
+        initial_average: initial.avg,
         initial_metric,
         integral: 1.0,
         frame: empty_frame(),
@@ -428,6 +459,10 @@ pub fn follow_path<E: From<DeformError>>(
     })
 }
 
+/// A polishing pass that lowers the IMR average by less than this share of
+/// it is the last.
+pub const POLISH_GAIN: f64 = 1e-3;
+
 /// The largest IMR of `m`'s triangles (infinite if one is inverted).
 fn largest_imr(m: &AdaptMesh) -> f64 {
     m.triangles.iter().fold(0.0f64, |w, t| {
@@ -458,6 +493,7 @@ fn empty_frame() -> FrameReport {
         substeps: 0,
         failed_substeps: 0,
         repairs: 0,
+        polishes: 0,
         flips: 0,
         splits: 0,
         collapses: 0,
@@ -695,9 +731,21 @@ impl Runner<'_> {
         // 945 -> 830 MB with --no-pictures, 1021 -> 986 MB with every output).
         self.symbolic = None;
         let gain = self.adapt_and_smooth(state, t1, None)?;
-        if !self.opt.adapt || t1 != self.frame_end {
+        if t1 != self.frame_end {
             return Ok(());
         }
+        if self.opt.adapt {
+            self.repair(state, t1, gain)?;
+        }
+        if t1 == self.end && self.opt.method.steps[3] {
+            self.polish(state)?;
+        }
+        Ok(())
+    }
+
+    /// The repair of a frame's end (see the module docs), with the count
+    /// control's factor `gain` of its increment.
+    fn repair(&mut self, state: &mut AdaptMesh, t1: f64, gain: f64) -> Result<(), DeformError> {
         let mut worst = largest_imr(state);
         for _ in 0..self.opt.repair_passes {
             if worst <= self.opt.repair_above * self.worst_allowed {
@@ -771,16 +819,7 @@ impl Runner<'_> {
         let fixed = state.boundary_flags();
         // Flipped triangles keep their slot's tag: tags only differ across
         // 2D groups, whose shared edges are not worth a constraint here.
-        let mut method = method.clone();
-        method.smooth.relaxation = self.opt.relaxation;
-        method.high_tolerance_scale =
-            f64::from(method.max_power) / f64::from(method.smooth.power.max(1));
-        if t1 != self.end {
-            method.smooth.tolerance = method.smooth.tolerance.max(self.opt.frame_tolerance);
-        }
-        if t1 != self.frame_end {
-            method.max_rounds = method.max_rounds.min(self.opt.inner_rounds.max(1));
-        }
+        let method = self.smoothing_at(t1);
         let imp = swap_and_smooth(
             &mut state.positions,
             &mut state.triangles,
@@ -792,6 +831,57 @@ impl Runner<'_> {
         )?;
         self.frame.flips += imp.flips;
         Ok(used)
+    }
+
+    /// The swaps' and smoothing's settings of an increment that ends at
+    /// `t1` (see the module docs).
+    fn smoothing_at(&self, t1: f64) -> Options {
+        let mut method = self.opt.method.clone();
+        method.smooth.relaxation = self.opt.relaxation;
+        method.high_tolerance_scale =
+            f64::from(method.max_power) / f64::from(method.smooth.power.max(1));
+        if t1 != self.end {
+            method.smooth.tolerance = method.smooth.tolerance.max(self.opt.frame_tolerance);
+        }
+        if t1 != self.frame_end {
+            method.max_rounds = method.max_rounds.min(self.opt.inner_rounds.max(1));
+        }
+        method
+    }
+
+    /// The path's end (see the module docs): while the IMR average is above
+    /// [`PathOptions::polish_above`] times the initial one, swaps and
+    /// smoothing again, with the worst-triangle repair for every triangle
+    /// above the mesh's present maximum, at most
+    /// [`PathOptions::polish_passes`] times and while a pass gains at least
+    /// [`POLISH_GAIN`] of the average.
+    fn polish(&mut self, state: &mut AdaptMesh) -> Result<(), DeformError> {
+        let method = self.smoothing_at(self.end);
+        let fixed = state.boundary_flags();
+        let mut q = QualityStats::of(&state.positions, &state.triangles);
+        for _ in 0..self.opt.polish_passes {
+            if q.inverted > 0 || q.avg <= self.opt.polish_above * self.initial_average {
+                break;
+            }
+            let imp = swap_and_smooth(
+                &mut state.positions,
+                &mut state.triangles,
+                &fixed,
+                q.max,
+                &method,
+                None,
+                false,
+            )?;
+            self.frame.flips += imp.flips;
+            self.frame.polishes += 1;
+            let now = QualityStats::of(&state.positions, &state.triangles);
+            let gained = q.avg - now.avg >= POLISH_GAIN * q.avg;
+            q = now;
+            if !gained {
+                break;
+            }
+        }
+        Ok(())
     }
 
     /// The factor on this increment's targets `state.size` (the size field

@@ -111,8 +111,16 @@ fn run_with(
 fn stirrer_full_turn_every_frame_valid_and_count_held() {
     let (mesh, motion) = bench("stirrer");
     assert_eq!(motion.frame_count(), 72);
-    let (ok, n, out, on_size) = run_counted(&mesh, &motion, 72, 0.1);
+    let (ok, n, out, on_size, frames) = run_framed(&mesh, &motion, 72, 0.1);
     assert!(ok, "the stirrer's turn must stay untangled");
+    // The turn's last increment ends at an IMR average 1.041 times the
+    // initial; the polish takes it under 1.04.
+    let initial = halfmesh::geom::QualityStats::of(&mesh.positions_2d(), &mesh.triangles);
+    let last = frames.last().unwrap();
+    assert!(last.polishes >= 1);
+    assert!(frames.iter().rev().skip(1).all(|f| f.polishes == 0));
+    let avg = last.quality.avg / initial.avg;
+    assert!(avg <= 1.04, "final average {avg} times the initial");
     assert!(
         on_size >= 0.99,
         "a frame has only {:.2} % of its edges within [1/2, 2] of their target",
