@@ -74,19 +74,23 @@
 //! adaptations, which the last increment's smoothing converges but does
 //! not mend: a stirrer's 72 frames end at an IMR average 1.041 times the
 //! initial. While the average is above [`PathOptions::polish_above`] times
-//! the initial, the swaps and smoothing run again with the worst-triangle
-//! repair tried on every triangle above the mesh's present maximum (the
-//! smoothing raises some, and their flips are the valence fixes the
-//! Delaunay criterion does not make), at most
-//! [`PathOptions::polish_passes`] times and while a pass gains 0.1 % of
-//! the average. Measured, final average over the initial, before → after:
-//! the stirrer's 360° in 72 frames 1.041 → 1.039 (one pass), its 720° in
-//! 144 frames 1.044 → 1.037, a plate spinning 360° in a tight box in 36
-//! frames 1.051 → 1.048, two discs orbiting 360° in 72 frames 1.051 →
-//! 1.042, an ellipse carried 3 along while turning 270° in 60 frames
-//! 1.042 → 1.037, a disc walking a Lissajous path while turning 1200° in
-//! 240 frames 1.052 → 1.041; the frames' maxima and counts unchanged. Each
-//! pass costs about one last increment's swaps and smoothing.
+//! the initial, the end is adapted and smoothed again from where it is
+//! (as a repair is), with the worst-triangle repair tried on every
+//! triangle above the mesh's present maximum (the smoothing raises some,
+//! and their flips are valence fixes the Delaunay criterion does not
+//! make), at most [`PathOptions::polish_passes`] times and while a pass
+//! gains 0.1 % of the average. The adaptation is part of it: a pass of
+//! swaps and smoothing alone evens out the squeezed zone ahead of a
+//! carried body into edges under half their target (a disc's edges on
+//! size 99.4 % → 98.5 %), which the adaptation collapses instead.
+//! Measured, final average over the initial, before → after: the
+//! stirrer's 360° in 72 frames 1.041 → 1.034 (one pass), its 720° in 144
+//! frames 1.044 → 1.036, a plate spinning 360° in a tight box in 36 frames
+//! 1.051 → 1.040, two discs orbiting 360° in 72 frames 1.051 → 1.038, an
+//! ellipse carried 3 along while turning 270° in 60 frames 1.042 → 1.036
+//! (edges on size 99.40 → 99.63 %), a disc walking a Lissajous path while
+//! turning 1200° in 240 frames 1.052 → 1.040; final maxima lower, counts
+//! within 1 % of before, paths that end under the threshold unchanged.
 //!
 //! An increment that cannot be untangled is halved, and each half gets the
 //! whole method, recursively, at most [`PathOptions::max_halvings`] times.
@@ -730,15 +734,13 @@ impl Runner<'_> {
         // warps (particles_1m, with the gaps' single precision: peak RSS
         // 945 -> 830 MB with --no-pictures, 1021 -> 986 MB with every output).
         self.symbolic = None;
-        let gain = self.adapt_and_smooth(state, t1, None)?;
-        if t1 != self.frame_end {
+        let gain = self.adapt_and_smooth(state, t1, None, self.worst_allowed)?;
+        if !self.opt.adapt || t1 != self.frame_end {
             return Ok(());
         }
-        if self.opt.adapt {
-            self.repair(state, t1, gain)?;
-        }
+        self.repair(state, t1, gain)?;
         if t1 == self.end && self.opt.method.steps[3] {
-            self.polish(state)?;
+            self.polish(state, gain)?;
         }
         Ok(())
     }
@@ -754,7 +756,7 @@ impl Runner<'_> {
             self.frame.repairs += 1;
             // The count control already answered for this increment: its
             // factor is reused, not fed the same count again.
-            self.adapt_and_smooth(state, t1, Some(gain))?;
+            self.adapt_and_smooth(state, t1, Some(gain), self.worst_allowed)?;
             let now = largest_imr(state);
             if now >= worst {
                 break;
@@ -766,12 +768,15 @@ impl Runner<'_> {
 
     /// Adaptation, swaps and smoothing of `state` at the motion's time
     /// `t1`, with the count control's factor `gain` (a new one when
-    /// `None`); returns the factor used.
+    /// `None`) and the worst-triangle repair of the triangles above
+    /// `repair_above` ([`crate::smooth::repair_worst`]); returns the factor
+    /// used.
     fn adapt_and_smooth(
         &mut self,
         state: &mut AdaptMesh,
         t1: f64,
         gain: Option<f64>,
+        repair_above: f64,
     ) -> Result<f64, DeformError> {
         let method = &self.opt.method;
         let mut used = 1.0;
@@ -824,7 +829,7 @@ impl Runner<'_> {
             &mut state.positions,
             &mut state.triangles,
             &fixed,
-            self.worst_allowed,
+            repair_above,
             &method,
             delaunay,
             t1 != self.end,
@@ -850,29 +855,18 @@ impl Runner<'_> {
     }
 
     /// The path's end (see the module docs): while the IMR average is above
-    /// [`PathOptions::polish_above`] times the initial one, swaps and
-    /// smoothing again, with the worst-triangle repair for every triangle
-    /// above the mesh's present maximum, at most
+    /// [`PathOptions::polish_above`] times the initial one, adaptation,
+    /// swaps and smoothing again from where it is, with the worst-triangle
+    /// repair for every triangle above the mesh's present maximum, at most
     /// [`PathOptions::polish_passes`] times and while a pass gains at least
     /// [`POLISH_GAIN`] of the average.
-    fn polish(&mut self, state: &mut AdaptMesh) -> Result<(), DeformError> {
-        let method = self.smoothing_at(self.end);
-        let fixed = state.boundary_flags();
+    fn polish(&mut self, state: &mut AdaptMesh, gain: f64) -> Result<(), DeformError> {
         let mut q = QualityStats::of(&state.positions, &state.triangles);
         for _ in 0..self.opt.polish_passes {
             if q.inverted > 0 || q.avg <= self.opt.polish_above * self.initial_average {
                 break;
             }
-            let imp = swap_and_smooth(
-                &mut state.positions,
-                &mut state.triangles,
-                &fixed,
-                q.max,
-                &method,
-                None,
-                false,
-            )?;
-            self.frame.flips += imp.flips;
+            self.adapt_and_smooth(state, self.end, Some(gain), q.max)?;
             self.frame.polishes += 1;
             let now = QualityStats::of(&state.positions, &state.triangles);
             let gained = q.avg - now.avg >= POLISH_GAIN * q.avg;
