@@ -81,7 +81,7 @@
 //! make), at most [`PathOptions::polish_passes`] times and while a pass
 //! gains 0.1 % of the average. The adaptation is part of it: a pass of
 //! swaps and smoothing alone evens out the squeezed zone ahead of a
-//! carried body into edges under half their target (a disc's edges on
+//! carried body into edges under half their target (an ellipse's edges on
 //! size 99.4 % → 98.5 %), which the adaptation collapses instead.
 //! Measured, final average over the initial, before → after: the
 //! stirrer's 360° in 72 frames 1.041 → 1.034 (one pass), its 720° in 144
