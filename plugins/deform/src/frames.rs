@@ -123,7 +123,6 @@ use crate::motion::{bbox_diagonal, MotionError};
 use crate::pipeline::{swap_and_smooth, CoefficientChoice, DeformError, HeadStart, Options};
 use crate::report::Report;
 use crate::sizing::SizeField;
-use crate::smooth::imr_value;
 use crate::topology::count_inverted;
 use crate::untangle::LocalUntangler;
 
@@ -467,18 +466,6 @@ pub fn follow_path<E: From<DeformError>>(
 /// it is the last.
 pub const POLISH_GAIN: f64 = 1e-3;
 
-/// The largest IMR of `m`'s triangles (infinite if one is inverted).
-fn largest_imr(m: &AdaptMesh) -> f64 {
-    m.triangles.iter().fold(0.0f64, |w, t| {
-        let q = imr_value(
-            m.positions[t[0] as usize],
-            m.positions[t[1] as usize],
-            m.positions[t[2] as usize],
-        );
-        w.max(q.unwrap_or(f64::INFINITY))
-    })
-}
-
 /// How many halvings of a whole take it to `share` (the nearest power of
 /// ½; 0 for shares of 1 or more, or not a number).
 fn halvings_of(share: f64) -> usize {
@@ -748,7 +735,8 @@ impl Runner<'_> {
     /// The repair of a frame's end (see the module docs), with the count
     /// control's factor `gain` of its increment.
     fn repair(&mut self, state: &mut AdaptMesh, t1: f64, gain: f64) -> Result<(), DeformError> {
-        let mut worst = largest_imr(state);
+        let worst_of = |m: &AdaptMesh| QualityStats::of(&m.positions, &m.triangles).max;
+        let mut worst = worst_of(state);
         for _ in 0..self.opt.repair_passes {
             if worst <= self.opt.repair_above * self.worst_allowed {
                 break;
@@ -757,7 +745,7 @@ impl Runner<'_> {
             // The count control already answered for this increment: its
             // factor is reused, not fed the same count again.
             self.adapt_and_smooth(state, t1, Some(gain), self.worst_allowed)?;
-            let now = largest_imr(state);
+            let now = worst_of(state);
             if now >= worst {
                 break;
             }

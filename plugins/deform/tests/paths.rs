@@ -682,9 +682,10 @@ fn a_coarse_disc_through_a_gap_barely_wider_keeps_every_frame_shaped() {
 fn a_disc_driven_to_half_a_percent_of_its_gap_to_a_wall_is_repaired_at_the_frames_end() {
     // A disc of radius 0.4 (edge 0.04) 0.6 above a wall, driven to 0.003
     // from it in one frame (measured: the worst triangle 2.12 times the
-    // initial maximum without the repair, 0.85 times after two). The adaptation sees the untangled positions;
-    // the smoothing then packs vertices into the gap, and without a second
-    // adaptation at the frame's end the flat triangles there stay.
+    // initial maximum without the repair, 0.85 times after two). The
+    // adaptation sees the untangled positions; the smoothing then packs
+    // vertices into the gap, and without a second adaptation at the
+    // frame's end the flat triangles there stay.
     let disc = (0..64)
         .map(|k| {
             let a = k as f64 * std::f64::consts::TAU / 64.0;
