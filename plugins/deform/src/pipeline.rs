@@ -77,7 +77,9 @@ pub struct Options {
     /// default optimizer then halves no sub-step below half the first
     /// accepted one, where those increments do better than more halving
     /// (`particles_200k`: three attempts, 0.6 s, saved; the frame loop
-    /// starts from the same state).
+    /// starts from the same state), and gives its last attempt up as
+    /// early as those it could still halve (the bar moved 95 % of its gap:
+    /// 1000 iterations, 0.09 s, to 54 inverted, now 400 to 75).
     pub increments_follow: bool,
     /// Most swap + smoothing rounds.
     pub max_rounds: usize,
@@ -813,7 +815,9 @@ fn warp_and_untangle_adaptive<'a>(
             _ => min_h,
         };
         let can_halve = h * 0.5 >= floor * (1.0 - 1e-12);
-        let r = log.untangle(|| untangler.attempt(&mut x, fixed, &opt.untangle, can_halve));
+        // With increments to follow, even the last attempt has a fallback.
+        let give_up = can_halve || opt.increments_follow;
+        let r = log.untangle(|| untangler.attempt(&mut x, fixed, &opt.untangle, give_up));
         let whole = f >= 1.0;
         if whole && best_full.as_ref().is_none_or(|b| r.inverted < b.0) {
             best_full = Some((r.inverted, x.clone()));

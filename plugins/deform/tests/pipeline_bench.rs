@@ -202,17 +202,23 @@ fn with_increments_to_follow_sub_steps_stop_at_half_the_first() {
             count("substeps"),
             count("failed_substeps"),
             d.head_start,
+            d.report.steps[1].iterations,
         )
     };
-    let (ok, accepted, failed, _) = run(false);
+    let (ok, accepted, failed, _, _) = run(false);
     assert!(
         !ok && failed > 3,
         "alone: {accepted} accepted, {failed} failed"
     );
-    let (ok, accepted, failed, head) = run(true);
+    let (ok, accepted, failed, head, iterations) = run(true);
     assert!(!ok);
     // The whole (fails), half (accepted), the rest (fails), a quarter
     // (accepted), the rest (fails): no eighth is tried.
     assert_eq!((accepted, failed), (2, 3));
     assert_eq!(head.expect("a partial state").share, 0.75);
+    // The last attempt has the increments behind it too, so it stops when
+    // two rounds have not halved its count (400 iterations) instead of
+    // running to the limit of 1000: 200 + 252 + 400 + 639 + 400 in all.
+    let limit = Options::default().untangle.max_iterations;
+    assert!(iterations < 2 * limit, "{iterations} iterations");
 }
