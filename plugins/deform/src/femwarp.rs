@@ -376,6 +376,24 @@ impl Femwarp {
         Self::build(positions, triangles, fixed, coef, symbolic, DISSECTION_FROM)
     }
 
+    /// [`Femwarp::with_symbolic`] ordered by nested dissection at any size,
+    /// for callers that analyse a new pattern often: the frames of a path,
+    /// whose adaptation changes the connectivity every frame. Below
+    /// [`DISSECTION_FROM`] the dissection's analysis costs half of AMD's
+    /// for a factor as fast to compute (the stirrer's 72 frames, 4K
+    /// unknowns: analysis 0.21 -> 0.11 s, numeric factorizations 0.16 ->
+    /// 0.15 s, the same final quality); the one step keeps AMD there for
+    /// its published figures (see the constant).
+    pub fn dissected(
+        positions: &[[f64; 2]],
+        triangles: &[[u32; 3]],
+        fixed: &[bool],
+        coef: Coefficients,
+        symbolic: Option<SymbolicFactor>,
+    ) -> Result<Self, FemwarpError> {
+        Self::build(positions, triangles, fixed, coef, symbolic, 0)
+    }
+
     /// [`Femwarp::with_symbolic`], ordering by nested dissection from
     /// `dissection_from` interior vertices.
     fn build(

@@ -33,8 +33,9 @@
 //! **Large meshes.** From [`PathOptions::renumber_from`] vertices, every
 //! adaptation starts by renumbering the mesh along a Hilbert curve
 //! ([`AdaptMesh::renumber_for_locality`]), since the edits scatter
-//! neighbours in memory; FEMWARP orders such systems by nested dissection
-//! ([`crate::femwarp`]).
+//! neighbours in memory. Every frame's FEMWARP is ordered by nested
+//! dissection ([`Femwarp::dissected`]), whose analysis of the pattern the
+//! adaptation changed costs half of AMD's.
 //!
 //! **Targets.** An increment's target edge lengths are the size field's
 //! profiles at the vertices' current distances to the bodies
@@ -672,7 +673,7 @@ impl Runner<'_> {
             CoefficientChoice::Fixed(c) => c,
         };
         let mut x = if method.steps[0] {
-            let op = Femwarp::with_symbolic(
+            let op = Femwarp::dissected(
                 &state.positions,
                 &state.triangles,
                 &fixed,
