@@ -378,12 +378,12 @@ impl Femwarp {
 
     /// [`Femwarp::with_symbolic`] ordered by nested dissection at any size,
     /// for callers that analyse a new pattern often: the frames of a path,
-    /// whose adaptation changes the connectivity every frame. Below
-    /// [`DISSECTION_FROM`] the dissection's analysis costs half of AMD's
-    /// for a factor as fast to compute (the stirrer's 72 frames, 4K
-    /// unknowns: analysis 0.21 -> 0.11 s, numeric factorizations 0.16 ->
-    /// 0.15 s, the same final quality); the one step keeps AMD there for
-    /// its published figures (see the constant).
+    /// whose adaptation changes the connectivity every frame. Below 50 000
+    /// interior vertices, where [`Femwarp::with_symbolic`] orders by AMD,
+    /// the dissection's analysis costs half of AMD's for a factor as fast
+    /// to compute (the stirrer's 72 frames, 4K unknowns: analysis 0.21 ->
+    /// 0.11 s, numeric factorizations 0.16 -> 0.15 s, the same final
+    /// quality); the one step keeps AMD there for its published figures.
     pub fn dissected(
         positions: &[[f64; 2]],
         triangles: &[[u32; 3]],
