@@ -8,8 +8,8 @@
 //! change of scale (a rotation with a translation turns about the
 //! translated centre, and 360° is a full turn, seen by the frames between),
 //! and a keyframed move interpolates its poses linearly, held before the
-//! first keyframe and after the last. Targets are always computed from the
-//! initial positions.
+//! first keyframe and after the last (a keyframe with only a time is the
+//! initial pose). Targets are always computed from the initial positions.
 //!
 //! An unmoved straight wall whose end a move drags along the wall's own
 //! line (a piston between side walls, a lid lifted between them) slides:
@@ -331,6 +331,30 @@ mod tests {
                 {{"time": 2, "translate": [0, 0]}}]}}]{frames}}}"#
         ))
         .unwrap()
+    }
+
+    #[test]
+    fn a_keyframe_without_a_transform_is_the_initial_pose() {
+        let m = Motion::from_json(
+            r#"{"moves": [{"boundary": "bar", "keyframes": [
+                {"time": 0},
+                {"time": 1, "translate": [0, 2], "rotate": {"center": [1, 1], "degrees": 90}},
+                {"time": 2}]}]}"#,
+        )
+        .unwrap();
+        let p = [[2.0, 1.0]];
+        let groups = vec![("bar".to_string(), vec![0])];
+        let at = |t: f64| m.resolve_at(&p, &groups, t).unwrap()[0].1;
+        assert_eq!(at(0.0), [2.0, 1.0]);
+        assert_eq!(at(2.0), [2.0, 1.0], "back at the start");
+        // Halfway: half the translation, half the turn about the centre
+        // the neighbour gives: 45° about (1, 1), then 1 up.
+        let h = at(0.5);
+        let r = std::f64::consts::FRAC_1_SQRT_2;
+        assert!(
+            (h[0] - (1.0 + r)).abs() < 1e-12 && (h[1] - (2.0 + r)).abs() < 1e-12,
+            "{h:?}"
+        );
     }
 
     #[test]

@@ -159,6 +159,8 @@ fn keyframes(
     }
     // Raw keyframes first: one without a rotation takes its centre from
     // the neighbours, so its turn is interpolated about the same point.
+    // One with neither a translation nor a rotation is the initial pose
+    // (`{"time": 0}` starts a path where the body is).
     let mut raw = Vec::with_capacity(list.len());
     for (k, kv) in list.iter().enumerate() {
         let o = Obj::new(kv, format!("{at}[{k}]"), KEYFRAME_KEYS)?;
@@ -178,9 +180,6 @@ fn keyframes(
             .get("rotate")
             .map(|v| rotation(v, o.at("rotate")))
             .transpose()?;
-        if translate.is_none() && rotate.is_none() {
-            return Err(o.schema("a keyframe needs \"translate\" or \"rotate\" (or both)"));
-        }
         if let Some(prev) = raw.last().map(|r: &(f64, _, _)| r.0) {
             if time <= prev {
                 return Err(MotionError::KeyframeOrder {
@@ -424,11 +423,11 @@ mod tests {
     }
 
     #[test]
-    fn keyframes_need_a_time_and_a_transform() {
-        let e = err(r#"{"moves": [{"boundary": "a", "keyframes": [{"time": 0}]}]}"#);
+    fn keyframes_need_a_time() {
+        // A time alone is the initial pose (see the motion's tests).
         assert!(
-            matches!(e, MotionError::Schema { ref at, .. } if at == "moves[0].keyframes[0]"),
-            "{e}"
+            motion_from_json(r#"{"moves": [{"boundary": "a", "keyframes": [{"time": 0}]}]}"#)
+                .is_ok()
         );
         let e = err(r#"{"moves": [{"boundary": "a", "keyframes": [{"translate": [0, 1]}]}]}"#);
         assert!(
