@@ -71,6 +71,24 @@
 //! 1.12, 2.01 → 1.12, 3.42 → 1.55 in ten. Paths whose frames end below the
 //! threshold never run it.
 //!
+//! The smoothing also shortens edges the adaptation left just above half
+//! their target: a structured square (right triangles, Gmsh's transfinite
+//! 40 × 40) pressed to 46 % of its height in 9 frames ended with 98.3 % of
+//! its edges within [½, 2] of their targets, the rest 0.39–0.49 of their
+//! targets inside the mesh. So a frame that ends under
+//! [`PathOptions::repair_on_size`] of its edges on size is repaired too,
+//! and such a pass is undone when it does not raise the share or pushes
+//! the worst triangle over the bound above (and over where it was): the
+//! square then ends at 99.7 % (99.5 % at worst), its final IMR average
+//! 0.911 → 0.902 times the initial. Of 37 paths and one-frame motions of
+//! our own, three others run it and the rest are unchanged: a piston
+//! pushed half its chamber's length ends at 99.98 % instead of 99.90 %;
+//! the square pressed and let back in 20 frames keeps one pass and
+//! undoes another (it left a triangle at 1.32 times the initial maximum),
+//! its worst frame staying at 99.0 %; a graded disc's path scaled to 0.3 goes from 95.9 %
+//! to 96.8 % (its curved wall's edges cannot collapse), its maximum from
+//! 0.88 to 1.13 times the initial.
+//!
 //! **Polish at the path's end.** Long paths leave the connectivity of many
 //! adaptations, which the last increment's smoothing converges but does
 //! not mend: a stirrer's 72 frames end at an IMR average 1.041 times the
@@ -167,6 +185,13 @@ pub struct PathOptions {
     /// At most this many repairs per frame (default 3; the gap cases of the
     /// module docs needed one or two).
     pub repair_passes: usize,
+    /// A frame's end is also repaired (see the module docs) while fewer
+    /// than this share of its edges are within [½, 2] of their targets
+    /// (default 0.99, the share the adaptation aims at); such a pass is
+    /// undone when it raises the worst triangle above both
+    /// [`PathOptions::repair_above`] times the initial maximum and where
+    /// it was, or does not raise the share.
+    pub repair_on_size: f64,
     /// The path's end is polished (see the module docs) while its IMR
     /// average exceeds this many times the initial average. Default 1.04:
     /// under the 1.05 the paths aim at; the bench's particles cases end
@@ -211,6 +236,7 @@ impl Default for PathOptions {
             inner_rounds: 1,
             repair_above: 1.25,
             repair_passes: 3,
+            repair_on_size: 0.99,
             polish_above: 1.04,
             polish_passes: 4,
             renumber_from: 50_000,
@@ -737,20 +763,38 @@ impl Runner<'_> {
     /// control's factor `gain` of its increment.
     fn repair(&mut self, state: &mut AdaptMesh, t1: f64, gain: f64) -> Result<(), DeformError> {
         let worst_of = |m: &AdaptMesh| QualityStats::of(&m.positions, &m.triangles).max;
-        let mut worst = worst_of(state);
+        let sized = |m: &AdaptMesh| {
+            if m.size.len() == m.positions.len() {
+                on_size(&m.positions, &m.triangles, &m.boundary, &m.size)
+            } else {
+                1.0
+            }
+        };
+        let bound = self.opt.repair_above * self.worst_allowed;
+        let (mut worst, mut inside) = (worst_of(state), sized(state));
         for _ in 0..self.opt.repair_passes {
-            if worst <= self.opt.repair_above * self.worst_allowed {
+            let for_worst = worst > bound;
+            if !for_worst && inside >= self.opt.repair_on_size {
                 break;
             }
+            // A pass for the sizes alone must keep the worst triangle
+            // under the bound (or where it was): it is undone otherwise.
+            let undo = (!for_worst).then(|| (state.clone(), self.frame.clone()));
             self.frame.repairs += 1;
             // The count control already answered for this increment: its
             // factor is reused, not fed the same count again.
             self.adapt_and_smooth(state, t1, Some(gain), self.worst_allowed)?;
-            let now = worst_of(state);
-            if now >= worst {
+            let (now, now_inside) = (worst_of(state), sized(state));
+            if let Some((kept, frame)) = undo {
+                if now > bound.max(worst) || now_inside <= inside {
+                    *state = kept;
+                    self.frame = frame;
+                    break;
+                }
+            } else if now >= worst {
                 break;
             }
-            worst = now;
+            (worst, inside) = (now, now_inside);
         }
         Ok(())
     }

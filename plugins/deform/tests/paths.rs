@@ -728,3 +728,73 @@ fn a_disc_driven_to_half_a_percent_of_its_gap_to_a_wall_is_repaired_at_the_frame
     assert!(plain > 1.5, "{plain}: the case no longer needs the repair");
     assert!(repaired <= 1.5, "{repaired}");
 }
+
+/// A structured `n × n` grid on the unit square (each cell split along the
+/// same diagonal: right triangles, IMR 1.15 everywhere), its top side the
+/// group "top" and the other three "walls".
+fn structured_square(n: u32) -> MeshData {
+    let id = |i: u32, j: u32| j * (n + 1) + i;
+    let mut mesh = MeshData::default();
+    for j in 0..=n {
+        for i in 0..=n {
+            mesh.positions.push([
+                f64::from(i) / f64::from(n),
+                f64::from(j) / f64::from(n),
+                0.0,
+            ]);
+        }
+    }
+    for j in 0..n {
+        for i in 0..n {
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            mesh.triangles.push([a, b, c]);
+            mesh.triangles.push([a, c, d]);
+        }
+    }
+    mesh.triangle_tags = vec![1; mesh.triangles.len()];
+    for (tag, name) in [(1, "walls"), (2, "top")] {
+        mesh.groups.push(halfmesh::io::Group {
+            dim: 1,
+            tag,
+            name: name.into(),
+        });
+    }
+    for k in 0..n {
+        for (line, tag) in [
+            ([id(k, 0), id(k + 1, 0)], 1),
+            ([id(n, k), id(n, k + 1)], 1),
+            ([id(k + 1, n), id(k, n)], 2),
+            ([id(0, k + 1), id(0, k)], 1),
+        ] {
+            mesh.lines.push(line);
+            mesh.line_tags.push(tag);
+        }
+    }
+    mesh
+}
+
+#[test]
+fn a_structured_square_pressed_to_under_half_keeps_its_edges_on_size() {
+    // The lid goes down to 46 % of the height: the adaptation sees the
+    // increments' positions, and the smoothing after it leaves 1.7 % of
+    // the edges under half their targets; the frame's end repairs that.
+    let mesh = structured_square(40);
+    let motion = Motion::from_json(
+        r#"{"frames": 9, "moves": [{"boundary": "top", "translate": [0, -0.54]}]}"#,
+    )
+    .unwrap();
+    let run = |opt: &PathOptions| {
+        let (ok, _, _, lowest, frames) = run_with(&mesh, &motion, 9, 0.1, opt);
+        assert!(ok, "the square's press stays untangled");
+        (lowest, frames.iter().map(|f| f.repairs).sum::<usize>())
+    };
+    let (repaired, repairs) = run(&PathOptions::default());
+    let (plain, none) = run(&PathOptions {
+        repair_on_size: 0.0,
+        ..PathOptions::default()
+    });
+    eprintln!("pressed square: lowest share on size {plain:.4} without, {repaired:.4} with {repairs} repairs");
+    assert_eq!(none, 0);
+    assert!(plain < 0.99, "{plain}: the case no longer needs the repair");
+    assert!(repaired >= 0.99, "{repaired}");
+}
