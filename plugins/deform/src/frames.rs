@@ -85,9 +85,9 @@
 //! pushed half its chamber's length ends at 99.98 % instead of 99.90 %;
 //! the square pressed and let back in 20 frames keeps one pass and
 //! undoes another (it left a triangle at 1.32 times the initial maximum),
-//! its worst frame staying at 99.0 %; a graded disc's path scaled to 0.3 goes from 95.9 %
-//! to 96.8 % (its curved wall's edges cannot collapse), its maximum from
-//! 0.88 to 1.13 times the initial.
+//! its worst frame staying at 99.0 %; a graded disc's path scaled to 0.3
+//! goes from 95.9 % to 96.8 % (its curved wall's edges cannot collapse),
+//! its maximum from 0.88 to 1.13 times the initial.
 //!
 //! **Polish at the path's end.** Long paths leave the connectivity of many
 //! adaptations, which the last increment's smoothing converges but does
