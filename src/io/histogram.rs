@@ -69,6 +69,10 @@ const WIDTH: f64 = 960.0;
 const HEIGHT: f64 = 540.0;
 const PLOT: [f64; 4] = [78.0, 56.0, 640.0, 480.0];
 const BINS_PER_DECADE: f64 = 40.0;
+/// At least this many bins over the x range (about 9 px each): a run that stays
+/// under IMR 2, as a path's frames do, would otherwise get 13 bins, and the
+/// initial and final lines differ within a bin's width.
+const MIN_BINS: usize = 60;
 const TEXT: f64 = 12.5;
 const GRID: [u8; 3] = [225, 225, 225];
 
@@ -113,6 +117,11 @@ fn fmt_imr(v: f64) -> String {
     }
 }
 
+/// Bins over `decades` of IMR: [`BINS_PER_DECADE`], at least [`MIN_BINS`].
+fn bin_count(decades: f64) -> usize {
+    ((decades * BINS_PER_DECADE).ceil() as usize).max(MIN_BINS)
+}
+
 fn chart(title: &str, series: &[Distribution]) -> Chart {
     let [px0, py0, px1, py1] = PLOT;
     let data_max = series
@@ -127,7 +136,7 @@ fn chart(title: &str, series: &[Distribution]) -> Chart {
         .filter(|&v| v >= data_max.max(2.0))
         .fold(IMR_CAP, f64::min);
     let lx = top.log10();
-    let bins = ((lx * BINS_PER_DECADE).ceil() as usize).max(10);
+    let bins = bin_count(lx);
     let counts: Vec<Vec<usize>> = series
         .iter()
         .map(|s| {
@@ -307,6 +316,16 @@ mod tests {
         // Both line colours appear in the plot.
         let has = |c: [u8; 3]| img.rgb.chunks_exact(3).any(|px| px == c);
         assert!(has(LINES[0]) && has(LINES[1]));
+    }
+
+    #[test]
+    fn a_narrow_range_still_gets_fine_bins() {
+        let under_two = 2f64.log10();
+        assert_eq!(bin_count(under_two), MIN_BINS);
+        assert_eq!(bin_count(6.0), 240);
+        // Under IMR 2 a bin spans less than 2 % of the IMR.
+        let width = 10f64.powf(under_two / bin_count(under_two) as f64);
+        assert!(width < 1.02, "{width}");
     }
 
     #[test]
