@@ -415,6 +415,9 @@ fn add_legend(sc: &mut Scene, o: &RenderOptions, groups: &[(usize, String)]) {
         let by1 = by0 + (sc.height - by0 - 150.0).clamp(120.0, 360.0);
         let bx1 = bx0 + 20.0;
         sc.bar = Some([bx0, by0, bx1, by1]);
+        // A number closer than a line of text to the one below it (1.2 over 1
+        // on a short bar) is left out; its tick stays.
+        let mut last_label = f64::INFINITY;
         for q in TICKS {
             let ty = by1 - imr_to_unit(q) * (by1 - by0);
             sc.marks.push(Mark {
@@ -423,6 +426,10 @@ fn add_legend(sc: &mut Scene, o: &RenderOptions, groups: &[(usize, String)]) {
                 width: 1.0,
                 colour: INK,
             });
+            if last_label - ty < TEXT_SIZE && q != IMR_TOP {
+                continue;
+            }
+            last_label = ty;
             let label = if q == IMR_TOP {
                 format!("≥ {q}")
             } else {
@@ -668,5 +675,29 @@ mod tests {
         let mut m3 = m.clone();
         m3.positions[0][2] = 1.0;
         assert!(svg_to_string(&m3, &RenderOptions::default()).is_err());
+    }
+
+    #[test]
+    fn colour_bar_numbers_do_not_overlap() {
+        let m = MeshData {
+            positions: vec![[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.0, 1.0, 0.0]],
+            triangles: vec![[0, 1, 2]],
+            triangle_tags: vec![0],
+            ..MeshData::default()
+        };
+        let has = |width: u32, text: &str| {
+            let o = RenderOptions {
+                width,
+                ..RenderOptions::default()
+            };
+            svg_to_string(&m, &o)
+                .unwrap()
+                .contains(&format!(">{text}<"))
+        };
+        // A tall bar numbers every tick; a short one drops 1.2, a line of
+        // text above 1, and keeps the rest.
+        assert!(has(1200, "1.2") && has(1200, "1.5"));
+        assert!(!has(480, "1.2"));
+        assert!(has(480, "1") && has(480, "1.5") && has(480, "≥ 10"));
     }
 }
