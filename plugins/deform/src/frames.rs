@@ -452,14 +452,11 @@ pub fn follow_path<E: From<DeformError>>(
         f.triangles = state.triangles.len();
         f.vertices = state.positions.len();
         f.quality = QualityStats::of(&state.positions, &state.triangles);
-        f.on_size = (opt.adapt && state.size.len() == state.positions.len()).then(|| {
-            on_size(
-                &state.positions,
-                &state.triangles,
-                &state.boundary,
-                &state.size,
-            )
-        });
+        f.on_size = if opt.adapt {
+            share_on_size(&state)
+        } else {
+            None
+        };
         frames.push(r.frame.clone());
         on_frame(&FrameView {
             report: &r.frame,
@@ -552,6 +549,13 @@ pub fn on_size(
     } else {
         good as f64 / edges as f64
     }
+}
+
+/// [`on_size`] of `m` with its own targets, or `None` while it has no
+/// target per vertex (no adaptation has sized it yet).
+fn share_on_size(m: &AdaptMesh) -> Option<f64> {
+    (m.size.len() == m.positions.len())
+        .then(|| on_size(&m.positions, &m.triangles, &m.boundary, &m.size))
 }
 
 /// The named groups of `m`: (name, vertices ascending), from its tagged
@@ -763,13 +767,7 @@ impl Runner<'_> {
     /// control's factor `gain` of its increment.
     fn repair(&mut self, state: &mut AdaptMesh, t1: f64, gain: f64) -> Result<(), DeformError> {
         let worst_of = |m: &AdaptMesh| QualityStats::of(&m.positions, &m.triangles).max;
-        let sized = |m: &AdaptMesh| {
-            if m.size.len() == m.positions.len() {
-                on_size(&m.positions, &m.triangles, &m.boundary, &m.size)
-            } else {
-                1.0
-            }
-        };
+        let sized = |m: &AdaptMesh| share_on_size(m).unwrap_or(1.0);
         let bound = self.opt.repair_above * self.worst_allowed;
         let (mut worst, mut inside) = (worst_of(state), sized(state));
         for _ in 0..self.opt.repair_passes {
